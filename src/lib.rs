@@ -1,0 +1,1 @@
+//! dynimp: force-controlled contact simulation of a 6-DOF arm.
