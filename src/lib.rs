@@ -1,1 +1,10 @@
-//! dynimp: force-controlled contact simulation of a 6-DOF arm.
+//! dynimp: force-controlled contact simulation of a 6-DOF arm, reproducing
+//! Hosoyama & Huang (2026), "Hybrid Control of a Six-Degree-of-Freedom Robot
+//! Arm Using Dynamic Impedance", Robotics 15(4), 74.
+//!
+//! Layers (dependencies point one way): [`math`] -> [`model`] ->
+//! [`kinematics`] -> the rest.
+
+pub mod kinematics;
+pub mod math;
+pub mod model;
