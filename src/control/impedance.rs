@@ -1,0 +1,329 @@
+//! Impedance on the force- and moment-controlled axes (paper Section 4).
+//!
+//! Per task axis i (x, y, z, roll, pitch, yaw in the task frame), the force
+//! or moment error `F_err,i` drives a displacement `x_e,i` through
+//!
+//! `M_i x_e'' + C_i x_e' + K_i x_e = F_err,i`,
+//!
+//! and `x_e` is added to the virtual target of that axis (m or rad). Three
+//! modes:
+//! - `none`: `x_e = 0`.
+//! - `fixed`: constant `K_i, C_i, M_i`; the default is the paper's Table 5,
+//!   K = (0, 1e4, 0, 1e4, 0, 1e4), C = (0, 1, 0, 1, 0, 1), M = (0, 10, 0, 1, 0, 1).
+//! - `dynamic` (Sections 4.2-4.3): `K_i = K s_i`, `M_i = K_i / w_n^2`,
+//!   `C_i = 2 zeta K_i / w_n`, where `s = D J^T a` is computed by the
+//!   controller from the estimated joint accelerations. The literal formula
+//!   lets `s_i` cross zero (the paper's Figures 16-18 show K_i, C_i, M_i going
+//!   negative), which makes `M_i` vanish and the filter divide by ~0. This
+//!   project's regularisation: `s_i` is replaced by `max(|s_i|, s_floor)`
+//!   (a floor on the magnitude, sign dropped), with `s_floor` a scenario
+//!   parameter; the fraction of steps where the floor is active is reported.
+//!
+//! The filter is integrated with semi-implicit Euler at the control period.
+
+use serde::{Deserialize, Serialize};
+
+/// Number of task axes (x, y, z, roll, pitch, yaw).
+pub const TASK_AXES: usize = 6;
+
+/// Names of the task axes, in order.
+pub const TASK_AXIS_NAMES: [&str; TASK_AXES] = ["x", "y", "z", "roll", "pitch", "yaw"];
+
+/// Impedance mode and its constants: the scenario's `[impedance]` table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "mode", rename_all = "lowercase", deny_unknown_fields)]
+pub enum ImpedanceParams {
+    /// No impedance correction.
+    None,
+    /// Constant impedance (paper Table 5 by default).
+    Fixed {
+        /// K_i per axis (N/m for x, y, z; N m/rad for roll, pitch, yaw).
+        #[serde(default = "table5_stiffness")]
+        stiffness: [f64; TASK_AXES],
+        /// C_i per axis (N s/m; N m s/rad).
+        #[serde(default = "table5_damping")]
+        damping: [f64; TASK_AXES],
+        /// M_i per axis (kg; kg m^2).
+        #[serde(default = "table5_inertia")]
+        inertia: [f64; TASK_AXES],
+    },
+    /// Dynamic impedance, Sections 4.2-4.3.
+    Dynamic {
+        /// Design constant K in `K_i = K s_i` (N/m per unit of `s`; default 4e5).
+        #[serde(default = "default_design_gain")]
+        design_gain: f64,
+        /// Damping ratio zeta of the impedance poles (default 0.7).
+        #[serde(default = "default_zeta")]
+        zeta: f64,
+        /// Natural frequency w_n of the impedance poles (rad/s, default 60).
+        #[serde(default = "default_omega_n")]
+        omega_n: f64,
+        /// Floor on |s_i| (units of `D J^T a`: N m/s per rad/s^2 ... see the
+        /// controller docs; default 0.01), so that K_i >= K s_floor > 0.
+        #[serde(default = "default_s_floor")]
+        s_floor: f64,
+    },
+}
+
+fn table5_stiffness() -> [f64; TASK_AXES] {
+    [0.0, 1e4, 0.0, 1e4, 0.0, 1e4]
+}
+fn table5_damping() -> [f64; TASK_AXES] {
+    [0.0, 1.0, 0.0, 1.0, 0.0, 1.0]
+}
+fn table5_inertia() -> [f64; TASK_AXES] {
+    [0.0, 10.0, 0.0, 1.0, 0.0, 1.0]
+}
+fn default_design_gain() -> f64 {
+    4e5
+}
+fn default_zeta() -> f64 {
+    0.7
+}
+fn default_omega_n() -> f64 {
+    60.0
+}
+fn default_s_floor() -> f64 {
+    0.01
+}
+
+impl Default for ImpedanceParams {
+    fn default() -> Self {
+        ImpedanceParams::Fixed { stiffness: table5_stiffness(), damping: table5_damping(), inertia: table5_inertia() }
+    }
+}
+
+impl ImpedanceParams {
+    /// The mode's name as written in scenario files.
+    pub fn mode_name(&self) -> &'static str {
+        match self {
+            ImpedanceParams::None => "none",
+            ImpedanceParams::Fixed { .. } => "fixed",
+            ImpedanceParams::Dynamic { .. } => "dynamic",
+        }
+    }
+
+    /// Checks every constant: finite and non-negative; zeta, w_n positive.
+    /// Returns the offending key and value.
+    pub fn validate(&self) -> Result<(), (String, f64)> {
+        let check = |key: String, v: f64, positive: bool| {
+            if !v.is_finite() || v < 0.0 || (positive && v == 0.0) { Err((key, v)) } else { Ok(()) }
+        };
+        match self {
+            ImpedanceParams::None => Ok(()),
+            ImpedanceParams::Fixed { stiffness, damping, inertia } => {
+                for (name, values) in [("stiffness", stiffness), ("damping", damping), ("inertia", inertia)] {
+                    for (i, &v) in values.iter().enumerate() {
+                        check(format!("impedance.{name}[{i}]"), v, false)?;
+                    }
+                }
+                Ok(())
+            }
+            ImpedanceParams::Dynamic { design_gain, zeta, omega_n, s_floor } => {
+                check("impedance.design_gain".into(), *design_gain, true)?;
+                check("impedance.zeta".into(), *zeta, true)?;
+                check("impedance.omega_n".into(), *omega_n, true)?;
+                check("impedance.s_floor".into(), *s_floor, true)
+            }
+        }
+    }
+}
+
+/// Running statistics of the impedance over a run, reported in `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ImpedanceStats {
+    /// The mode.
+    pub mode: String,
+    /// Control updates made.
+    pub updates: u64,
+    /// Per axis: fraction of updates where the dynamic floor on |s_i| was
+    /// active (0 for other modes).
+    pub floor_active_fraction: [f64; TASK_AXES],
+    /// Per axis: smallest and largest K_i seen.
+    pub stiffness_range: [[f64; 2]; TASK_AXES],
+    /// Per axis: smallest and largest C_i seen.
+    pub damping_range: [[f64; 2]; TASK_AXES],
+    /// Per axis: smallest and largest M_i seen.
+    pub inertia_range: [[f64; 2]; TASK_AXES],
+    /// Per axis: smallest and largest raw s_i = (D J^T a)_i before regularisation.
+    pub s_raw_range: [[f64; 2]; TASK_AXES],
+}
+
+/// The impedance filter's state.
+#[derive(Debug, Clone)]
+pub struct Impedance {
+    params: ImpedanceParams,
+    /// Axes the filter acts on (force- and moment-controlled).
+    active: [bool; TASK_AXES],
+    x: [f64; TASK_AXES],
+    xd: [f64; TASK_AXES],
+    k: [f64; TASK_AXES],
+    c: [f64; TASK_AXES],
+    m: [f64; TASK_AXES],
+    updates: u64,
+    floor_active: [u64; TASK_AXES],
+    ranges: [[[f64; 2]; TASK_AXES]; 4],
+}
+
+fn widen(range: &mut [f64; 2], v: f64) {
+    range[0] = range[0].min(v);
+    range[1] = range[1].max(v);
+}
+
+impl Impedance {
+    /// A filter at rest acting on the `active` axes.
+    pub fn new(params: ImpedanceParams, active: [bool; TASK_AXES]) -> Self {
+        let (k, c, m) = match &params {
+            ImpedanceParams::Fixed { stiffness, damping, inertia } => (*stiffness, *damping, *inertia),
+            _ => ([0.0; TASK_AXES], [0.0; TASK_AXES], [0.0; TASK_AXES]),
+        };
+        Self {
+            params,
+            active,
+            x: [0.0; TASK_AXES],
+            xd: [0.0; TASK_AXES],
+            k,
+            c,
+            m,
+            updates: 0,
+            floor_active: [0; TASK_AXES],
+            ranges: [[[f64::INFINITY, f64::NEG_INFINITY]; TASK_AXES]; 4],
+        }
+    }
+
+    /// Whether the mode needs `s = D J^T a` each update.
+    pub fn is_dynamic(&self) -> bool {
+        matches!(self.params, ImpedanceParams::Dynamic { .. })
+    }
+
+    /// Current K_i, C_i, M_i per axis (0 on inactive axes and in mode `none`).
+    pub fn coefficients(&self) -> ([f64; TASK_AXES], [f64; TASK_AXES], [f64; TASK_AXES]) {
+        let mask = |v: [f64; TASK_AXES]| std::array::from_fn(|i| if self.active[i] { v[i] } else { 0.0 });
+        (mask(self.k), mask(self.c), mask(self.m))
+    }
+
+    /// Advances the filter by `dt` (s) with the error `f_err` (N or N m per
+    /// task axis) and, in dynamic mode, the raw `s_raw = D J^T a`. Returns the
+    /// displacement `x_e` (m or rad per task axis; 0 on inactive axes).
+    pub fn update(&mut self, f_err: &[f64; TASK_AXES], s_raw: &[f64; TASK_AXES], dt: f64) -> [f64; TASK_AXES] {
+        self.updates += 1;
+        if let ImpedanceParams::Dynamic { design_gain, zeta, omega_n, s_floor } = self.params {
+            for i in 0..TASK_AXES {
+                let s = if s_raw[i].abs() < s_floor {
+                    if self.active[i] {
+                        self.floor_active[i] += 1;
+                    }
+                    s_floor
+                } else {
+                    s_raw[i].abs()
+                };
+                self.k[i] = design_gain * s;
+                self.m[i] = self.k[i] / (omega_n * omega_n);
+                self.c[i] = 2.0 * zeta * self.k[i] / omega_n;
+                widen(&mut self.ranges[3][i], s_raw[i]);
+            }
+        }
+        if matches!(self.params, ImpedanceParams::None) {
+            return [0.0; TASK_AXES];
+        }
+        for i in 0..TASK_AXES {
+            if !self.active[i] {
+                continue;
+            }
+            let (k, c, m) = (self.k[i], self.c[i], self.m[i]);
+            widen(&mut self.ranges[0][i], k);
+            widen(&mut self.ranges[1][i], c);
+            widen(&mut self.ranges[2][i], m);
+            if m > 0.0 {
+                let acc = (f_err[i] - c * self.xd[i] - k * self.x[i]) / m;
+                self.xd[i] += acc * dt;
+                self.x[i] += self.xd[i] * dt;
+            } else if c > 0.0 {
+                self.xd[i] = (f_err[i] - k * self.x[i]) / c;
+                self.x[i] += self.xd[i] * dt;
+            } else if k > 0.0 {
+                self.x[i] = f_err[i] / k;
+                self.xd[i] = 0.0;
+            }
+        }
+        self.x
+    }
+
+    /// Statistics so far.
+    pub fn stats(&self) -> ImpedanceStats {
+        let n = self.updates.max(1) as f64;
+        let range = |r: &[[f64; 2]; TASK_AXES]| {
+            std::array::from_fn(|i| if r[i][0] <= r[i][1] { r[i] } else { [0.0, 0.0] })
+        };
+        ImpedanceStats {
+            mode: self.params.mode_name().to_string(),
+            updates: self.updates,
+            floor_active_fraction: std::array::from_fn(|i| self.floor_active[i] as f64 / n),
+            stiffness_range: range(&self.ranges[0]),
+            damping_range: range(&self.ranges[1]),
+            inertia_range: range(&self.ranges[2]),
+            s_raw_range: range(&self.ranges[3]),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Agreement between the filter and its closed-form solution (m).
+    const STEP_RESPONSE_TOL_M: f64 = 1e-4;
+
+    #[test]
+    fn fixed_filter_settles_at_force_over_stiffness() {
+        let params = ImpedanceParams::Fixed {
+            stiffness: [0.0, 1e4, 0.0, 0.0, 0.0, 0.0],
+            damping: [0.0, 200.0, 0.0, 0.0, 0.0, 0.0],
+            inertia: [0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+        };
+        let mut imp = Impedance::new(params, [false, true, false, false, false, false]);
+        let f = [0.0, 10.0, 0.0, 0.0, 0.0, 0.0];
+        let mut x = [0.0; TASK_AXES];
+        for _ in 0..20000 {
+            x = imp.update(&f, &[0.0; TASK_AXES], 1e-4);
+        }
+        assert!((x[1] - 10.0 / 1e4).abs() < 1e-9);
+        assert_eq!(x[0], 0.0);
+    }
+
+    #[test]
+    fn dynamic_filter_matches_second_order_step_response() {
+        // With constant s the filter is x'' + 2 zeta wn x' + wn^2 x = wn^2 F / (K s):
+        // a second-order step response with the poles (zeta, wn).
+        let (kd, zeta, wn) = (4e5, 0.5, 50.0);
+        let s = 0.05;
+        let params = ImpedanceParams::Dynamic { design_gain: kd, zeta, omega_n: wn, s_floor: 1e-3 };
+        let mut imp = Impedance::new(params, [false, true, false, false, false, false]);
+        let f = 10.0;
+        let x_inf = f / (kd * s);
+        let dt = 1e-5;
+        let wd = wn * (1.0 - zeta * zeta).sqrt();
+        for k in 1..=40000 {
+            let x = imp.update(&[0.0, f, 0.0, 0.0, 0.0, 0.0], &[0.0, s, 0.0, 0.0, 0.0, 0.0], dt)[1];
+            let t = k as f64 * dt;
+            let exact = x_inf * (1.0 - (-zeta * wn * t).exp() * ((wd * t).cos() + zeta * wn / wd * (wd * t).sin()));
+            assert!((x - exact).abs() < STEP_RESPONSE_TOL_M * x_inf, "t = {t}: {x} vs {exact}");
+        }
+        let (k, c, m) = imp.coefficients();
+        assert!((k[1] - kd * s).abs() < 1e-9);
+        assert!((m[1] - kd * s / (wn * wn)).abs() < 1e-12);
+        assert!((c[1] - 2.0 * zeta * kd * s / wn).abs() < 1e-9);
+    }
+
+    #[test]
+    fn dynamic_floor_is_counted() {
+        let params = ImpedanceParams::Dynamic { design_gain: 1e5, zeta: 0.7, omega_n: 50.0, s_floor: 0.01 };
+        let mut imp = Impedance::new(params, [false, true, false, false, false, false]);
+        imp.update(&[0.0; TASK_AXES], &[0.0, 0.001, 0.0, 0.0, 0.0, 0.0], 1e-4);
+        imp.update(&[0.0; TASK_AXES], &[0.0, -0.02, 0.0, 0.0, 0.0, 0.0], 1e-4);
+        let stats = imp.stats();
+        assert_eq!(stats.floor_active_fraction[1], 0.5);
+        assert_eq!(stats.stiffness_range[1], [1e5 * 0.01, 1e5 * 0.02]);
+        assert_eq!(stats.s_raw_range[1], [-0.02, 0.001]);
+    }
+}

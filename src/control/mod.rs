@@ -1,0 +1,361 @@
+//! Controllers: sensors in, joint torques out. No Rapier here.
+//!
+//! A controller sees what a real arm's controller sees: joint angles and
+//! rates, the force/torque sensor's reading in tool axes, and the time, plus
+//! the task's targets. It may use the nominal [`Arm`] model (kinematics,
+//! gravity). It knows nothing of the wall.
+//!
+//! [`HybridController`] is the paper's hybrid position / posture / force /
+//! moment control through inverse kinematics (Sections 3.1-3.3), with the
+//! impedance of Section 4 on the force- and moment-controlled axes:
+//!
+//! ```text
+//! e_p     = R_ref^T (p_ref - p)                      position error, task axes
+//! p_hat   = p + R_ref (S_p e_p + S_f x_e,lin)         virtual target position
+//! E       = R_ref^T R = R_free R_ctrl                 posture decomposition (posture.rs)
+//! R_hat   = R_ref R_free(angles_free + S_m x_e,rot)   virtual target posture
+//! q_hat   = IK(p_hat, R_hat)                          warm-started at the last q_hat
+//! tau_po  = Kp e + Ki int(e) + Kd e',  e = q_hat - q  joint PID (Section 3.1)
+//! f_err   = S_f (f_ref - f),  m_err = S_m (m_ref - m) tool axes
+//! tau_f   = J_v^T R (Kfp f_err + Kfi int(f_err))      Section 3.3
+//! tau_m   = J_w^T R (Kmp m_err + Kmi int(m_err))
+//! tau     = tau_po + tau_f + tau_m + g(q)
+//! ```
+//!
+//! `R_ref` is the task frame: the reference posture of the tool, whose axes
+//! are also the axes of the switch matrices. `R`, `p` are the measured tool
+//! posture and position (forward kinematics of the measured joints), `f`, `m`
+//! the sensor's reading (the wrench the pad exerts on the surface, about the
+//! tool origin, tool axes), and `J_v`, `J_w` the linear and angular rows of
+//! the tool Jacobian in world axes. `g(q)` is the nominal gravity torque: a
+//! project addition (the paper's Equation for tau has no gravity term), on
+//! by default and switchable.
+//!
+//! Dynamic impedance needs the joint accelerations `a`: they are estimated
+//! here from the measured joint rates by a backward difference at the control
+//! period, low-passed by a first-order filter of cut-off
+//! `accel_filter_hz`. Then `s = D J_task^T a` with `D` the model's viscous
+//! joint friction (diagonal) and `J_task` the tool Jacobian in task axes. The
+//! paper writes `K_i = K (D J^T a)` without saying how the joint-indexed
+//! vector maps to task axes; this project reads it literally: component i of
+//! `D J_task^T a` drives task axis i (x, y, z, roll, pitch, yaw).
+
+pub mod impedance;
+pub mod posture;
+
+use serde::{Deserialize, Serialize};
+
+use crate::dynamics::gravity_torque;
+use crate::ik::{self, IkMethod, IkOptions};
+use crate::kinematics::{forward_kinematics, tool_jacobian_from};
+use crate::math::{Mat3, Pose, Vec3, Wrench, wrap_angle};
+use crate::model::{Arm, JointVec};
+
+use impedance::{Impedance, ImpedanceParams, ImpedanceStats, TASK_AXES};
+use posture::{AxisMask, free_angles, free_rotation, select, select_complement};
+
+/// What the controller measures at one control instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sensors {
+    /// Time (s).
+    pub t: f64,
+    /// Joint angles (rad).
+    pub q: JointVec<6>,
+    /// Joint rates (rad/s).
+    pub v: JointVec<6>,
+    /// The F/T sensor reading: the wrench the pad exerts on the surface,
+    /// force (N) and moment about the tool origin (N m), in tool axes.
+    pub wrench_tool: Wrench,
+}
+
+/// The task's targets at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TaskTarget {
+    /// `X_WT` wanted: tool position (m, world) and posture (the task frame).
+    pub pose: Pose,
+    /// Force reference (N, tool axes): the wrench the pad should exert.
+    pub force_tool: Vec3,
+    /// Moment reference about the tool origin (N m, tool axes).
+    pub moment_tool: Vec3,
+}
+
+/// A controller: one call per control period.
+pub trait Controller {
+    /// Joint torques (N m) for the measured `sensors` and the `target`.
+    fn step(&mut self, sensors: &Sensors, target: &TaskTarget) -> JointVec<6>;
+}
+
+/// Gains of the hybrid controller: the scenario's `[controller]` table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HybridParams {
+    /// Joint PID proportional gains (N m/rad).
+    pub kp: [f64; 6],
+    /// Joint PID integral gains (N m/(rad s)).
+    pub ki: [f64; 6],
+    /// Joint PID derivative gains (N m s/rad).
+    pub kd: [f64; 6],
+    /// Force proportional gain Kfp (N per N).
+    pub force_kp: f64,
+    /// Force integral gain Kfi (N per N s).
+    pub force_ki: f64,
+    /// Moment proportional gain Kmp (N m per N m).
+    pub moment_kp: f64,
+    /// Moment integral gain Kmi (N m per N m s).
+    pub moment_ki: f64,
+    /// Add the nominal gravity torque g(q) (a project addition).
+    pub gravity_compensation: bool,
+    /// Cut-off of the joint-acceleration estimate's low-pass filter (Hz).
+    pub accel_filter_hz: f64,
+    /// IK method for the virtual target.
+    pub ik_method: IkMethod,
+    /// Control period (s; default 1e-4, every physics step); a whole
+    /// multiple of the physics step, torques held in between (zero-order hold).
+    pub control_dt_s: f64,
+}
+
+impl Default for HybridParams {
+    fn default() -> Self {
+        Self {
+            kp: [3000.0, 3000.0, 2000.0, 300.0, 300.0, 200.0],
+            ki: [3.0e4, 3.0e4, 2.0e4, 3000.0, 3000.0, 2000.0],
+            kd: [60.0, 60.0, 40.0, 4.0, 4.0, 3.0],
+            force_kp: 1.0,
+            force_ki: 50.0,
+            moment_kp: 1.0,
+            moment_ki: 50.0,
+            gravity_compensation: true,
+            accel_filter_hz: 100.0,
+            ik_method: IkMethod::Search,
+            control_dt_s: 1e-4,
+        }
+    }
+}
+
+impl HybridParams {
+    /// Checks every gain is finite and non-negative and the filter cut-off
+    /// positive; returns the offending key and value.
+    pub fn validate(&self) -> Result<(), (String, f64)> {
+        for (name, gains) in [("kp", &self.kp), ("ki", &self.ki), ("kd", &self.kd)] {
+            for (i, &g) in gains.iter().enumerate() {
+                if !g.is_finite() || g < 0.0 {
+                    return Err((format!("controller.{name}[{i}]"), g));
+                }
+            }
+        }
+        for (name, g) in [
+            ("force_kp", self.force_kp),
+            ("force_ki", self.force_ki),
+            ("moment_kp", self.moment_kp),
+            ("moment_ki", self.moment_ki),
+        ] {
+            if !g.is_finite() || g < 0.0 {
+                return Err((format!("controller.{name}"), g));
+            }
+        }
+        for (name, v) in [("accel_filter_hz", self.accel_filter_hz), ("control_dt_s", self.control_dt_s)] {
+            if !v.is_finite() || v <= 0.0 {
+                return Err((format!("controller.{name}"), v));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Which task axes are force- and moment-controlled (tool axes x, y, z).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct HybridAxes {
+    /// Diagonal of S_f: force-controlled translation axes.
+    pub force: AxisMask,
+    /// Diagonal of S_m: moment-controlled rotation axes.
+    pub moment: AxisMask,
+}
+
+/// Diagnostics of a controller run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ControllerStats {
+    /// Control updates made.
+    pub updates: u64,
+    /// Updates where IK of the virtual target failed (the last q_hat was held).
+    pub ik_failures: u64,
+    /// Mean IK iterations per update.
+    pub ik_mean_iterations: f64,
+    /// Largest IK iteration count.
+    pub ik_max_iterations: usize,
+    /// The impedance's statistics.
+    pub impedance: ImpedanceStats,
+}
+
+/// What the controller computed at its last update, for the recorder.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HybridOutput {
+    /// Impedance K_i, C_i, M_i per task axis.
+    pub stiffness: [f64; TASK_AXES],
+    /// See `stiffness`.
+    pub damping: [f64; TASK_AXES],
+    /// See `stiffness`.
+    pub inertia: [f64; TASK_AXES],
+}
+
+/// The paper's hybrid controller (see the module docs for the law).
+#[derive(Debug, Clone)]
+pub struct HybridController {
+    model: Arm,
+    params: HybridParams,
+    axes: HybridAxes,
+    ik_options: IkOptions,
+    gravity_w: Vec3,
+    dt: f64,
+    impedance: Impedance,
+    // State.
+    q_hat: Option<JointVec<6>>,
+    prev_error: Option<JointVec<6>>,
+    joint_integral: JointVec<6>,
+    force_integral: Vec3,
+    moment_integral: Vec3,
+    prev_v: Option<JointVec<6>>,
+    accel: JointVec<6>,
+    // Diagnostics.
+    updates: u64,
+    ik_failures: u64,
+    ik_iterations: u64,
+    ik_max_iterations: usize,
+}
+
+impl HybridController {
+    /// A controller at rest, updated every `params.control_dt_s`.
+    /// `gravity_w` is the gravity it compensates (m/s^2, world). Parameters
+    /// must have passed their `validate`.
+    pub fn new(model: &Arm, params: HybridParams, impedance: ImpedanceParams, axes: HybridAxes, gravity_w: Vec3) -> Self {
+        let active = std::array::from_fn(|i| if i < 3 { axes.force[i] } else { axes.moment[i - 3] });
+        Self {
+            model: model.clone(),
+            params,
+            axes,
+            ik_options: IkOptions::default(),
+            gravity_w,
+            dt: params.control_dt_s,
+            impedance: Impedance::new(impedance, active),
+            q_hat: None,
+            prev_error: None,
+            joint_integral: JointVec::zeros(),
+            force_integral: Vec3::zeros(),
+            moment_integral: Vec3::zeros(),
+            prev_v: None,
+            accel: JointVec::zeros(),
+            updates: 0,
+            ik_failures: 0,
+            ik_iterations: 0,
+            ik_max_iterations: 0,
+        }
+    }
+
+    /// Impedance coefficients at the last update.
+    pub fn output(&self) -> HybridOutput {
+        let (stiffness, damping, inertia) = self.impedance.coefficients();
+        HybridOutput { stiffness, damping, inertia }
+    }
+
+    /// Diagnostics so far.
+    pub fn stats(&self) -> ControllerStats {
+        ControllerStats {
+            updates: self.updates,
+            ik_failures: self.ik_failures,
+            ik_mean_iterations: self.ik_iterations as f64 / self.updates.max(1) as f64,
+            ik_max_iterations: self.ik_max_iterations,
+            impedance: self.impedance.stats(),
+        }
+    }
+
+    /// Low-passed backward-difference estimate of the joint accelerations (rad/s^2).
+    fn estimate_acceleration(&mut self, v: &JointVec<6>) {
+        if let Some(prev) = self.prev_v {
+            let raw = (v - prev) / self.dt;
+            let tau = 1.0 / (std::f64::consts::TAU * self.params.accel_filter_hz);
+            let alpha = self.dt / (tau + self.dt);
+            self.accel += (raw - self.accel) * alpha;
+        }
+        self.prev_v = Some(*v);
+    }
+}
+
+/// Splits a 6-vector of task axes into its linear and angular parts.
+fn split(v: &[f64; TASK_AXES]) -> (Vec3, Vec3) {
+    (Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5]))
+}
+
+impl Controller for HybridController {
+    fn step(&mut self, sensors: &Sensors, target: &TaskTarget) -> JointVec<6> {
+        self.updates += 1;
+        let q = &sensors.q;
+        let poses = forward_kinematics(&self.model, q);
+        let jacobian = tool_jacobian_from(&poses);
+        let (p, r) = (poses.tool.translation, poses.tool.rotation);
+        let r_ref: Mat3 = target.pose.rotation;
+
+        // Force and moment errors (tool axes), Section 3.3.
+        let f_err = select(&self.axes.force, &(target.force_tool - sensors.wrench_tool.force));
+        let m_err = select(&self.axes.moment, &(target.moment_tool - sensors.wrench_tool.moment));
+
+        // Impedance displacement on the force- and moment-controlled axes.
+        self.estimate_acceleration(&sensors.v);
+        let s_raw: [f64; TASK_AXES] = if self.impedance.is_dynamic() {
+            let mut j_task = jacobian;
+            let rt = r_ref.transpose();
+            for c in 0..6 {
+                let lin = rt * jacobian.fixed_view::<3, 1>(0, c);
+                let ang = rt * jacobian.fixed_view::<3, 1>(3, c);
+                j_task.fixed_view_mut::<3, 1>(0, c).copy_from(&lin);
+                j_task.fixed_view_mut::<3, 1>(3, c).copy_from(&ang);
+            }
+            let jt_a = j_task.transpose() * self.accel;
+            std::array::from_fn(|i| self.model.joints[i].damping * jt_a[i])
+        } else {
+            [0.0; TASK_AXES]
+        };
+        let err6 = [f_err.x, f_err.y, f_err.z, m_err.x, m_err.y, m_err.z];
+        let (x_lin, x_rot) = split(&self.impedance.update(&err6, &s_raw, self.dt));
+
+        // Virtual target (Section 3.2): free axes follow the measurement.
+        let e_p = r_ref.transpose() * (target.pose.translation - p);
+        let p_hat = p + r_ref * (select_complement(&self.axes.force, &e_p) + select(&self.axes.force, &x_lin));
+        let free = free_angles(&(r_ref.transpose() * r), &self.axes.moment);
+        let r_hat = r_ref * free_rotation(&(free + select(&self.axes.moment, &x_rot)), &self.axes.moment);
+        let seed = self.q_hat.unwrap_or(*q);
+        let q_hat = match ik::solve(&self.model, &Pose::new(r_hat, p_hat), &seed, self.params.ik_method, &self.ik_options) {
+            Ok(sol) => {
+                self.ik_iterations += sol.iterations as u64;
+                self.ik_max_iterations = self.ik_max_iterations.max(sol.iterations);
+                sol.q
+            }
+            Err(_) => {
+                self.ik_failures += 1;
+                seed
+            }
+        };
+        self.q_hat = Some(q_hat);
+
+        // Joint PID on the virtual target (Section 3.1).
+        let e = JointVec::<6>::from_fn(|i, _| wrap_angle(q_hat[i] - q[i]));
+        let e_dot = self.prev_error.map_or(JointVec::zeros(), |prev| (e - prev) / self.dt);
+        self.prev_error = Some(e);
+        self.joint_integral += e * self.dt;
+        let pid = |i: usize| {
+            self.params.kp[i] * e[i] + self.params.ki[i] * self.joint_integral[i] + self.params.kd[i] * e_dot[i]
+        };
+        let tau_po = JointVec::<6>::from_fn(|i, _| pid(i));
+
+        // Force and moment PI through J^T (Section 3.3).
+        self.force_integral += f_err * self.dt;
+        self.moment_integral += m_err * self.dt;
+        let f_cmd_w = r * (f_err * self.params.force_kp + self.force_integral * self.params.force_ki);
+        let m_cmd_w = r * (m_err * self.params.moment_kp + self.moment_integral * self.params.moment_ki);
+        let j_v = jacobian.fixed_rows::<3>(0);
+        let j_w = jacobian.fixed_rows::<3>(3);
+        let tau_fm = j_v.transpose() * f_cmd_w + j_w.transpose() * m_cmd_w;
+
+        let tau_g =
+            if self.params.gravity_compensation { gravity_torque(&self.model, q, &self.gravity_w) } else { JointVec::zeros() };
+        tau_po + tau_fm + tau_g
+    }
+}

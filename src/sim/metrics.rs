@@ -1,0 +1,177 @@
+//! Error metrics of a run, computed at every physics step from the true
+//! (unfiltered) wrench, for `summary.json`.
+
+use serde::{Deserialize, Serialize};
+
+/// Names of the twelve metric channels, in order.
+pub const CHANNELS: [&str; 12] = ["x", "y", "z", "roll", "pitch", "yaw", "Fx", "Fy", "Fz", "Mx", "My", "Mz"];
+
+/// Units of the channels' errors, in order.
+pub const CHANNEL_UNITS: [&str; 12] = ["m", "m", "m", "deg", "deg", "deg", "N", "N", "N", "N m", "N m", "N m"];
+
+/// Metric windows: the scenario's `[metrics]` table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MetricsParams {
+    /// Length of the transient window after first contact that the
+    /// `_after_transient` statistics leave out (s, default 0.05).
+    pub transient_s: f64,
+    /// The late window `[start, end]` of `max_abs_error_late` (s, default [0.5, 0.8]).
+    pub late_window_s: [f64; 2],
+}
+
+impl Default for MetricsParams {
+    fn default() -> Self {
+        Self { transient_s: 0.05, late_window_s: [0.5, 0.8] }
+    }
+}
+
+/// The statistics of one channel's error `e(t) = value - reference`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ChannelMetrics {
+    /// Whether the controller controls this channel (position/posture on its
+    /// position axes, force/moment on its force axes).
+    pub controlled: bool,
+    /// Unit of the errors below.
+    pub unit: String,
+    /// max |e| over the run.
+    pub max_abs_error: f64,
+    /// sqrt(mean e^2) over the run.
+    pub rms_error: f64,
+    /// e at the last step.
+    pub final_error: f64,
+    /// Time of max |e| (s).
+    pub t_of_max_abs_error: f64,
+    /// max |e| after the transient window (from first contact + transient_s).
+    pub max_abs_error_after_transient: f64,
+    /// 99th percentile of |e| after the transient window.
+    pub p99_abs_error_after_transient: f64,
+    /// max |e| over the late window.
+    pub max_abs_error_late: f64,
+    /// The same five statistics as a percentage of |reference| (forces and
+    /// moments with a non-zero target only; null otherwise).
+    pub max_abs_error_pct: Option<f64>,
+    /// See `max_abs_error_pct`.
+    pub final_error_pct: Option<f64>,
+    /// See `max_abs_error_pct`.
+    pub max_abs_error_after_transient_pct: Option<f64>,
+    /// See `max_abs_error_pct`.
+    pub p99_abs_error_after_transient_pct: Option<f64>,
+    /// See `max_abs_error_pct`.
+    pub max_abs_error_late_pct: Option<f64>,
+}
+
+/// Collects one channel's samples.
+#[derive(Debug, Clone, Default)]
+pub struct ChannelRecorder {
+    t: Vec<f64>,
+    e: Vec<f64>,
+    target: f64,
+}
+
+impl ChannelRecorder {
+    /// Records the error `e` at time `t` (s); `target` is the reference value
+    /// (only its magnitude at the last sample is used for `_pct`).
+    pub fn push(&mut self, t: f64, e: f64, target: f64) {
+        self.t.push(t);
+        self.e.push(e);
+        self.target = target;
+    }
+
+    /// The statistics. `transient_end` is the first time (s) counted as after
+    /// the transient; `pct` says whether percentages are reported.
+    pub fn finish(
+        &self,
+        controlled: bool,
+        unit: &str,
+        transient_end: f64,
+        late: [f64; 2],
+        pct: bool,
+    ) -> ChannelMetrics {
+        let abs: Vec<f64> = self.e.iter().map(|e| e.abs()).collect();
+        let (mut imax, mut max) = (0usize, 0.0f64);
+        for (i, &a) in abs.iter().enumerate() {
+            if a > max {
+                max = a;
+                imax = i;
+            }
+        }
+        let rms = (self.e.iter().map(|e| e * e).sum::<f64>() / self.e.len().max(1) as f64).sqrt();
+        let after: Vec<f64> =
+            self.t.iter().zip(&abs).filter(|&(&t, _)| t >= transient_end).map(|(_, &a)| a).collect();
+        let late_max =
+            self.t.iter().zip(&abs).filter(|&(&t, _)| t >= late[0] && t <= late[1]).map(|(_, &a)| a).fold(0.0, f64::max);
+        let after_max = after.iter().copied().fold(0.0, f64::max);
+        let p99 = percentile(after, 0.99);
+        let final_error = self.e.last().copied().unwrap_or(0.0);
+        let scale = if pct && self.target != 0.0 { Some(100.0 / self.target.abs()) } else { None };
+        let p = |v: f64| scale.map(|s| v * s);
+        ChannelMetrics {
+            controlled,
+            unit: unit.to_string(),
+            max_abs_error: max,
+            rms_error: rms,
+            final_error,
+            t_of_max_abs_error: self.t.get(imax).copied().unwrap_or(0.0),
+            max_abs_error_after_transient: after_max,
+            p99_abs_error_after_transient: p99,
+            max_abs_error_late: late_max,
+            max_abs_error_pct: p(max),
+            final_error_pct: p(final_error),
+            max_abs_error_after_transient_pct: p(after_max),
+            p99_abs_error_after_transient_pct: p(p99),
+            max_abs_error_late_pct: p(late_max),
+        }
+    }
+}
+
+/// The `q`-quantile of `values` (nearest rank; 0 for an empty set).
+fn percentile(mut values: Vec<f64>, q: f64) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    values.sort_by(f64::total_cmp);
+    let rank = ((q * values.len() as f64).ceil() as usize).clamp(1, values.len());
+    values[rank - 1]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn statistics_of_a_known_signal() {
+        let mut rec = ChannelRecorder::default();
+        // e = 1 for t < 0.1 (transient), then 0.5, with one late spike of -0.7 at t = 0.6.
+        for k in 0..=80 {
+            let t = k as f64 * 0.01;
+            let e = if t < 0.1 { 1.0 } else if (t - 0.6).abs() < 1e-9 { -0.7 } else { 0.5 };
+            rec.push(t, e, 10.0);
+        }
+        let m = rec.finish(true, "N", 0.1, [0.5, 0.8], true);
+        assert_eq!(m.max_abs_error, 1.0);
+        assert_eq!(m.t_of_max_abs_error, 0.0);
+        assert_eq!(m.max_abs_error_after_transient, 0.7);
+        assert_eq!(m.max_abs_error_late, 0.7);
+        assert_eq!(m.p99_abs_error_after_transient, 0.7);
+        assert_eq!(m.final_error, 0.5);
+        assert_eq!(m.max_abs_error_pct, Some(10.0));
+        assert_eq!(m.final_error_pct, Some(5.0));
+        let n = 81.0;
+        let expected_rms = ((10.0 * 1.0 + 0.49 + 70.0 * 0.25) / n as f64).sqrt();
+        assert!((m.rms_error - expected_rms).abs() < 1e-15);
+    }
+
+    #[test]
+    fn percent_is_null_without_a_target() {
+        let mut rec = ChannelRecorder::default();
+        rec.push(0.0, 0.1, 0.0);
+        assert_eq!(rec.finish(true, "N m", 0.0, [0.5, 0.8], true).max_abs_error_pct, None);
+    }
+
+    #[test]
+    fn nearest_rank_percentile() {
+        let v: Vec<f64> = (1..=100).map(f64::from).collect();
+        assert_eq!(percentile(v, 0.99), 99.0);
+    }
+}
