@@ -26,7 +26,7 @@
 //! `gravity_w` (m/s^2, e.g. `(0, 0, -9.81)`), not as a magnitude.
 
 use crate::kinematics::{ChainPoses, forward_kinematics};
-use crate::math::{Mat3, Vec3, skew};
+use crate::math::{Mat3, Vec3};
 use crate::model::{JointMat, JointVec, RobotModel};
 
 /// Joint position and velocity of the arm at one instant.
@@ -60,18 +60,6 @@ pub enum DynamicsError {
     },
 }
 
-/// Per-body world quantities shared by the algorithms: the CoM offset from
-/// the body origin and the CoM inertia, both in world axes.
-fn body_in_world<const N: usize>(
-    model: &RobotModel<N>,
-    poses: &ChainPoses<N>,
-    i: usize,
-) -> (Vec3, Mat3) {
-    let r = poses.bodies[i].rotation;
-    let body = &model.joints[i].body;
-    (r * body.com, r * body.inertia_com * r.transpose())
-}
-
 /// Recursive Newton-Euler inverse dynamics: `tau = M(q) a + C(q, v) v + g(q)`
 /// (N m), without friction.
 ///
@@ -89,7 +77,17 @@ pub fn rnea<const N: usize>(
     a: &JointVec<N>,
     gravity_w: &Vec3,
 ) -> JointVec<N> {
-    let poses = forward_kinematics(model, q);
+    rnea_from(model, &forward_kinematics(model, q), v, a, gravity_w)
+}
+
+/// [`rnea`] on the poses `forward_kinematics(model, q)` already computed.
+pub fn rnea_from<const N: usize>(
+    model: &RobotModel<N>,
+    poses: &ChainPoses<N>,
+    v: &JointVec<N>,
+    a: &JointVec<N>,
+    gravity_w: &Vec3,
+) -> JointVec<N> {
     let mut force = [Vec3::zeros(); N];
     let mut moment = [Vec3::zeros(); N];
 
@@ -107,10 +105,16 @@ pub fn rnea<const N: usize>(
         w_dot += axis * a[i] + w.cross(&w_joint);
         w += w_joint;
 
-        let (c, inertia) = body_in_world(model, &poses, i);
+        // Newton in world axes; Euler in body axes, where the inertia is constant.
+        let rotation = &poses.bodies[i].rotation;
+        let body = &model.joints[i].body;
+        let c = rotation * body.com;
         let acc_com = acc_origin + w_dot.cross(&c) + w.cross(&w.cross(&c));
-        force[i] = acc_com * model.joints[i].body.mass;
-        moment[i] = inertia * w_dot + w.cross(&(inertia * w)) + c.cross(&force[i]);
+        force[i] = acc_com * body.mass;
+        let w_b = rotation.tr_mul(&w);
+        let w_dot_b = rotation.tr_mul(&w_dot);
+        let euler_b = body.inertia_com * w_dot_b + w_b.cross(&(body.inertia_com * w_b));
+        moment[i] = rotation * euler_b + c.cross(&force[i]);
         o_prev = o;
     }
 
@@ -138,29 +142,41 @@ pub fn rnea<const N: usize>(
 /// `I_O = sum R I_k R^T - m_k [c_k]x^2` (kg m^2), which simply add. A unit
 /// rate of joint i moves it with the twist `w = a_i`, `v_O = o_i x a_i`, so
 /// its momentum is `p = m v_O + w x h` and its angular momentum about the
-/// origin `L_O = h x v_O + I_O w`; `M_ji = a_j . (L_O - o_j x p)` for j <= i.
+/// origin `L_O = h x v_O + I_O w`. Joint j <= i carries the moment about
+/// its axis `M_ji = a_j . (L_O - o_j x p) = a_j . L_O + (o_j x a_j) . p`,
+/// the power product of joint j's unit twist with that momentum.
 pub fn mass_matrix<const N: usize>(model: &RobotModel<N>, q: &JointVec<N>) -> JointMat<N> {
-    let poses = forward_kinematics(model, q);
+    mass_matrix_from(model, &forward_kinematics(model, q))
+}
+
+/// [`mass_matrix`] on the poses `forward_kinematics(model, q)` already computed.
+pub fn mass_matrix_from<const N: usize>(
+    model: &RobotModel<N>,
+    poses: &ChainPoses<N>,
+) -> JointMat<N> {
+    // Linear part at the origin of each joint's unit twist, v_O = o_j x a_j (m/rad).
+    let twist_v: [Vec3; N] =
+        std::array::from_fn(|j| poses.bodies[j].translation.cross(&poses.axes_w[j]));
     let mut m = 0.0;
     let mut h = Vec3::zeros();
     let mut inertia_o = Mat3::zeros();
     let mut mass_matrix = JointMat::<N>::zeros();
     for i in (0..N).rev() {
-        let (c_rel, inertia) = body_in_world(model, &poses, i);
-        let mass = model.joints[i].body.mass;
-        let c = poses.bodies[i].translation + c_rel;
-        let c_skew = skew(&c);
-        m += mass;
-        h += c * mass;
-        inertia_o += inertia - c_skew * c_skew * mass;
+        let x = &poses.bodies[i];
+        let body = &model.joints[i].body;
+        let c = x.transform_point(&body.com);
+        m += body.mass;
+        h += c * body.mass;
+        // Parallel axis to the origin: -m [c]x^2 = m (|c|^2 I - c c^T).
+        inertia_o += x.rotation * body.inertia_com * x.rotation.transpose()
+            + (Mat3::identity() * c.norm_squared() - c * c.transpose()) * body.mass;
 
         let a_i = poses.axes_w[i];
-        let v_o = poses.bodies[i].translation.cross(&a_i);
+        let v_o = twist_v[i];
         let p = v_o * m + a_i.cross(&h);
         let l_o = h.cross(&v_o) + inertia_o * a_i;
         for j in 0..=i {
-            let l_j = l_o - poses.bodies[j].translation.cross(&p);
-            let m_ji = poses.axes_w[j].dot(&l_j);
+            let m_ji = poses.axes_w[j].dot(&l_o) + twist_v[j].dot(&p);
             mass_matrix[(j, i)] = m_ji;
             mass_matrix[(i, j)] = m_ji;
         }
@@ -217,11 +233,12 @@ pub fn forward_dynamics<const N: usize>(
     check_finite("v", v)?;
     check_finite("tau", tau)?;
     check_finite("gravity_w", gravity_w)?;
-    let mut rhs = tau - bias(model, q, v, gravity_w);
+    let poses = forward_kinematics(model, q);
+    let mut rhs = tau - rnea_from(model, &poses, v, &JointVec::zeros(), gravity_w);
     if friction {
         rhs -= model.friction_torque(v);
     }
-    let cholesky = mass_matrix(model, q).cholesky().ok_or_else(|| {
+    let cholesky = mass_matrix_from(model, &poses).cholesky().ok_or_else(|| {
         DynamicsError::MassMatrixNotPositiveDefinite {
             q: q.iter().copied().collect(),
         }
@@ -246,10 +263,11 @@ pub fn kinetic_energy<const N: usize>(
         let o = poses.bodies[i].translation;
         v_origin += w.cross(&(o - o_prev));
         w += poses.axes_w[i] * v[i];
-        let (c, inertia) = body_in_world(model, &poses, i);
-        let v_com = v_origin + w.cross(&c);
-        energy +=
-            0.5 * model.joints[i].body.mass * v_com.norm_squared() + 0.5 * w.dot(&(inertia * w));
+        let rotation = &poses.bodies[i].rotation;
+        let body = &model.joints[i].body;
+        let v_com = v_origin + w.cross(&(rotation * body.com));
+        let w_b = rotation.tr_mul(&w);
+        energy += 0.5 * body.mass * v_com.norm_squared() + 0.5 * w_b.dot(&(body.inertia_com * w_b));
         o_prev = o;
     }
     energy

@@ -6,7 +6,7 @@
 
 use nalgebra::SMatrix;
 
-use crate::math::{Pose, Vec3, exp_so3};
+use crate::math::{Pose, Vec3, rotation_about_axis};
 use crate::model::{JointVec, RobotModel};
 
 /// 6xN geometric Jacobian of the tool point: rows 0-2 map joint rates to the
@@ -35,7 +35,7 @@ pub fn forward_kinematics<const N: usize>(model: &RobotModel<N>, q: &JointVec<N>
         let x_wj = x_wp.compose(&joint.origin);
         axes_w[i] = x_wj.rotation * joint.axis;
         let x_wb = Pose::new(
-            x_wj.rotation * exp_so3(&(joint.axis * q[i])),
+            x_wj.rotation * rotation_about_axis(&joint.axis, q[i]),
             x_wj.translation,
         );
         bodies[i] = x_wb;

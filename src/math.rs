@@ -94,14 +94,22 @@ pub fn rot_z(angle: f64) -> Mat3 {
 /// (NOTES section 2; the same as `(1 - cos t) u u^T + cos t I + sin t [u]x`).
 pub fn exp_so3(w: &Vec3) -> Mat3 {
     let t2 = w.norm_squared();
-    let k = skew(w);
-    let (a, b) = if t2 < SMALL_ANGLE_RAD * SMALL_ANGLE_RAD {
-        (1.0 - t2 / 6.0, 0.5 - t2 / 24.0)
-    } else {
-        let t = t2.sqrt();
-        (t.sin() / t, (1.0 - t.cos()) / t2)
-    };
-    Mat3::identity() + k * a + k * k * b
+    if t2 < SMALL_ANGLE_RAD * SMALL_ANGLE_RAD {
+        let k = skew(w);
+        return Mat3::identity() + k * (1.0 - t2 / 6.0) + k * k * (0.5 - t2 / 24.0);
+    }
+    let t = t2.sqrt();
+    rotation_about_axis(&(w / t), t)
+}
+
+/// Rotation by `angle` (rad, any sign) about a unit `axis`: Rodrigues'
+/// formula `I + sin(angle) [u]x + (1 - cos(angle)) [u]x^2` without the
+/// normalisation of [`exp_so3`] (the revolute joints' rotation, on the hot
+/// path of kinematics and dynamics).
+pub fn rotation_about_axis(axis: &Vec3, angle: f64) -> Mat3 {
+    let (s, c) = angle.sin_cos();
+    let k = skew(axis);
+    Mat3::identity() + k * s + k * k * (1.0 - c)
 }
 
 /// Rotation vector `w` (rad, |w| in [0, pi]) with `exp_so3(w) == r`.
