@@ -24,6 +24,7 @@ pub struct Pose {
 
 impl Pose {
     /// The identity transform.
+    #[inline]
     pub fn identity() -> Self {
         Self {
             rotation: Mat3::identity(),
@@ -32,6 +33,7 @@ impl Pose {
     }
 
     /// A transform from its rotation and translation (m).
+    #[inline]
     pub fn new(rotation: Mat3, translation: Vec3) -> Self {
         Self {
             rotation,
@@ -40,6 +42,7 @@ impl Pose {
     }
 
     /// `X_AC = X_AB * X_BC`.
+    #[inline]
     pub fn compose(&self, other: &Pose) -> Pose {
         Pose {
             rotation: self.rotation * other.rotation,
@@ -48,6 +51,7 @@ impl Pose {
     }
 
     /// `X_BA`, the inverse transform.
+    #[inline]
     pub fn inverse(&self) -> Pose {
         let rt = self.rotation.transpose();
         Pose {
@@ -57,6 +61,7 @@ impl Pose {
     }
 
     /// A point given in B, expressed in A (m).
+    #[inline]
     pub fn transform_point(&self, p_b: &Vec3) -> Vec3 {
         self.rotation * p_b + self.translation
     }
@@ -66,6 +71,7 @@ impl Pose {
 const SMALL_ANGLE_RAD: f64 = 1e-6;
 
 /// Skew-symmetric cross-product matrix: `skew(a) * b == a x b`.
+#[inline]
 pub fn skew(a: &Vec3) -> Mat3 {
     Mat3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
@@ -106,6 +112,7 @@ pub fn exp_so3(w: &Vec3) -> Mat3 {
 /// formula `I + sin(angle) [u]x + (1 - cos(angle)) [u]x^2` without the
 /// normalisation of [`exp_so3`] (the revolute joints' rotation, on the hot
 /// path of kinematics and dynamics).
+#[inline]
 pub fn rotation_about_axis(axis: &Vec3, angle: f64) -> Mat3 {
     let (s, c) = angle.sin_cos();
     let k = skew(axis);
