@@ -19,8 +19,7 @@
 //!   and [`gravity_torque`] follow with `a = 0` (and `v = 0`);
 //! - [`mass_matrix`], the composite-rigid-body algorithm.
 //!
-//! Both work in world axes on the poses of
-//! [`forward_kinematics`](crate::kinematics::forward_kinematics), so no
+//! Both work in world axes on the poses of [`forward_kinematics`], so no
 //! per-joint frame changes are needed: joint i's axis `a_i` passes through
 //! body i's origin `o_i`. Gravity enters as the world acceleration vector
 //! `gravity_w` (m/s^2, e.g. `(0, 0, -9.81)`), not as a magnitude.
