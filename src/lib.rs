@@ -5,6 +5,7 @@
 //! Layers (dependencies point one way): [`math`] -> [`model`] ->
 //! [`kinematics`] -> the rest.
 
+pub mod ik;
 pub mod kinematics;
 pub mod math;
 pub mod model;

@@ -1,0 +1,901 @@
+//! Inverse kinematics of the tool frame: the paper's iterative search
+//! (Hosoyama & Huang 2026, Section 2.2, Tables 1-2; NOTES section 2) and a
+//! damped-least-squares solver as the second method and as fallback.
+//!
+//! # The closed forms (derived here from the model; the paper's are garbled)
+//!
+//! The closed forms need the chain structure of the `rpy6` arm, checked by
+//! [`solve`], [`process1`] and [`process2`] before use: six revolute joints
+//! with axes z, x, x, z, x, y in their joint frames and joint origins without
+//! rotation (`X_{B(i-1),Ji}` a pure translation `d_i`). The translations and
+//! the tool pose `X_B6T` are read from the model and may be arbitrary, so
+//! with `R_W3 = Rz(q1) Rx(q2 + q3)`:
+//!
+//! ```text
+//! p_WT = d1 + Rz(q1) [ d2 + Rx(q2) ( d3 + Rx(q3) w ) ],   w = R_W3^T (p_WT - p_W3)
+//! R_WT = Rz(q1) Rx(q2 + q3) Rz(q4) Rx(q5) Ry(q6) R_6T
+//! ```
+//!
+//! where `w` (m, frame B3) depends on q4..q6 only.
+//!
+//! **Process 1** (position, q4..q6 frozen, so `w` fixed). `Rx` leaves the x
+//! component alone, so the x component of `Rz(q1)^T (p - d1)` must equal
+//! `c = d2.x + d3.x + w.x`: with `u = p - d1`, `r = |u_xy|`, `phi = atan2(u_y, u_x)`,
+//! `q1 = phi ± acos(c / r)` (shoulder left / right). In the (y, z) plane of
+//! frame B1 the remaining problem is a planar two-link arm: links
+//! `A = (d3.y, d3.z)` turned by q2 and `B = (w.y, w.z)` turned by q2 + q3 must
+//! reach `T = (Rz(q1)^T u - d2)_{yz}`. By the law of cosines
+//! `q3 = angle(A) - angle(B) ± acos((|T|^2 - |A|^2 - |B|^2) / (2 |A| |B|))`
+//! (elbow up / down), then `q2 = angle(T) - angle(A + Rot(q3) B)`.
+//! Up to 4 branches (Table 1).
+//!
+//! **Process 2** (orientation, q1..q3 frozen). `Rz(q4) Rx(q5) Ry(q6) = M` with
+//! `M = R_W3^T R_WT R_6T^T`, a Z-X-Y Euler decomposition: `m21 = sin q5`,
+//! `(m01, m11) = cos q5 (-sin q4, cos q4)`, `(m20, m22) = cos q5 (-sin q6, cos q6)`,
+//! so `q5 = atan2(m21, hypot(m01, m11))`, `q4 = atan2(-m01, m11)`,
+//! `q6 = atan2(-m20, m22)`, and the second branch
+//! `(q4 + pi, pi - q5, q6 + pi)` (Table 2). At `cos q5 = 0` (joints 4 and 6
+//! aligned) q4 keeps its current value and q6 takes the rest.
+//!
+//! # The iterative search (method [`IkMethod::Search`])
+//!
+//! From `q_k` with tool pose `(p_k, R_k)`: Process 1 on the intermediate
+//! target `p_{k+1} = p_k + W_p (p_ref - p_k)`, then Process 2 on
+//! `R_{k+1} = R_k exp(W_p log(R_k^T R_ref))` with `R_k` updated for the new
+//! q1..q3; each time the branch nearest the current joints is taken (angle
+//! differences wrapped to (-pi, pi]), until the residuals
+//! `|p_ref - p|` (m) and `|log(R^T R_ref)|` (rad) are both below tolerance.
+//! When an intermediate position is out of reach of the frozen wrist, Process
+//! 1 takes the nearest reachable configuration (the `acos` arguments clamped)
+//! and the loop goes on; only the final residual decides success.
+//!
+//! # Damped least squares (method [`IkMethod::Dls`])
+//!
+//! `dq = J^T (J J^T + lambda^2 I)^-1 e` with `J` the 6x6 tool Jacobian
+//! ([`tool_jacobian_from`]) and `e = (p_ref - p, log(R_ref R^T))` (world),
+//! the step norm capped at [`IkOptions::max_step_rad`].
+//!
+//! # Joint limits and failure
+//!
+//! Every angle is brought into `[lower, upper]` by a 2 pi shift where that
+//! makes it legal; a branch that cannot be made legal is not taken, and the
+//! DLS iterate is clamped to the limits. A solve either returns a solution
+//! within the limits whose residuals are below tolerance, or an [`IkError`]
+//! carrying the final residual and iteration count: never a best effort.
+//! Nothing here allocates.
+
+use std::f64::consts::{PI, TAU};
+use std::fmt;
+use std::str::FromStr;
+
+use nalgebra::SMatrix;
+
+use crate::kinematics::{ChainPoses, Jacobian, forward_kinematics, tool_jacobian_from};
+use crate::math::{Mat3, Pose, Vec3, exp_so3, log_so3, rot_x, rot_z, wrap_angle};
+use crate::model::{Arm, JointVec};
+
+/// Tolerance (dimensionless, on unit axes and rotation-matrix entries) of the
+/// structure check of the closed forms.
+const STRUCTURE_TOL: f64 = 1e-12;
+
+/// Below this value of `cos q5` (dimensionless) Process 2 treats the wrist as
+/// singular (joints 4 and 6 aligned) and keeps q4.
+const WRIST_SINGULAR_COS: f64 = 1e-12;
+
+/// Below this length (m) a planar quantity of Process 1 counts as zero.
+const PLANAR_ZERO_M: f64 = 1e-12;
+
+/// Which solver to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum IkMethod {
+    /// The paper's iterative search alternating Process 1 and Process 2 (`"search"`).
+    Search,
+    /// Damped least squares on the tool Jacobian (`"dls"`).
+    Dls,
+}
+
+impl IkMethod {
+    /// The method's name as written in files and on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            IkMethod::Search => "search",
+            IkMethod::Dls => "dls",
+        }
+    }
+}
+
+impl fmt::Display for IkMethod {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// An IK method name that is neither `search` nor `dls`.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown IK method '{0}' (expected 'search' or 'dls')")]
+pub struct ParseIkMethodError(pub String);
+
+impl FromStr for IkMethod {
+    type Err = ParseIkMethodError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "search" => Ok(IkMethod::Search),
+            "dls" => Ok(IkMethod::Dls),
+            other => Err(ParseIkMethodError(other.to_string())),
+        }
+    }
+}
+
+/// Solver settings. The defaults are documented on each field.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IkOptions {
+    /// Iteration budget of each method (default 100). One search iteration
+    /// is one Process 1 plus one Process 2; one DLS iteration one step.
+    pub max_iterations: usize,
+    /// Success when `|p_ref - p_WT|` is below this (m; default 1e-10).
+    pub position_tolerance_m: f64,
+    /// Success when `|log(R_WT^T R_ref)|` is below this (rad; default 1e-10).
+    pub orientation_tolerance_rad: f64,
+    /// The paper's weight `W_p` in (0, 1] on the intermediate targets of the
+    /// search (default 1: each process aims at the final target).
+    pub search_weight: f64,
+    /// Whether the search's wrist update gets the Newton correction of the
+    /// alternation's fixed point (default true; false = the paper's plain
+    /// alternation). A project choice: see the module docs.
+    pub search_newton: bool,
+    /// Whether the search takes a DLS step in the iterations where the
+    /// alternation is ill-posed (Process 1 out of reach for the frozen wrist,
+    /// or a singular Newton correction) (default true; false with
+    /// `search_newton` false = the paper's plain alternation).
+    pub search_dls_steps: bool,
+    /// Whether a failed method restarts from the (up to 8) combinations of
+    /// Process 1 and Process 2 branches computed at the seed (default true).
+    /// The reported iterations then add up over the attempts.
+    pub restarts: bool,
+    /// DLS damping `lambda` (mixed units, m ~ rad; default 1e-3).
+    pub dls_damping: f64,
+    /// Cap on the norm of one DLS step and of one Newton correction of the
+    /// search (rad; default 0.5).
+    pub max_step_rad: f64,
+    /// Whether a failed search is retried with DLS from the same seed
+    /// (default true). Not done when the target is beyond the reach bound.
+    pub fallback_to_dls: bool,
+}
+
+impl Default for IkOptions {
+    fn default() -> Self {
+        Self {
+            max_iterations: 100,
+            position_tolerance_m: 1e-10,
+            orientation_tolerance_rad: 1e-10,
+            search_weight: 1.0,
+            search_newton: true,
+            search_dls_steps: true,
+            restarts: true,
+            dls_damping: 1e-3,
+            max_step_rad: 0.5,
+            fallback_to_dls: true,
+        }
+    }
+}
+
+/// A converged IK solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkSolution {
+    /// Joint angles (rad), within the model's limits.
+    pub q: JointVec<6>,
+    /// Iterations used by the method that produced `q` (a fallback DLS
+    /// counts only its own).
+    pub iterations: usize,
+    /// `|p_ref - p_WT(q)|` (m).
+    pub position_error_m: f64,
+    /// `|log(R_WT(q)^T R_ref)|` (rad).
+    pub orientation_error_rad: f64,
+    /// The method that produced `q` (`Dls` after a fallback).
+    pub method: IkMethod,
+}
+
+/// The residual of a failed solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkResidual {
+    /// `|p_ref - p_WT|` at the last iterate (m).
+    pub position_error_m: f64,
+    /// `|log(R_WT^T R_ref)|` at the last iterate (rad).
+    pub orientation_error_rad: f64,
+    /// Iterations performed.
+    pub iterations: usize,
+    /// The method that ran last.
+    pub method: IkMethod,
+}
+
+impl fmt::Display for IkResidual {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "residual {:.3e} m, {:.3e} rad after {} {} iterations",
+            self.position_error_m, self.orientation_error_rad, self.iterations, self.method
+        )
+    }
+}
+
+/// Why an IK solve failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum IkError {
+    /// The model lacks the structure the closed forms assume.
+    #[error("the model does not have the structure the closed-form IK assumes: {0}")]
+    UnsupportedModel(String),
+    /// A non-finite target, seed or option, or an option out of range.
+    #[error("invalid IK input: {name} = {value}")]
+    InvalidInput {
+        /// Which input (e.g. `target translation`, `seed`, `search_weight`).
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The pose is out of reach: the target is farther from joint 1 than the
+    /// chain's length, or the search's last Process 1 had to clamp.
+    #[error(
+        "pose unreachable: target {distance_m:.4} m from joint 1 (reach bound {reach_bound_m:.4} m); {residual}"
+    )]
+    Unreachable {
+        /// Distance of the target from joint 1's origin (m).
+        distance_m: f64,
+        /// Sum of the chain's link lengths from joint 2 to the tool (m).
+        reach_bound_m: f64,
+        /// The final residual.
+        residual: IkResidual,
+    },
+    /// The iteration budget ran out.
+    #[error("IK did not converge: {residual}")]
+    NotConverged {
+        /// The final residual.
+        residual: IkResidual,
+    },
+    /// No branch could be brought within a joint's limits.
+    #[error(
+        "IK needs joint {joint} at {angle_rad:.6} rad, outside its limits [{lower_rad}, {upper_rad}] rad; {residual}"
+    )]
+    OutsideJointLimits {
+        /// Joint index (0-based).
+        joint: usize,
+        /// The angle needed (rad).
+        angle_rad: f64,
+        /// Lower limit (rad).
+        lower_rad: f64,
+        /// Upper limit (rad).
+        upper_rad: f64,
+        /// The residual when it happened.
+        residual: IkResidual,
+    },
+}
+
+impl IkError {
+    /// The residual carried by a failure of the iteration (`None` for bad
+    /// models and inputs).
+    pub fn residual(&self) -> Option<&IkResidual> {
+        match self {
+            IkError::Unreachable { residual, .. }
+            | IkError::NotConverged { residual }
+            | IkError::OutsideJointLimits { residual, .. } => Some(residual),
+            IkError::UnsupportedModel(_) | IkError::InvalidInput { .. } => None,
+        }
+    }
+}
+
+/// Up to `K` closed-form branches of three joint angles (rad), on the stack.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Branches<const K: usize> {
+    solutions: [[f64; 3]; K],
+    len: usize,
+}
+
+impl<const K: usize> Branches<K> {
+    fn new() -> Self {
+        Self {
+            solutions: [[0.0; 3]; K],
+            len: 0,
+        }
+    }
+
+    fn push(&mut self, s: [f64; 3]) {
+        self.solutions[self.len] = s;
+        self.len += 1;
+    }
+
+    /// The branches found, each `[q_a, q_b, q_c]` (rad).
+    pub fn as_slice(&self) -> &[[f64; 3]] {
+        &self.solutions[..self.len]
+    }
+}
+
+/// The geometry the closed forms read from the model.
+#[derive(Debug, Clone, Copy)]
+struct Geometry {
+    /// Joint 1's origin in world (m).
+    d1: Vec3,
+    /// Joint 2's origin in body 1 (m).
+    d2: Vec3,
+    /// Joint 3's origin in body 2 (m).
+    d3: Vec3,
+    /// `R_6T`: tool axes in body 6.
+    r_6t: Mat3,
+    /// Sum of the translation lengths from joint 2 to the tool (m): no
+    /// reachable tool point is farther than this from joint 1's origin.
+    reach_bound_m: f64,
+}
+
+/// Checks the structure of the closed forms (module docs) and reads the
+/// geometry.
+fn geometry(model: &Arm) -> Result<Geometry, IkError> {
+    const AXES: [(Vec3, &str); 6] = [
+        (Vec3::new(0.0, 0.0, 1.0), "z"),
+        (Vec3::new(1.0, 0.0, 0.0), "x"),
+        (Vec3::new(1.0, 0.0, 0.0), "x"),
+        (Vec3::new(0.0, 0.0, 1.0), "z"),
+        (Vec3::new(1.0, 0.0, 0.0), "x"),
+        (Vec3::new(0.0, 1.0, 0.0), "y"),
+    ];
+    for (joint, (axis, name)) in model.joints.iter().zip(AXES) {
+        if (joint.axis - axis).norm() > STRUCTURE_TOL {
+            return Err(IkError::UnsupportedModel(format!(
+                "joint '{}' has axis {:?}, the closed forms need +{name}",
+                joint.name,
+                joint.axis.as_slice()
+            )));
+        }
+        if (joint.origin.rotation - Mat3::identity()).norm() > STRUCTURE_TOL {
+            return Err(IkError::UnsupportedModel(format!(
+                "joint '{}' has a rotated origin, the closed forms need a pure translation",
+                joint.name
+            )));
+        }
+    }
+    let d3 = model.joints[2].origin.translation;
+    if d3.y.hypot(d3.z) < PLANAR_ZERO_M {
+        return Err(IkError::UnsupportedModel(format!(
+            "link 2 has no length in its y-z plane (joint 3 origin {:?} m)",
+            d3.as_slice()
+        )));
+    }
+    let reach_bound_m = model.joints[1..]
+        .iter()
+        .map(|j| j.origin.translation.norm())
+        .sum::<f64>()
+        + model.tool.translation.norm();
+    Ok(Geometry {
+        d1: model.joints[0].origin.translation,
+        d2: model.joints[1].origin.translation,
+        d3,
+        r_6t: model.tool.rotation,
+        reach_bound_m,
+    })
+}
+
+/// Process 1 core: the (q1, q2, q3) branches placing the tool at `p_wt` (m,
+/// world) for the wrist offset `w` (m, frame B3). With `clamp`, an out-of-reach
+/// target gives the nearest configuration instead of no branch, and the
+/// returned flag says whether clamping happened.
+fn arm_branches(g: &Geometry, w: &Vec3, p_wt: &Vec3, clamp: bool) -> (Branches<4>, bool) {
+    let mut out = Branches::new();
+    let mut clamped = false;
+    let mut acos_checked = |x: f64| -> Option<f64> {
+        if x.abs() <= 1.0 {
+            Some(x.acos())
+        } else if clamp {
+            clamped = true;
+            Some(x.clamp(-1.0, 1.0).acos())
+        } else {
+            None
+        }
+    };
+    let u = p_wt - g.d1;
+    let c = g.d2.x + g.d3.x + w.x;
+    let r = u.x.hypot(u.y);
+    let phi = u.y.atan2(u.x);
+    // On the z axis with no offset (r = c = 0) every q1 works; phi = 0 then
+    // gives q1 = +-pi/2.
+    let ratio = if r > PLANAR_ZERO_M {
+        c / r
+    } else if c.abs() < PLANAR_ZERO_M {
+        0.0
+    } else {
+        c.signum() * f64::INFINITY
+    };
+    let Some(alpha) = acos_checked(ratio) else {
+        return (out, clamped);
+    };
+    let (ay, az) = (g.d3.y, g.d3.z);
+    let (by, bz) = (w.y, w.z);
+    let la2 = ay * ay + az * az;
+    let lb2 = by * by + bz * bz;
+    if lb2.sqrt() < PLANAR_ZERO_M {
+        return (out, clamped);
+    }
+    let beta = az.atan2(ay) - bz.atan2(by);
+    for (k, q1) in [phi + alpha, phi - alpha].into_iter().enumerate() {
+        // A double root (alpha = 0) is one branch, not two.
+        if k == 1 && alpha == 0.0 {
+            break;
+        }
+        let (s1, c1) = q1.sin_cos();
+        // Target in frame B1 minus joint 2's origin, (y, z) components.
+        let ty = -s1 * u.x + c1 * u.y - g.d2.y;
+        let tz = u.z - g.d2.z;
+        let cos_elbow = (ty * ty + tz * tz - la2 - lb2) / (2.0 * (la2 * lb2).sqrt());
+        let Some(gamma) = acos_checked(cos_elbow) else {
+            continue;
+        };
+        for (m, sign) in [1.0, -1.0].into_iter().enumerate() {
+            if m == 1 && gamma == 0.0 {
+                break;
+            }
+            let q3 = beta + sign * gamma;
+            let (s3, c3) = q3.sin_cos();
+            // A + Rot(q3) B in the (y, z) plane.
+            let ey = ay + c3 * by - s3 * bz;
+            let ez = az + s3 * by + c3 * bz;
+            let q2 = tz.atan2(ty) - ez.atan2(ey);
+            out.push([wrap_angle(q1), wrap_angle(q2), wrap_angle(q3)]);
+        }
+    }
+    (out, clamped)
+}
+
+/// Process 2 core: the two (q4, q5, q6) branches of `Rz(q4) Rx(q5) Ry(q6) = m`.
+/// At the wrist singularity q4 keeps `q4_now` (rad).
+fn wrist_branches(m: &Mat3, q4_now: f64) -> [[f64; 3]; 2] {
+    let cos_b = m[(0, 1)].hypot(m[(1, 1)]);
+    let b = m[(2, 1)].atan2(cos_b);
+    let (a, c) = if cos_b > WRIST_SINGULAR_COS {
+        ((-m[(0, 1)]).atan2(m[(1, 1)]), (-m[(2, 0)]).atan2(m[(2, 2)]))
+    } else {
+        // Ry(c) = Rx(b)^T Rz(a)^T m with a = q4_now.
+        let n = rot_x(b).transpose() * rot_z(q4_now).transpose() * m;
+        (q4_now, n[(0, 2)].atan2(n[(0, 0)]))
+    };
+    [
+        [wrap_angle(a), wrap_angle(b), wrap_angle(c)],
+        [wrap_angle(a + PI), wrap_angle(PI - b), wrap_angle(c + PI)],
+    ]
+}
+
+fn check_finite(name: &'static str, values: &[f64]) -> Result<(), IkError> {
+    match values.iter().find(|v| !v.is_finite()) {
+        Some(&value) => Err(IkError::InvalidInput { name, value }),
+        None => Ok(()),
+    }
+}
+
+/// The wrist offset `w = R_W3^T (p_WT - p_W3)` (m, frame B3).
+fn wrist_offset(poses: &ChainPoses<6>) -> Vec3 {
+    let b3 = &poses.bodies[2];
+    b3.rotation.transpose() * (poses.tool.translation - b3.translation)
+}
+
+/// Process 1 of the paper's search (Section 2.2, Table 1): every (q1, q2, q3)
+/// (rad, wrapped to (-pi, pi]) that puts the tool origin at `p_wt` (m, world)
+/// with q4..q6 frozen at `q`'s values (`q[0..3]` is ignored). Up to 4
+/// branches (shoulder left/right x elbow up/down); none when the point is out
+/// of reach for this wrist. Joint limits are not applied.
+pub fn process1(model: &Arm, p_wt: &Vec3, q: &JointVec<6>) -> Result<Branches<4>, IkError> {
+    let g = geometry(model)?;
+    check_finite("target translation", p_wt.as_slice())?;
+    check_finite("joint angles", q.as_slice())?;
+    let w = wrist_offset(&forward_kinematics(model, q));
+    Ok(arm_branches(&g, &w, p_wt, false).0)
+}
+
+/// Process 2 of the paper's search (Section 2.2, Table 2): the two (q4, q5,
+/// q6) (rad, wrapped to (-pi, pi]) giving the tool the world orientation
+/// `r_wt` with q1..q3 frozen at `q`'s values; at the wrist singularity
+/// (q5 = ±pi/2) q4 keeps `q[3]`. Joint limits are not applied.
+pub fn process2(model: &Arm, r_wt: &Mat3, q: &JointVec<6>) -> Result<[[f64; 3]; 2], IkError> {
+    let g = geometry(model)?;
+    check_finite("target rotation", r_wt.as_slice())?;
+    check_finite("joint angles", q.as_slice())?;
+    let r_w3 = rot_z(q[0]) * rot_x(q[1] + q[2]);
+    Ok(wrist_branches(
+        &(r_w3.transpose() * r_wt * g.r_6t.transpose()),
+        q[3],
+    ))
+}
+
+/// `angle` shifted by a multiple of 2 pi into `[lower, upper]` (rad), if possible.
+fn into_limits(angle: f64, lower: f64, upper: f64) -> Option<f64> {
+    if (lower..=upper).contains(&angle) {
+        return Some(angle);
+    }
+    let shifted = angle + ((lower - angle) / TAU).ceil() * TAU;
+    (shifted <= upper).then_some(shifted)
+}
+
+/// Writes into `q[offset..offset + 3]` the branch nearest the current values
+/// (wrapped differences), each angle brought within the limits. Returns the
+/// first offending joint and angle when no branch can be made legal.
+fn take_nearest(
+    branches: &[[f64; 3]],
+    q: &mut JointVec<6>,
+    offset: usize,
+    lower: &JointVec<6>,
+    upper: &JointVec<6>,
+) -> Result<(), (usize, f64)> {
+    let mut best: Option<([f64; 3], f64)> = None;
+    let mut offending = (offset, f64::NAN);
+    'branches: for b in branches {
+        let mut legal = [0.0; 3];
+        let mut dist2 = 0.0;
+        for k in 0..3 {
+            let i = offset + k;
+            let near = q[i] + wrap_angle(b[k] - q[i]);
+            let Some(v) = into_limits(near, lower[i], upper[i]) else {
+                offending = (i, near);
+                continue 'branches;
+            };
+            legal[k] = v;
+            dist2 += wrap_angle(b[k] - q[i]).powi(2);
+        }
+        if best.is_none_or(|(_, d)| dist2 < d) {
+            best = Some((legal, dist2));
+        }
+    }
+    let (legal, _) = best.ok_or(offending)?;
+    for k in 0..3 {
+        q[offset + k] = legal[k];
+    }
+    Ok(())
+}
+
+/// Position (m) and orientation (rad) residuals of `tool` against the target.
+fn residual(tool: &Pose, target: &Pose) -> (f64, f64) {
+    (
+        (target.translation - tool.translation).norm(),
+        log_so3(&(tool.rotation.transpose() * target.rotation)).norm(),
+    )
+}
+
+/// The outcome of one method's iteration.
+struct Run {
+    q: JointVec<6>,
+    iterations: usize,
+    position_error_m: f64,
+    orientation_error_rad: f64,
+    converged: bool,
+    /// The search's last Process 1 had to clamp (target out of reach).
+    clamped: bool,
+    /// A branch could not be brought within the limits: (joint, angle).
+    limit_violation: Option<(usize, f64)>,
+}
+
+/// What one iteration of a method decided.
+enum Step {
+    /// Move to these joints (rad; brought within the limits by the driver).
+    To(JointVec<6>),
+    /// No step is possible (a singular linear system).
+    Stuck,
+    /// No branch within the limits: (joint, angle).
+    Limit((usize, f64)),
+}
+
+/// The iteration driver shared by both methods: FK, residual test, the
+/// method's step, the limits, until convergence or the budget runs out.
+fn iterate(
+    model: &Arm,
+    target: &Pose,
+    seed: &JointVec<6>,
+    o: &IkOptions,
+    mut step: impl FnMut(&ChainPoses<6>, &JointVec<6>) -> Step,
+) -> Run {
+    let (lower, upper) = (model.lower_limits(), model.upper_limits());
+    let mut q = *seed;
+    let mut iterations = 0;
+    loop {
+        let poses = forward_kinematics(model, &q);
+        let (e_p, e_r) = residual(&poses.tool, target);
+        let converged = e_p < o.position_tolerance_m && e_r < o.orientation_tolerance_rad;
+        let mut run = Run {
+            q,
+            iterations,
+            position_error_m: e_p,
+            orientation_error_rad: e_r,
+            converged,
+            clamped: false,
+            limit_violation: None,
+        };
+        if converged || iterations == o.max_iterations {
+            return run;
+        }
+        iterations += 1;
+        match step(&poses, &q) {
+            Step::To(next) => q = bring_within_limits(&next, &lower, &upper),
+            Step::Stuck => return run,
+            Step::Limit(violation) => {
+                run.iterations = iterations;
+                run.limit_violation = Some(violation);
+                return run;
+            }
+        }
+    }
+}
+
+/// Each angle (rad) shifted by 2 pi into its limits where that is possible,
+/// clamped to them otherwise.
+fn bring_within_limits(q: &JointVec<6>, lower: &JointVec<6>, upper: &JointVec<6>) -> JointVec<6> {
+    JointVec::from_fn(|i, _| {
+        into_limits(q[i], lower[i], upper[i]).unwrap_or(q[i].clamp(lower[i], upper[i]))
+    })
+}
+
+/// Restart seeds: every combination of a Process 1 branch for the target
+/// position (the seed's wrist frozen, clamped if out of reach) with a
+/// Process 2 branch for the target orientation, the seed's joints otherwise.
+fn branch_seeds(
+    model: &Arm,
+    g: &Geometry,
+    target: &Pose,
+    seed: &JointVec<6>,
+) -> ([JointVec<6>; 8], usize) {
+    let (lower, upper) = (model.lower_limits(), model.upper_limits());
+    let mut seeds = [*seed; 8];
+    let mut len = 0;
+    let w = wrist_offset(&forward_kinematics(model, seed));
+    let (arm, _) = arm_branches(g, &w, &target.translation, true);
+    for a in arm.as_slice() {
+        let r_w3 = rot_z(a[0]) * rot_x(a[1] + a[2]);
+        let m = r_w3.transpose() * target.rotation * g.r_6t.transpose();
+        for b in wrist_branches(&m, seed[3]) {
+            let q = JointVec::<6>::new(a[0], a[1], a[2], b[0], b[1], b[2]);
+            seeds[len] = bring_within_limits(&q, &lower, &upper);
+            len += 1;
+        }
+    }
+    (seeds, len)
+}
+
+/// `dq` scaled down to the norm `max_norm` (rad) if longer.
+fn capped<const D: usize>(
+    dq: nalgebra::SVector<f64, D>,
+    max_norm: f64,
+) -> nalgebra::SVector<f64, D> {
+    let norm = dq.norm();
+    if norm > max_norm {
+        dq * (max_norm / norm)
+    } else {
+        dq
+    }
+}
+
+/// One damped-least-squares step (module docs) from the chain poses, capped
+/// at `max_step_rad`; `None` if the damped system is singular.
+fn dls_step(poses: &ChainPoses<6>, target: &Pose, o: &IkOptions) -> Option<JointVec<6>> {
+    let tool = &poses.tool;
+    let j = tool_jacobian_from(poses);
+    let mut e = JointVec::<6>::zeros();
+    e.fixed_rows_mut::<3>(0)
+        .copy_from(&(target.translation - tool.translation));
+    e.fixed_rows_mut::<3>(3)
+        .copy_from(&log_so3(&(target.rotation * tool.rotation.transpose())));
+    let damping2 = SMatrix::<f64, 6, 6>::identity() * (o.dls_damping * o.dls_damping);
+    let chol = (j * j.transpose() + damping2).cholesky()?;
+    Some(capped(j.transpose() * chol.solve(&e), o.max_step_rad))
+}
+
+/// One round of the paper's alternation from `q` (its chain poses given):
+/// Process 1 then Process 2 on the weighted intermediate targets, nearest
+/// branches. Returns the new joints and whether Process 1 clamped, or the
+/// first joint (and angle) no branch could bring within its limits.
+fn alternation(
+    g: &Geometry,
+    poses: &ChainPoses<6>,
+    target: &Pose,
+    w_p: f64,
+    q: &JointVec<6>,
+    limits: (&JointVec<6>, &JointVec<6>),
+) -> Result<(JointVec<6>, bool), (usize, f64)> {
+    let (lower, upper) = limits;
+    let mut q = *q;
+    // Process 1: position, q4..q6 frozen.
+    let p_k = poses.tool.translation;
+    let p_next = p_k + (target.translation - p_k) * w_p;
+    let (arm, clamped) = arm_branches(g, &wrist_offset(poses), &p_next, true);
+    take_nearest(arm.as_slice(), &mut q, 0, lower, upper)?;
+
+    // Process 2: orientation, q1..q3 frozen. R_3T is unchanged by Process 1.
+    let r_3t = poses.bodies[2].rotation.transpose() * poses.tool.rotation;
+    let r_w3 = rot_z(q[0]) * rot_x(q[1] + q[2]);
+    let r_next = if w_p == 1.0 {
+        target.rotation
+    } else {
+        let r_k = r_w3 * r_3t;
+        r_k * exp_so3(&(log_so3(&(r_k.transpose() * target.rotation)) * w_p))
+    };
+    let m = r_w3.transpose() * r_next * g.r_6t.transpose();
+    take_nearest(&wrist_branches(&m, q[3]), &mut q, 3, lower, upper)?;
+    Ok((q, clamped))
+}
+
+/// The Newton correction of the alternation's wrist update (module docs):
+/// `dq_w = S^-1 O_y f` with `S = O_y - O_x P_x^-1 P_y`, the blocks of the tool
+/// Jacobian `J = [P_x P_y; O_x O_y]` (rows position / orientation, columns
+/// q1..q3 / q4..q6). `None` where `P_x` or `S` is singular.
+fn newton_wrist_step(j: &Jacobian<6>, f: &Vec3) -> Option<Vec3> {
+    let p_x: Mat3 = j.fixed_view::<3, 3>(0, 0).into_owned();
+    let p_y: Mat3 = j.fixed_view::<3, 3>(0, 3).into_owned();
+    let o_x: Mat3 = j.fixed_view::<3, 3>(3, 0).into_owned();
+    let o_y: Mat3 = j.fixed_view::<3, 3>(3, 3).into_owned();
+    let h = p_x.lu().solve(&p_y)?;
+    let schur = o_y - o_x * h;
+    let step = schur.lu().solve(&(o_y * f))?;
+    step.iter().all(|v| v.is_finite()).then_some(step)
+}
+
+/// The paper's alternating search (module docs): one alternation per
+/// iteration, its wrist update Newton-corrected when `search_newton`; where
+/// Process 1 has no exact branch or the correction is singular or longer
+/// than `max_step_rad`, the iteration takes a DLS step instead.
+fn run_search(model: &Arm, g: &Geometry, target: &Pose, seed: &JointVec<6>, o: &IkOptions) -> Run {
+    let (lower, upper) = (model.lower_limits(), model.upper_limits());
+    let mut clamped = false;
+    let mut run = iterate(model, target, seed, o, |poses, q| {
+        let dls =
+            |q: &JointVec<6>| dls_step(poses, target, o).map_or(Step::Stuck, |dq| Step::To(q + dq));
+        let mut next = match alternation(g, poses, target, o.search_weight, q, (&lower, &upper)) {
+            Ok((next, was_clamped)) => {
+                clamped = was_clamped;
+                if clamped && o.search_dls_steps {
+                    return dls(q);
+                }
+                next
+            }
+            Err(violation) => return Step::Limit(violation),
+        };
+        if o.search_newton {
+            let f = Vec3::from_fn(|i, _| wrap_angle(next[3 + i] - q[3 + i]));
+            match newton_wrist_step(&tool_jacobian_from(poses), &f) {
+                Some(step) if step.norm() <= o.max_step_rad => {
+                    for i in 0..3 {
+                        next[3 + i] = q[3 + i] + step[i];
+                    }
+                }
+                _ if o.search_dls_steps => return dls(q),
+                _ => {}
+            }
+        }
+        Step::To(next)
+    });
+    run.clamped = clamped;
+    run
+}
+
+/// Damped least squares (module docs).
+fn run_dls(model: &Arm, target: &Pose, seed: &JointVec<6>, o: &IkOptions) -> Run {
+    iterate(model, target, seed, o, |poses, q| {
+        dls_step(poses, target, o).map_or(Step::Stuck, |dq| Step::To(q + dq))
+    })
+}
+
+fn validate(target: &Pose, seed: &JointVec<6>, o: &IkOptions) -> Result<(), IkError> {
+    check_finite("target translation", target.translation.as_slice())?;
+    check_finite("target rotation", target.rotation.as_slice())?;
+    check_finite("seed", seed.as_slice())?;
+    let positive = [
+        ("position_tolerance_m", o.position_tolerance_m),
+        ("orientation_tolerance_rad", o.orientation_tolerance_rad),
+        ("max_step_rad", o.max_step_rad),
+    ];
+    for (name, value) in positive {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(IkError::InvalidInput { name, value });
+        }
+    }
+    if !(o.search_weight > 0.0 && o.search_weight <= 1.0) {
+        return Err(IkError::InvalidInput {
+            name: "search_weight",
+            value: o.search_weight,
+        });
+    }
+    if !(o.dls_damping.is_finite() && o.dls_damping >= 0.0) {
+        return Err(IkError::InvalidInput {
+            name: "dls_damping",
+            value: o.dls_damping,
+        });
+    }
+    let r = &target.rotation;
+    let orthonormality = (r.transpose() * r - Mat3::identity()).norm();
+    if orthonormality > 1e-9 || r.determinant() < 0.0 {
+        return Err(IkError::InvalidInput {
+            name: "target rotation |R^T R - I|",
+            value: orthonormality,
+        });
+    }
+    Ok(())
+}
+
+/// Inverse kinematics of the tool frame: joint angles `q` (rad, within the
+/// model's limits) with `X_WT(q) = target` to the tolerances of `options`,
+/// starting from `seed` (rad; the previous solution for a warm start).
+///
+/// `Search` runs the paper's alternating search (Section 2.2) and, if it
+/// fails and `options.fallback_to_dls`, DLS from the same seed; `Dls` runs
+/// DLS alone. The solution says which method produced it. Errors carry the
+/// final residual (see [`IkError`]).
+pub fn solve(
+    model: &Arm,
+    target: &Pose,
+    seed: &JointVec<6>,
+    method: IkMethod,
+    options: &IkOptions,
+) -> Result<IkSolution, IkError> {
+    let g = geometry(model)?;
+    validate(target, seed, options)?;
+    let distance_m = (target.translation - g.d1).norm();
+    let beyond_reach = distance_m > g.reach_bound_m;
+
+    // The method from the seed, then from the branch seeds, then the fallback.
+    let attempt = |method, from: &JointVec<6>| match method {
+        IkMethod::Search => run_search(model, &g, target, from, options),
+        IkMethod::Dls => run_dls(model, target, from, options),
+    };
+    let (seeds, n_seeds) = branch_seeds(model, &g, target, seed);
+    let restarts = if options.restarts && !beyond_reach {
+        n_seeds
+    } else {
+        0
+    };
+    let fallback = method == IkMethod::Search && options.fallback_to_dls && !beyond_reach;
+    let fallback_plan = std::iter::once(seed)
+        .chain(&seeds[..restarts])
+        .map(|from| (IkMethod::Dls, from))
+        .take(if fallback { restarts + 1 } else { 0 });
+    let plan = seeds[..restarts]
+        .iter()
+        .map(|from| (method, from))
+        .chain(fallback_plan);
+    let mut used = method;
+    let mut run = attempt(method, seed);
+    let mut total_iterations = run.iterations;
+    for (m, from) in plan {
+        if run.converged {
+            break;
+        }
+        run = attempt(m, from);
+        used = m;
+        total_iterations += run.iterations;
+    }
+    run.iterations = total_iterations;
+
+    let residual = IkResidual {
+        position_error_m: run.position_error_m,
+        orientation_error_rad: run.orientation_error_rad,
+        iterations: run.iterations,
+        method: used,
+    };
+    if run.converged {
+        return Ok(IkSolution {
+            q: run.q,
+            iterations: run.iterations,
+            position_error_m: run.position_error_m,
+            orientation_error_rad: run.orientation_error_rad,
+            method: used,
+        });
+    }
+    if beyond_reach || run.clamped {
+        return Err(IkError::Unreachable {
+            distance_m,
+            reach_bound_m: g.reach_bound_m,
+            residual,
+        });
+    }
+    if let Some((joint, angle_rad)) = run.limit_violation {
+        return Err(IkError::OutsideJointLimits {
+            joint,
+            angle_rad,
+            lower_rad: model.joints[joint].lower,
+            upper_rad: model.joints[joint].upper,
+            residual,
+        });
+    }
+    Err(IkError::NotConverged { residual })
+}
