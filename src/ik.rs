@@ -31,11 +31,11 @@
 //!
 //! **Process 2** (orientation, q1..q3 frozen). `Rz(q4) Rx(q5) Ry(q6) = M` with
 //! `M = R_W3^T R_WT R_6T^T`, a Z-X-Y Euler decomposition: `m21 = sin q5`,
-//! `(m01, m11) = cos q5 (-sin q4, cos q4)`, `(m20, m22) = cos q5 (-sin q6, cos q6)`,
-//! so `q5 = atan2(m21, hypot(m01, m11))`, `q4 = atan2(-m01, m11)`,
-//! `q6 = atan2(-m20, m22)`, and the second branch
-//! `(q4 + pi, pi - q5, q6 + pi)` (Table 2). At `cos q5 = 0` (joints 4 and 6
-//! aligned) q4 keeps its current value and q6 takes the rest.
+//! `(m01, m11) = cos q5 (-sin q4, cos q4)`, so `q5 = atan2(m21, hypot(m01, m11))`,
+//! `q4 = atan2(-m01, m11)`, and q6 from the first row of `Rz(q4)^T M = Rx(q5) Ry(q6)`, `(cos q6, 0, sin q6)`
+//! (consistent with q4 even where q4 is ill-conditioned), and the second
+//! branch `(q4 + pi, pi - q5, q6 + pi)` (Table 2). At `cos q5 = 0` (joints 4
+//! and 6 aligned) q4 keeps its current value and q6 takes the rest.
 //!
 //! # The iterative search (method [`IkMethod::Search`])
 //!
@@ -254,7 +254,8 @@ pub enum IkError {
         /// The final residual.
         residual: IkResidual,
     },
-    /// No branch could be brought within a joint's limits.
+    /// No branch could be brought within a joint's limits, or the iteration
+    /// ended held against one.
     #[error(
         "IK needs joint {joint} at {angle_rad:.6} rad, outside its limits [{lower_rad}, {upper_rad}] rad; {residual}"
     )]
@@ -449,13 +450,15 @@ fn arm_branches(g: &Geometry, w: &Vec3, p_wt: &Vec3, clamp: bool) -> (Branches<4
 fn wrist_branches(m: &Mat3, q4_now: f64) -> [[f64; 3]; 2] {
     let cos_b = m[(0, 1)].hypot(m[(1, 1)]);
     let b = m[(2, 1)].atan2(cos_b);
-    let (a, c) = if cos_b > WRIST_SINGULAR_COS {
-        ((-m[(0, 1)]).atan2(m[(1, 1)]), (-m[(2, 0)]).atan2(m[(2, 2)]))
+    let a = if cos_b > WRIST_SINGULAR_COS {
+        (-m[(0, 1)]).atan2(m[(1, 1)])
     } else {
-        // Ry(c) = Rx(b)^T Rz(a)^T m with a = q4_now.
-        let n = rot_x(b).transpose() * rot_z(q4_now).transpose() * m;
-        (q4_now, n[(0, 2)].atan2(n[(0, 0)]))
+        q4_now
     };
+    // q6 from the first row of Rz(a)^T m = Rx(b) Ry(c), (cos c, 0, sin c):
+    // consistent with a even where a is ill-conditioned (cos q5 ~ 0).
+    let (sa, ca) = a.sin_cos();
+    let c = (ca * m[(0, 2)] + sa * m[(1, 2)]).atan2(ca * m[(0, 0)] + sa * m[(1, 0)]);
     [
         [wrap_angle(a), wrap_angle(b), wrap_angle(c)],
         [wrap_angle(a + PI), wrap_angle(PI - b), wrap_angle(c + PI)],
@@ -565,7 +568,8 @@ struct Run {
     converged: bool,
     /// The search's last Process 1 had to clamp (target out of reach).
     clamped: bool,
-    /// A branch could not be brought within the limits: (joint, angle).
+    /// A branch could not be brought within the limits, or the last step was
+    /// clamped to one: (joint, angle wanted).
     limit_violation: Option<(usize, f64)>,
 }
 
@@ -591,6 +595,8 @@ fn iterate(
     let (lower, upper) = (model.lower_limits(), model.upper_limits());
     let mut q = *seed;
     let mut iterations = 0;
+    // The joint (and the angle it wanted) the last step clamped to a limit.
+    let mut held_at_limit = None;
     loop {
         let poses = forward_kinematics(model, &q);
         let (e_p, e_r) = residual(&poses.tool, target);
@@ -602,14 +608,19 @@ fn iterate(
             orientation_error_rad: e_r,
             converged,
             clamped: false,
-            limit_violation: None,
+            limit_violation: if converged { None } else { held_at_limit },
         };
         if converged || iterations == o.max_iterations {
             return run;
         }
         iterations += 1;
         match step(&poses, &q) {
-            Step::To(next) => q = bring_within_limits(&next, &lower, &upper),
+            Step::To(next) => {
+                held_at_limit = (0..6)
+                    .find(|&i| into_limits(next[i], lower[i], upper[i]).is_none())
+                    .map(|i| (i, next[i]));
+                q = bring_within_limits(&next, &lower, &upper);
+            }
             Step::Stuck => return run,
             Step::Limit(violation) => {
                 run.iterations = iterations;
