@@ -3,9 +3,12 @@
 //! Arm Using Dynamic Impedance", Robotics 15(4), 74.
 //!
 //! Layers (dependencies point one way): [`math`] -> [`model`] ->
-//! [`kinematics`] -> the rest.
+//! [`kinematics`] -> [`ik`], [`dynamics`] -> [`physics`] (the only user of
+//! Rapier) and [`control`] (never touches Rapier) -> [`scenario`] ->
+//! [`sim`] -> [`report`].
 
 pub mod dynamics;
+pub mod ik;
 pub mod kinematics;
 pub mod math;
 pub mod model;
