@@ -62,6 +62,33 @@ impl Pose {
     }
 }
 
+/// A force and a moment acting together. The holder names the point the
+/// moment is taken about and the axes both vectors are expressed in (for
+/// example "the pad on the wall, about the tool origin, tool axes").
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Wrench {
+    /// Force (N).
+    pub force: Vec3,
+    /// Moment about the holder's reference point (N m).
+    pub moment: Vec3,
+}
+
+impl Wrench {
+    /// No force, no moment.
+    pub fn zero() -> Self {
+        Self::default()
+    }
+
+    /// The same wrench (same reference point) with both vectors expressed in
+    /// other axes: `rotation` is `R_AB` and `self` is in B's axes.
+    pub fn rotated(&self, rotation: &Mat3) -> Wrench {
+        Wrench {
+            force: rotation * self.force,
+            moment: rotation * self.moment,
+        }
+    }
+}
+
 /// Rotation angle (rad) below which exp/log switch to their Taylor series.
 const SMALL_ANGLE_RAD: f64 = 1e-6;
 

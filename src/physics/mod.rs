@@ -1,0 +1,238 @@
+//! The simulated world: the arm as a Rapier multibody, the surfaces it can
+//! touch, the eraser's 35-point contact and the F/T sensor (issue 3).
+//!
+//! This module is the only user of rapier3d-f64 / parry3d-f64 and their glam
+//! types; everything crossing its boundary is the project's nalgebra types.
+//! The simulation loop calls it as sense ([`ArmSim::sensor_reading`],
+//! [`ArmSim::q`], [`ArmSim::v`]) -> control (elsewhere) -> actuate and
+//! integrate ([`ArmSim::step`]). Physics never calls control.
+
+mod arm;
+pub mod contact;
+pub mod sensor;
+pub mod surface;
+
+pub use arm::{ArmSim, StepReport};
+pub use contact::{ContactState, N_PAD_POINTS, pad_points_tool};
+pub use sensor::SensorParams;
+pub use surface::{Surface, SurfaceContact, Wall, WallParams};
+
+use rapier3d_f64::math::Vector as GVec;
+use serde::{Deserialize, Serialize};
+
+use crate::math::Vec3;
+
+/// Default physics time step (s).
+pub const DEFAULT_DT_S: f64 = 1e-4;
+
+/// Default bound on any pad point's penetration (m): beyond 1 cm (100x the
+/// 0.1 mm of a nominal 10 N press) the penalty contact is meaningless and
+/// the run stops with [`PhysicsError::Penetration`].
+pub const DEFAULT_MAX_PENETRATION_M: f64 = 0.01;
+
+/// Bound on any joint rate (rad/s): 33x the URDF's 3 rad/s limit. A faster
+/// joint means the simulation has run away.
+pub const MAX_JOINT_SPEED_RAD_S: f64 = 100.0;
+
+/// Integrator settings of the Rapier world.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PhysicsParams {
+    /// Time step (s), default 1e-4.
+    pub dt: f64,
+    /// Gravitational acceleration (m/s^2) along world -z, default 9.81.
+    pub gravity: f64,
+    /// Rapier's `num_solver_iterations` (its substeps), default 1. With no
+    /// Rapier contacts and no joint limits there is no constraint to iterate
+    /// on: 1 is exact for this arm (one-step accelerations match M^-1 (tau - h)
+    /// to 2e-14 at rest, 5.5e-7 with Rapier's default 4; RAPIER_NOTES).
+    pub solver_iterations: usize,
+}
+
+impl Default for PhysicsParams {
+    fn default() -> Self {
+        Self {
+            dt: DEFAULT_DT_S,
+            gravity: 9.81,
+            solver_iterations: 1,
+        }
+    }
+}
+
+impl PhysicsParams {
+    /// Checks `dt > 0`, gravity finite and non-negative, iterations >= 1.
+    pub fn validate(&self) -> Result<(), PhysicsError> {
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return Err(PhysicsError::InvalidScalar {
+                quantity: "physics.dt".into(),
+                value: self.dt,
+                requirement: "finite and > 0",
+            });
+        }
+        check_nonneg("physics.gravity", self.gravity)?;
+        if self.solver_iterations == 0 {
+            return Err(PhysicsError::InvalidScalar {
+                quantity: "physics.solver_iterations".into(),
+                value: 0.0,
+                requirement: ">= 1",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Contact-wide settings: the penetration bound and the sensor model.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ContactParams {
+    /// Penetration (m) of any pad point beyond which the run stops.
+    pub max_penetration_m: f64,
+    /// The F/T sensor model (ideal by default).
+    pub sensor: SensorParams,
+}
+
+impl Default for ContactParams {
+    fn default() -> Self {
+        Self {
+            max_penetration_m: DEFAULT_MAX_PENETRATION_M,
+            sensor: SensorParams::default(),
+        }
+    }
+}
+
+/// Why the physics could not be built or stepped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PhysicsError {
+    /// A scalar input outside its domain.
+    #[error("{quantity} = {value} is invalid: it must be {requirement}")]
+    InvalidScalar {
+        /// Which input (e.g. `wall.stiffness_n_per_m`, `tau_cmd[2]`).
+        quantity: String,
+        /// The value given.
+        value: f64,
+        /// What it must be.
+        requirement: &'static str,
+    },
+    /// A vector input outside its domain (a zero normal, a NaN point).
+    #[error("{quantity} = {value:?} is invalid: it must be {requirement}")]
+    InvalidVector {
+        /// Which input.
+        quantity: String,
+        /// The value given.
+        value: [f64; 3],
+        /// What it must be.
+        requirement: &'static str,
+    },
+    /// Rapier found a non-finite state and quarantined (disabled) a body.
+    #[error(
+        "Rapier quarantined body '{body}' (its state became non-finite) at t = {time_s} s, step {step}"
+    )]
+    Quarantined {
+        /// Simulated time after the failed step (s).
+        time_s: f64,
+        /// Index of the failed step (1 = the first).
+        step: u64,
+        /// URDF link names of the quarantined bodies, comma-separated.
+        body: String,
+    },
+    /// A joint angle or rate became non-finite, or a rate exceeded
+    /// [`MAX_JOINT_SPEED_RAD_S`] (a run-away that would otherwise overflow
+    /// inside Rapier, whose multibody step silently zeroes non-finite
+    /// accelerations: a frozen arm).
+    #[error(
+        "{quantity} = {value} is out of bounds (finite, |rate| <= {MAX_JOINT_SPEED_RAD_S} rad/s) at t = {time_s} s, step {step}"
+    )]
+    StateOutOfBounds {
+        /// Simulated time (s).
+        time_s: f64,
+        /// Index of the step that produced the state (0 = the initial state).
+        step: u64,
+        /// Which state entry (e.g. `v[3]`).
+        quantity: String,
+        /// Its value.
+        value: f64,
+    },
+    /// A pad point went deeper into a surface than the bound.
+    #[error(
+        "the pad penetrates a surface by {depth_m} m (limit {limit_m} m) at t = {time_s} s, step {step}"
+    )]
+    Penetration {
+        /// Simulated time (s).
+        time_s: f64,
+        /// Index of the step that produced the state (0 = the initial state).
+        step: u64,
+        /// Deepest penetration (m).
+        depth_m: f64,
+        /// The bound (m).
+        limit_m: f64,
+    },
+    /// `step` was called after an earlier error stopped the simulation.
+    #[error("the simulation stopped at step {step}: {reason}")]
+    Halted {
+        /// The step that failed.
+        step: u64,
+        /// The earlier error.
+        reason: String,
+    },
+    /// Rapier refused the multibody (should not happen for a serial chain).
+    #[error("cannot build the Rapier arm: {0}")]
+    Build(String),
+}
+
+/// Norm below which a direction (a normal, an axis) counts as zero.
+const MIN_DIRECTION_NORM: f64 = 1e-12;
+
+/// nalgebra -> glam.
+pub(crate) fn to_glam(v: &Vec3) -> GVec {
+    GVec::new(v.x, v.y, v.z)
+}
+
+/// Checks a scalar is finite and returns it.
+pub(crate) fn check_finite(quantity: &str, value: f64) -> Result<f64, PhysicsError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(PhysicsError::InvalidScalar {
+            quantity: quantity.to_string(),
+            value,
+            requirement: "finite",
+        })
+    }
+}
+
+/// Checks a scalar is finite and >= 0 (stiffness, damping, frequency, ...).
+pub(crate) fn check_nonneg(quantity: &str, value: f64) -> Result<f64, PhysicsError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(PhysicsError::InvalidScalar {
+            quantity: quantity.to_string(),
+            value,
+            requirement: "finite and >= 0",
+        })
+    }
+}
+
+/// Checks a vector is finite (and, if `direction`, not zero) and returns it.
+pub(crate) fn check_vector(
+    quantity: &str,
+    value: [f64; 3],
+    direction: bool,
+) -> Result<Vec3, PhysicsError> {
+    let v = Vec3::from(value);
+    let requirement = if direction {
+        "finite and non-zero"
+    } else {
+        "finite"
+    };
+    let ok = v.iter().all(|c| c.is_finite()) && (!direction || v.norm() > MIN_DIRECTION_NORM);
+    if ok {
+        Ok(v)
+    } else {
+        Err(PhysicsError::InvalidVector {
+            quantity: quantity.to_string(),
+            value,
+            requirement,
+        })
+    }
+}
