@@ -73,8 +73,8 @@ fn friction_curve_values() {
     assert!((friction_coefficient(&p, 0.005) - (0.2 + 0.001)).abs() < MU_TOL);
     // At v_dry: the static value 0.4 (+ 0.2 * 0.01).
     assert!((friction_coefficient(&p, 0.01) - 0.402).abs() < MU_TOL);
-    // Stribeck region, v = 0.05: 0.3 + 0.1 exp(-1.6) + 0.01, exp(-1.6) = 0.20189651799465538.
-    assert!((friction_coefficient(&p, 0.05) - (0.31 + 0.020189651799465538)).abs() < MU_TOL);
+    // Stribeck region, v = 0.05: 0.3 + 0.1 exp(-1.6) + 0.01, exp(-1.6) = 0.201_896_517_994_655_4.
+    assert!((friction_coefficient(&p, 0.05) - (0.31 + 0.020_189_651_799_465_54)).abs() < MU_TOL);
     // Fast: the kinetic value plus the viscous term, 0.3 + 0.2 * 1 (exp(-39.6) ~ 6e-18).
     assert!((friction_coefficient(&p, 1.0) - 0.5).abs() < MU_TOL);
     // Continuous through v_dry.
@@ -93,7 +93,7 @@ fn friction_opposes_sliding_relative_to_a_moving_surface() {
     let v_surface = Vec3::new(0.03, 0.02, 0.0);
     let v_point = Vec3::new(0.0, 0.02, 0.04);
     let f = point_force(&l, &contact(depth, n, v_surface), &v_point);
-    let mu = 0.31 + 0.020189651799465538; // mu(0.05), as above
+    let mu = 0.31 + 0.020_189_651_799_465_54; // mu(0.05), as above
     let expected_t = -Vec3::new(-0.03, 0.0, 0.04) / 0.05 * (f_n * mu);
     assert!((f - (n * f_n + expected_t)).norm() < FORCE_TOL_N, "{f:?}");
     // A pad at rest on a surface sliding along +x is dragged along +x.
