@@ -7,9 +7,13 @@
 //! Rapier) and [`control`] (never touches Rapier) -> [`scenario`] ->
 //! [`sim`] -> [`report`].
 
+pub mod control;
 pub mod dynamics;
 pub mod ik;
 pub mod kinematics;
 pub mod math;
 pub mod model;
 pub mod physics;
+pub mod report;
+pub mod scenario;
+pub mod sim;

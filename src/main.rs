@@ -1,1 +1,380 @@
-fn main() {}
+//! The `dynimp` command line: argument parsing and output only; every
+//! computation lives in the library.
+//!
+//! Exit codes: 0 success, 2 invalid input or usage, 1 a failure during a run.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, anyhow};
+use clap::{Parser, Subcommand};
+use serde_json::{Value, json};
+
+use dynimp::dynamics::{bias, gravity_torque, mass_matrix, rnea};
+use dynimp::ik::{self, IkMethod, IkOptions};
+use dynimp::kinematics::{forward_kinematics, tool_jacobian_from};
+use dynimp::math::{Pose, SplitMix64, Vec3, rpy_to_rot};
+use dynimp::model::{Arm, JointVec};
+use dynimp::report::{self, Provenance};
+use dynimp::scenario::Scenario;
+use dynimp::sim::{self, RunOptions};
+
+/// Default URDF of the paper's arm.
+const DEFAULT_URDF: &str = "assets/rpy6.urdf";
+
+#[derive(Parser)]
+#[command(
+    name = "dynimp",
+    version,
+    about = "Force-controlled contact simulation of a 6-DOF arm (Hosoyama & Huang 2026)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Simulate a scenario and write its trace, summary and resolved scenario.
+    Run {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// Output folder; default `runs/<scenario file stem>/`.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+        /// Keep every N-th physics step in trace.csv.
+        #[arg(long, default_value_t = 1)]
+        trace_every: usize,
+    },
+    /// Analytic dynamics and kinematics at one state, as JSON.
+    Dynamics {
+        /// URDF of the arm.
+        #[arg(long, default_value = DEFAULT_URDF)]
+        urdf: PathBuf,
+        /// Joint angles q1..q6 (rad), comma-separated.
+        #[arg(long, allow_hyphen_values = true)]
+        q: Option<String>,
+        /// Joint rates (rad/s); default zero.
+        #[arg(long, allow_hyphen_values = true)]
+        v: Option<String>,
+        /// Joint accelerations (rad/s^2); default zero.
+        #[arg(long, allow_hyphen_values = true)]
+        a: Option<String>,
+        /// Gravity magnitude (m/s^2), acting along -z.
+        #[arg(long, default_value_t = 9.81, allow_hyphen_values = true)]
+        gravity: f64,
+        /// Print N random states instead (one JSON object per line).
+        #[arg(long)]
+        random: Option<usize>,
+        /// Seed of the random states.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+    },
+    /// Inverse kinematics of one tool pose, as JSON.
+    Ik {
+        /// URDF of the arm.
+        #[arg(long, default_value = DEFAULT_URDF)]
+        urdf: PathBuf,
+        /// Tool position x,y,z (m, world).
+        #[arg(long, allow_hyphen_values = true)]
+        position: String,
+        /// Tool roll,pitch,yaw (rad, URDF convention R = Rz Ry Rx).
+        #[arg(long, allow_hyphen_values = true)]
+        rpy: String,
+        /// Seed joints q1..q6 (rad); default the zero pose.
+        #[arg(long, allow_hyphen_values = true)]
+        seed: Option<String>,
+        /// Method: `search` (the paper's) or `dls`.
+        #[arg(long, default_value = "search")]
+        method: String,
+    },
+}
+
+/// A failure with its exit code.
+struct Failure {
+    code: u8,
+    error: anyhow::Error,
+}
+
+impl Failure {
+    fn input(error: anyhow::Error) -> Self {
+        Self { code: 2, error }
+    }
+
+    fn run(error: anyhow::Error) -> Self {
+        Self { code: 1, error }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run {
+            scenario,
+            out,
+            quiet,
+            trace_every,
+        } => cmd_run(&scenario, out, quiet, trace_every),
+        Command::Dynamics {
+            urdf,
+            q,
+            v,
+            a,
+            gravity,
+            random,
+            seed,
+        } => cmd_dynamics(
+            &urdf,
+            q.as_deref(),
+            v.as_deref(),
+            a.as_deref(),
+            gravity,
+            random,
+            seed,
+        ),
+        Command::Ik {
+            urdf,
+            position,
+            rpy,
+            seed,
+            method,
+        } => cmd_ik(&urdf, &position, &rpy, seed.as_deref(), &method),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("error: {:#}", f.error);
+            ExitCode::from(f.code)
+        }
+    }
+}
+
+/// Parses `n` comma-separated finite numbers given to `--name`.
+fn parse_list(name: &str, text: &str, n: usize) -> Result<Vec<f64>, Failure> {
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|s| {
+            let s = s.trim();
+            let v: f64 = s
+                .parse()
+                .map_err(|_| anyhow!("--{name}: '{s}' is not a number"))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(anyhow!("--{name}: {s} is not finite"))
+            }
+        })
+        .collect::<Result<_, _>>()
+        .map_err(Failure::input)?;
+    if values.len() != n {
+        return Err(Failure::input(anyhow!(
+            "--{name}: expected {n} comma-separated numbers, got {} ('{text}')",
+            values.len()
+        )));
+    }
+    Ok(values)
+}
+
+fn parse_joints(name: &str, text: Option<&str>) -> Result<JointVec<6>, Failure> {
+    match text {
+        None => Ok(JointVec::zeros()),
+        Some(t) => Ok(JointVec::from_column_slice(&parse_list(name, t, 6)?)),
+    }
+}
+
+fn load_arm(path: &Path) -> Result<Arm, Failure> {
+    Arm::from_urdf_file(path)
+        .with_context(|| format!("--urdf {}", path.display()))
+        .map_err(Failure::input)
+}
+
+fn rows<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>) -> Value {
+    json!(
+        (0..R)
+            .map(|i| (0..C).map(|j| m[(i, j)]).collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    )
+}
+
+fn vec_json(v: &[f64]) -> Value {
+    json!(v)
+}
+
+/// The `dynamics` JSON object of one state.
+fn dynamics_json(
+    arm: &Arm,
+    q: &JointVec<6>,
+    v: &JointVec<6>,
+    a: &JointVec<6>,
+    gravity: f64,
+) -> Value {
+    let g_w = Vec3::new(0.0, 0.0, -gravity);
+    let poses = forward_kinematics(arm, q);
+    let h = bias(arm, q, v, &g_w);
+    json!({
+        "q": vec_json(q.as_slice()),
+        "v": vec_json(v.as_slice()),
+        "a": vec_json(a.as_slice()),
+        "mass_matrix": rows(&mass_matrix(arm, q)),
+        "gravity": vec_json(gravity_torque(arm, q, &g_w).as_slice()),
+        "bias": vec_json(h.as_slice()),
+        "tau": vec_json(rnea(arm, q, v, a, &g_w).as_slice()),
+        "friction": vec_json(arm.friction_torque(v).as_slice()),
+        "tool_position": vec_json(poses.tool.translation.as_slice()),
+        "tool_rotation": rows(&poses.tool.rotation),
+        "jacobian": rows(&tool_jacobian_from(&poses)),
+    })
+}
+
+fn cmd_dynamics(
+    urdf: &Path,
+    q: Option<&str>,
+    v: Option<&str>,
+    a: Option<&str>,
+    gravity: f64,
+    random: Option<usize>,
+    seed: u64,
+) -> Result<(), Failure> {
+    if !gravity.is_finite() {
+        return Err(Failure::input(anyhow!(
+            "--gravity: {gravity} is not finite"
+        )));
+    }
+    let arm = load_arm(urdf)?;
+    if let Some(n) = random {
+        let mut rng = SplitMix64::new(seed);
+        for _ in 0..n {
+            let mut sample = |lo: f64, hi: f64| JointVec::<6>::from_fn(|_, _| rng.range(lo, hi));
+            let pi = std::f64::consts::PI;
+            let (q, v, a) = (sample(-pi, pi), sample(-2.0, 2.0), sample(-5.0, 5.0));
+            println!("{}", dynamics_json(&arm, &q, &v, &a, gravity));
+        }
+        return Ok(());
+    }
+    let Some(q) = q else {
+        return Err(Failure::input(anyhow!(
+            "--q: required unless --random is given"
+        )));
+    };
+    let q = parse_joints("q", Some(q))?;
+    let v = parse_joints("v", v)?;
+    let a = parse_joints("a", a)?;
+    println!(
+        "{}",
+        serde_json::to_string_pretty(&dynamics_json(&arm, &q, &v, &a, gravity))
+            .expect("JSON of numbers")
+    );
+    Ok(())
+}
+
+fn cmd_ik(
+    urdf: &Path,
+    position: &str,
+    rpy: &str,
+    seed: Option<&str>,
+    method: &str,
+) -> Result<(), Failure> {
+    let arm = load_arm(urdf)?;
+    let p = parse_list("position", position, 3)?;
+    let r = parse_list("rpy", rpy, 3)?;
+    let seed = parse_joints("seed", seed)?;
+    let method: IkMethod = method
+        .parse()
+        .map_err(|_| Failure::input(anyhow!("--method: '{method}' is not one of search, dls")))?;
+    let target = Pose::new(
+        rpy_to_rot(&Vec3::new(r[0], r[1], r[2])),
+        Vec3::new(p[0], p[1], p[2]),
+    );
+    let sol = ik::solve(&arm, &target, &seed, method, &IkOptions::default())
+        .map_err(|e| Failure::input(anyhow!("pose unreachable: {e}")))?;
+    let out = json!({
+        "q": vec_json(sol.q.as_slice()),
+        "iterations": sol.iterations,
+        "position_error": sol.position_error_m,
+        "orientation_error": sol.orientation_error_rad,
+        "method": sol.method.to_string(),
+    });
+    println!(
+        "{}",
+        serde_json::to_string_pretty(&out).expect("JSON of numbers")
+    );
+    Ok(())
+}
+
+/// The git commit of the working directory's checkout, if any.
+fn git_commit() -> Option<String> {
+    let out = std::process::Command::new("git")
+        .args(["rev-parse", "HEAD"])
+        .output()
+        .ok()?;
+    out.status
+        .success()
+        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+}
+
+/// A progress bar on stderr when it is a terminal and output is not quiet.
+fn progress_bar(quiet: bool, label: &str) -> Option<impl Fn(f64) + '_> {
+    use std::io::{IsTerminal, Write};
+    (!quiet && std::io::stderr().is_terminal()).then(move || {
+        move |f: f64| {
+            let width = 40;
+            let done = ((f * width as f64) as usize).min(width);
+            eprint!(
+                "\r{label} [{}{}] {:3.0}%",
+                "#".repeat(done),
+                " ".repeat(width - done),
+                f * 100.0
+            );
+            let _ = std::io::stderr().flush();
+        }
+    })
+}
+
+fn cmd_run(
+    path: &Path,
+    out: Option<PathBuf>,
+    quiet: bool,
+    trace_every: usize,
+) -> Result<(), Failure> {
+    if trace_every == 0 {
+        return Err(Failure::input(anyhow!("--trace-every: must be at least 1")));
+    }
+    let scenario = Scenario::load(path).map_err(|e| Failure::input(e.into()))?;
+    let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&scenario.name));
+    let bar = progress_bar(quiet, &scenario.name);
+    let options = RunOptions {
+        trace_every,
+        progress: bar.as_ref().map(|b| b as &dyn Fn(f64)),
+    };
+    let output = sim::run(&scenario, &options).map_err(|e| Failure::run(e.into()))?;
+    if bar.is_some() {
+        eprintln!();
+    }
+    let provenance = Provenance {
+        scenario: scenario.name.clone(),
+        dynimp_version: env!("CARGO_PKG_VERSION").to_string(),
+        git_commit: git_commit(),
+    };
+    report::write_run(&dir, &scenario, &output, &provenance)
+        .with_context(|| format!("writing {}", dir.display()))
+        .map_err(Failure::run)?;
+    if !quiet {
+        let s = &output.summary;
+        let fy = s.metrics.get("Fy").expect("Fy is a channel");
+        let x = s.metrics.get("x").expect("x is a channel");
+        println!(
+            "{}: {} steps in {:.3} s; Fy max error after transient {:.3} N ({:.2} %), x error at end {:.2e} m -> {}",
+            scenario.name,
+            s.steps,
+            s.wall_time_s,
+            fy.max_abs_error_after_transient,
+            fy.max_abs_error_after_transient_pct.unwrap_or(f64::NAN),
+            x.final_error,
+            dir.display()
+        );
+    }
+    Ok(())
+}

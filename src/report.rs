@@ -54,13 +54,21 @@ pub fn write_trace_csv(output: &RunOutput, path: &Path) -> std::io::Result<()> {
 }
 
 /// Writes a run's files into `dir` atomically (replacing an existing `dir`).
-pub fn write_run(dir: &Path, scenario: &Scenario, output: &RunOutput, provenance: &Provenance) -> std::io::Result<()> {
+pub fn write_run(
+    dir: &Path,
+    scenario: &Scenario,
+    output: &RunOutput,
+    provenance: &Provenance,
+) -> std::io::Result<()> {
     let tmp = temporary_sibling(dir);
     let result = (|| {
         fs::create_dir_all(&tmp)?;
         fs::write(tmp.join("scenario.resolved.toml"), scenario.resolved_toml())?;
         write_trace_csv(output, &tmp.join("trace.csv"))?;
-        let summary = Summary { provenance, run: &output.summary };
+        let summary = Summary {
+            provenance,
+            run: &output.summary,
+        };
         let json = serde_json::to_string_pretty(&summary).map_err(std::io::Error::other)?;
         fs::write(tmp.join("summary.json"), json + "\n")?;
         if dir.exists() {
@@ -76,6 +84,9 @@ pub fn write_run(dir: &Path, scenario: &Scenario, output: &RunOutput, provenance
 
 /// A not-yet-existing folder beside `dir` for staging its contents.
 fn temporary_sibling(dir: &Path) -> PathBuf {
-    let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+    let name = dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
     dir.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
 }

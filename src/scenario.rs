@@ -22,9 +22,8 @@ use crate::control::{HybridAxes, HybridParams};
 use crate::ik::{self, IkOptions};
 use crate::math::{Mat3, Pose, Vec3, exp_so3};
 use crate::model::{Arm, JointVec};
-use crate::physics::PhysicsParams;
-use crate::physics::sensor::SensorParams;
 use crate::physics::surface::{FrictionParams, Wall, WallMotion, WallParams};
+use crate::physics::{ContactParams, PhysicsParams};
 use crate::sim::metrics::MetricsParams;
 
 /// Samples of the path checked with IK before a run.
@@ -52,7 +51,7 @@ pub struct TaskParams {
     /// Diagonal of S_m, moment-controlled tool rotation axes (default x, z).
     pub moment_axes: AxisMask,
     /// IK seed for the start configuration: picks the arm's branch (rad;
-    /// default (0, -0.6, 1.6, 0, 0.6, 0): shoulder forward, elbow up).
+    /// default (0, 0.2, -0.85, 0, -0.95, 0): upper arm leaning back, forearm forward, wrist bent -54 deg, away from the wrist singularity q2 + q3 = 0).
     pub start_seed_rad: [f64; 6],
 }
 
@@ -67,7 +66,7 @@ impl Default for TaskParams {
             force_ramp_s: 0.0,
             force_axes: [false, true, false],
             moment_axes: [true, false, true],
-            start_seed_rad: [0.0, -0.6, 1.6, 0.0, 0.6, 0.0],
+            start_seed_rad: [0.0, 0.2, -0.85, 0.0, -0.95, 0.0],
         }
     }
 }
@@ -125,8 +124,9 @@ pub struct ScenarioFile {
     pub wall: WallFile,
     /// Physics integration.
     pub physics: PhysicsParams,
-    /// The force/torque sensor model (ideal by default).
-    pub sensor: SensorParams,
+    /// Contact-wide settings: the penetration bound and the F/T sensor model
+    /// (ideal by default).
+    pub contact: ContactParams,
     /// Controller gains and rate.
     pub controller: HybridParams,
     /// Impedance mode and constants.
@@ -180,19 +180,30 @@ impl Scenario {
             value,
             message,
         };
-        let text = std::fs::read_to_string(path).map_err(|e| err("(file)", file_name.clone(), e.to_string()))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| err("(file)", file_name.clone(), e.to_string()))?;
         let file: ScenarioFile = toml::from_str(&text).map_err(|e| {
             let line = e.span().map(|s| text[..s.start].lines().count().max(1));
             let key = line.map_or("(file)".to_string(), |l| format!("(line {l})"));
-            let snippet = e.span().map(|s| text[s].trim().to_string()).unwrap_or_default();
+            let snippet = e
+                .span()
+                .map(|s| text[s].trim().to_string())
+                .unwrap_or_default();
             err(&key, snippet, e.message().replace('\n', " "))
         })?;
-        let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scenario".into());
+        let name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "scenario".into());
         Self::from_file(file, name, path)
     }
 
     /// Validates a parsed scenario.
-    pub fn from_file(file: ScenarioFile, name: String, path: &Path) -> Result<Scenario, ScenarioError> {
+    pub fn from_file(
+        file: ScenarioFile,
+        name: String,
+        path: &Path,
+    ) -> Result<Scenario, ScenarioError> {
         let file_name = path.display().to_string();
         let err = |key: &str, value: String, message: &str| ScenarioError {
             file: file_name.clone(),
@@ -205,7 +216,15 @@ impl Scenario {
                 return Err(err(key, v.to_string(), "must be a finite number"));
             }
             if v < 0.0 || (positive && v == 0.0) {
-                return Err(err(key, v.to_string(), if positive { "must be positive" } else { "must not be negative" }));
+                return Err(err(
+                    key,
+                    v.to_string(),
+                    if positive {
+                        "must be positive"
+                    } else {
+                        "must not be negative"
+                    },
+                ));
             }
             Ok(())
         };
@@ -225,10 +244,18 @@ impl Scenario {
         vec3("task.force_n", t.force_n)?;
         vec3("task.moment_n_m", t.moment_n_m)?;
         if !t.start_seed_rad.iter().all(|x| x.is_finite()) {
-            return Err(err("task.start_seed_rad", format!("{:?}", t.start_seed_rad), "must be finite"));
+            return Err(err(
+                "task.start_seed_rad",
+                format!("{:?}", t.start_seed_rad),
+                "must be finite",
+            ));
         }
         num("physics.dt", file.physics.dt, true)?;
-        num("controller.control_dt_s", file.controller.control_dt_s, true)?;
+        num(
+            "controller.control_dt_s",
+            file.controller.control_dt_s,
+            true,
+        )?;
         let ratio = file.controller.control_dt_s / file.physics.dt;
         if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-6 {
             return Err(err(
@@ -242,29 +269,53 @@ impl Scenario {
             num(&format!("metrics.late_window_s[{i}]"), w, false)?;
         }
         if file.metrics.late_window_s[0] > file.metrics.late_window_s[1] {
-            return Err(err("metrics.late_window_s", format!("{:?}", file.metrics.late_window_s), "start after end"));
+            return Err(err(
+                "metrics.late_window_s",
+                format!("{:?}", file.metrics.late_window_s),
+                "start after end",
+            ));
         }
-        file.controller.validate().map_err(|(k, v)| err(&k, v.to_string(), "must be finite and not negative"))?;
-        file.impedance.validate().map_err(|(k, v)| err(&k, v.to_string(), "must be finite and not negative"))?;
+        file.controller
+            .validate()
+            .map_err(|(k, v)| err(&k, v.to_string(), "must be finite and not negative"))?;
+        file.impedance
+            .validate()
+            .map_err(|(k, v)| err(&k, v.to_string(), "must be finite and not negative"))?;
 
-        let urdf = file.urdf.clone().unwrap_or_else(|| "assets/rpy6.urdf".to_string());
-        let arm = Arm::from_urdf_file(&urdf).map_err(|e| err("urdf", urdf.clone(), &e.to_string()))?;
+        let urdf = file
+            .urdf
+            .clone()
+            .unwrap_or_else(|| "assets/rpy6.urdf".to_string());
+        let arm =
+            Arm::from_urdf_file(&urdf).map_err(|e| err("urdf", urdf.clone(), &e.to_string()))?;
 
         // The wall through the path's start, tilted about an axis through it.
         let w = &file.wall;
         num("wall.offset_m", w.offset_m.abs(), false)?;
         let normal = vec3("wall.normal", w.normal)?;
         if normal.norm() < 1e-9 {
-            return Err(err("wall.normal", format!("{:?}", w.normal), "must not be zero"));
+            return Err(err(
+                "wall.normal",
+                format!("{:?}", w.normal),
+                "must not be zero",
+            ));
         }
         let normal = normal.normalize();
         let tilt_axis = vec3("wall.tilt_axis", w.tilt_axis)?;
         num("wall.tilt_deg", w.tilt_deg.abs(), false)?;
         if w.tilt_deg != 0.0 && tilt_axis.norm() < 1e-9 {
-            return Err(err("wall.tilt_axis", format!("{:?}", w.tilt_axis), "must not be zero when the wall is tilted"));
+            return Err(err(
+                "wall.tilt_axis",
+                format!("{:?}", w.tilt_axis),
+                "must not be zero when the wall is tilted",
+            ));
         }
         let tilt_rad = w.tilt_deg.to_radians();
-        let tilt = if tilt_rad == 0.0 { Mat3::identity() } else { exp_so3(&(tilt_axis.normalize() * tilt_rad)) };
+        let tilt = if tilt_rad == 0.0 {
+            Mat3::identity()
+        } else {
+            exp_so3(&(tilt_axis.normalize() * tilt_rad))
+        };
         let surface_point = start - normal * w.offset_m;
         let wall = WallParams {
             point_m: surface_point.into(),
@@ -282,7 +333,9 @@ impl Scenario {
         // The flush posture: the untilted flush posture (tool +y = -normal,
         // tool x = world x projected) rotated with the wall.
         let y_t = -normal;
-        let x_t = (Vec3::x() - y_t * y_t.x).try_normalize(1e-9).unwrap_or_else(|| Vec3::z().cross(&y_t).normalize());
+        let x_t = (Vec3::x() - y_t * y_t.x)
+            .try_normalize(1e-9)
+            .unwrap_or_else(|| Vec3::z().cross(&y_t).normalize());
         let flush = Mat3::from_columns(&[x_t, y_t, x_t.cross(&y_t)]);
         let task_rotation = tilt * flush;
 
@@ -291,29 +344,59 @@ impl Scenario {
         let seed = JointVec::<6>::from(t.start_seed_rad);
         let start_pose = Pose::new(task_rotation, start);
         let unreachable = |key: &str, time: f64, p: &Vec3, e: &dyn std::fmt::Display| {
-            err(key, format!("{:?}", [p.x, p.y, p.z]), &format!("tool pose at t = {time} s is unreachable: {e}"))
+            err(
+                key,
+                format!("{:?}", [p.x, p.y, p.z]),
+                &format!("tool pose at t = {time} s is unreachable: {e}"),
+            )
         };
-        let q0 = ik::solve(&arm, &start_pose, &seed, file.controller.ik_method, &options)
-            .map_err(|e| unreachable("task.start_m", 0.0, &start, &e))?
-            .q;
+        let q0 = ik::solve(
+            &arm,
+            &start_pose,
+            &seed,
+            file.controller.ik_method,
+            &options,
+        )
+        .map_err(|e| unreachable("task.start_m", 0.0, &start, &e))?
+        .q;
         let mut q = q0;
         for k in 1..PATH_CHECK_SAMPLES {
             let s = k as f64 / (PATH_CHECK_SAMPLES - 1) as f64;
             let p = start + (end - start) * s;
-            q = ik::solve(&arm, &Pose::new(task_rotation, p), &q, file.controller.ik_method, &options)
-                .map_err(|e| unreachable("task.end_m", s * t.duration_s, &p, &e))?
-                .q;
+            q = ik::solve(
+                &arm,
+                &Pose::new(task_rotation, p),
+                &q,
+                file.controller.ik_method,
+                &options,
+            )
+            .map_err(|e| unreachable("task.end_m", s * t.duration_s, &p, &e))?
+            .q;
         }
         // The wall's surface must be within reach of the pad from the start.
         let contact_point = start - tilt * normal * w.offset_m;
-        ik::solve(&arm, &Pose::new(task_rotation, contact_point), &q0, file.controller.ik_method, &options).map_err(
-            |e| err("wall.offset_m", w.offset_m.to_string(), &format!("the pad never reaches the wall: {e}")),
-        )?;
+        ik::solve(
+            &arm,
+            &Pose::new(task_rotation, contact_point),
+            &q0,
+            file.controller.ik_method,
+            &options,
+        )
+        .map_err(|e| {
+            err(
+                "wall.offset_m",
+                w.offset_m.to_string(),
+                &format!("the pad never reaches the wall: {e}"),
+            )
+        })?;
 
         Ok(Scenario {
             name,
             path: path.to_path_buf(),
-            axes: HybridAxes { force: t.force_axes, moment: t.moment_axes },
+            axes: HybridAxes {
+                force: t.force_axes,
+                moment: t.moment_axes,
+            },
             file,
             arm,
             wall,
@@ -328,7 +411,11 @@ impl Scenario {
         let s = (t / task.duration_s).clamp(0.0, 1.0);
         let start = Vec3::from(task.start_m);
         let p = start + (Vec3::from(task.end_m) - start) * s;
-        let ramp = if task.force_ramp_s > 0.0 { (t / task.force_ramp_s).clamp(0.0, 1.0) } else { 1.0 };
+        let ramp = if task.force_ramp_s > 0.0 {
+            (t / task.force_ramp_s).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
         crate::control::TaskTarget {
             pose: Pose::new(self.task_rotation, p),
             force_tool: Vec3::from(task.force_n) * ramp,

@@ -89,7 +89,11 @@ fn default_s_floor() -> f64 {
 
 impl Default for ImpedanceParams {
     fn default() -> Self {
-        ImpedanceParams::Fixed { stiffness: table5_stiffness(), damping: table5_damping(), inertia: table5_inertia() }
+        ImpedanceParams::Fixed {
+            stiffness: table5_stiffness(),
+            damping: table5_damping(),
+            inertia: table5_inertia(),
+        }
     }
 }
 
@@ -107,19 +111,36 @@ impl ImpedanceParams {
     /// Returns the offending key and value.
     pub fn validate(&self) -> Result<(), (String, f64)> {
         let check = |key: String, v: f64, positive: bool| {
-            if !v.is_finite() || v < 0.0 || (positive && v == 0.0) { Err((key, v)) } else { Ok(()) }
+            if !v.is_finite() || v < 0.0 || (positive && v == 0.0) {
+                Err((key, v))
+            } else {
+                Ok(())
+            }
         };
         match self {
             ImpedanceParams::None => Ok(()),
-            ImpedanceParams::Fixed { stiffness, damping, inertia } => {
-                for (name, values) in [("stiffness", stiffness), ("damping", damping), ("inertia", inertia)] {
+            ImpedanceParams::Fixed {
+                stiffness,
+                damping,
+                inertia,
+            } => {
+                for (name, values) in [
+                    ("stiffness", stiffness),
+                    ("damping", damping),
+                    ("inertia", inertia),
+                ] {
                     for (i, &v) in values.iter().enumerate() {
                         check(format!("impedance.{name}[{i}]"), v, false)?;
                     }
                 }
                 Ok(())
             }
-            ImpedanceParams::Dynamic { design_gain, zeta, omega_n, s_floor } => {
+            ImpedanceParams::Dynamic {
+                design_gain,
+                zeta,
+                omega_n,
+                s_floor,
+            } => {
                 check("impedance.design_gain".into(), *design_gain, true)?;
                 check("impedance.zeta".into(), *zeta, true)?;
                 check("impedance.omega_n".into(), *omega_n, true)?;
@@ -174,7 +195,11 @@ impl Impedance {
     /// A filter at rest acting on the `active` axes.
     pub fn new(params: ImpedanceParams, active: [bool; TASK_AXES]) -> Self {
         let (k, c, m) = match &params {
-            ImpedanceParams::Fixed { stiffness, damping, inertia } => (*stiffness, *damping, *inertia),
+            ImpedanceParams::Fixed {
+                stiffness,
+                damping,
+                inertia,
+            } => (*stiffness, *damping, *inertia),
             _ => ([0.0; TASK_AXES], [0.0; TASK_AXES], [0.0; TASK_AXES]),
         };
         Self {
@@ -198,16 +223,30 @@ impl Impedance {
 
     /// Current K_i, C_i, M_i per axis (0 on inactive axes and in mode `none`).
     pub fn coefficients(&self) -> ([f64; TASK_AXES], [f64; TASK_AXES], [f64; TASK_AXES]) {
-        let mask = |v: [f64; TASK_AXES]| std::array::from_fn(|i| if self.active[i] { v[i] } else { 0.0 });
+        let mask =
+            |v: [f64; TASK_AXES]| std::array::from_fn(|i| if self.active[i] { v[i] } else { 0.0 });
         (mask(self.k), mask(self.c), mask(self.m))
     }
 
     /// Advances the filter by `dt` (s) with the error `f_err` (N or N m per
     /// task axis) and, in dynamic mode, the raw `s_raw = D J^T a`. Returns the
     /// displacement `x_e` (m or rad per task axis; 0 on inactive axes).
-    pub fn update(&mut self, f_err: &[f64; TASK_AXES], s_raw: &[f64; TASK_AXES], dt: f64) -> [f64; TASK_AXES] {
+    // Several per-axis arrays are indexed together: a range loop reads best.
+    #[allow(clippy::needless_range_loop)]
+    pub fn update(
+        &mut self,
+        f_err: &[f64; TASK_AXES],
+        s_raw: &[f64; TASK_AXES],
+        dt: f64,
+    ) -> [f64; TASK_AXES] {
         self.updates += 1;
-        if let ImpedanceParams::Dynamic { design_gain, zeta, omega_n, s_floor } = self.params {
+        if let ImpedanceParams::Dynamic {
+            design_gain,
+            zeta,
+            omega_n,
+            s_floor,
+        } = self.params
+        {
             for i in 0..TASK_AXES {
                 let s = if s_raw[i].abs() < s_floor {
                     if self.active[i] {
@@ -297,17 +336,31 @@ mod tests {
         // a second-order step response with the poles (zeta, wn).
         let (kd, zeta, wn) = (4e5, 0.5, 50.0);
         let s = 0.05;
-        let params = ImpedanceParams::Dynamic { design_gain: kd, zeta, omega_n: wn, s_floor: 1e-3 };
+        let params = ImpedanceParams::Dynamic {
+            design_gain: kd,
+            zeta,
+            omega_n: wn,
+            s_floor: 1e-3,
+        };
         let mut imp = Impedance::new(params, [false, true, false, false, false, false]);
         let f = 10.0;
         let x_inf = f / (kd * s);
         let dt = 1e-5;
         let wd = wn * (1.0 - zeta * zeta).sqrt();
         for k in 1..=40000 {
-            let x = imp.update(&[0.0, f, 0.0, 0.0, 0.0, 0.0], &[0.0, s, 0.0, 0.0, 0.0, 0.0], dt)[1];
+            let x = imp.update(
+                &[0.0, f, 0.0, 0.0, 0.0, 0.0],
+                &[0.0, s, 0.0, 0.0, 0.0, 0.0],
+                dt,
+            )[1];
             let t = k as f64 * dt;
-            let exact = x_inf * (1.0 - (-zeta * wn * t).exp() * ((wd * t).cos() + zeta * wn / wd * (wd * t).sin()));
-            assert!((x - exact).abs() < STEP_RESPONSE_TOL_M * x_inf, "t = {t}: {x} vs {exact}");
+            let exact = x_inf
+                * (1.0
+                    - (-zeta * wn * t).exp() * ((wd * t).cos() + zeta * wn / wd * (wd * t).sin()));
+            assert!(
+                (x - exact).abs() < STEP_RESPONSE_TOL_M * x_inf,
+                "t = {t}: {x} vs {exact}"
+            );
         }
         let (k, c, m) = imp.coefficients();
         assert!((k[1] - kd * s).abs() < 1e-9);
@@ -317,7 +370,12 @@ mod tests {
 
     #[test]
     fn dynamic_floor_is_counted() {
-        let params = ImpedanceParams::Dynamic { design_gain: 1e5, zeta: 0.7, omega_n: 50.0, s_floor: 0.01 };
+        let params = ImpedanceParams::Dynamic {
+            design_gain: 1e5,
+            zeta: 0.7,
+            omega_n: 50.0,
+            s_floor: 0.01,
+        };
         let mut imp = Impedance::new(params, [false, true, false, false, false, false]);
         imp.update(&[0.0; TASK_AXES], &[0.0, 0.001, 0.0, 0.0, 0.0, 0.0], 1e-4);
         imp.update(&[0.0; TASK_AXES], &[0.0, -0.02, 0.0, 0.0, 0.0, 0.0], 1e-4);

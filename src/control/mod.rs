@@ -10,26 +10,42 @@
 //! impedance of Section 4 on the force- and moment-controlled axes:
 //!
 //! ```text
-//! e_p     = R_ref^T (p_ref - p)                      position error, task axes
-//! p_hat   = p + R_ref (S_p e_p + S_f x_e,lin)         virtual target position
+//! e_p     = p_ref - p                                position error, world axes
+//! p_hat   = p + S_p e_p + R_ref S_f x_e,lin           virtual target position
 //! E       = R_ref^T R = R_free R_ctrl                 posture decomposition (posture.rs)
 //! R_hat   = R_ref R_free(angles_free + S_m x_e,rot)   virtual target posture
 //! q_hat   = IK(p_hat, R_hat)                          warm-started at the last q_hat
-//! tau_po  = Kp e + Ki int(e) + Kd e',  e = q_hat - q  joint PID (Section 3.1)
+//! tau_po  = Kp e + Ki int(e) + Kd (q_ff' - q')       joint PID (Section 3.1), e = q_hat - q
+//! q_ff'   = J^-1 [S_p p_ref'; 0]                      reference velocity, fed forward
 //! f_err   = S_f (f_ref - f),  m_err = S_m (m_ref - m) tool axes
 //! tau_f   = J_v^T R (Kfp f_err + Kfi int(f_err))      Section 3.3
 //! tau_m   = J_w^T R (Kmp m_err + Kmi int(m_err))
 //! tau     = tau_po + tau_f + tau_m + g(q)
 //! ```
 //!
-//! `R_ref` is the task frame: the reference posture of the tool, whose axes
-//! are also the axes of the switch matrices. `R`, `p` are the measured tool
+//! `R_ref` is the reference posture of the tool (flush with the surface);
+//! the force and moment switches `S_f`, `S_m` act in its (tool) axes, the
+//! position switch `S_p = I - S_f` in world axes, because the position
+//! references do not tilt with the wall (for the untilted wall both are the
+//! same). `R`, `p` are the measured tool
 //! posture and position (forward kinematics of the measured joints), `f`, `m`
 //! the sensor's reading (the wrench the pad exerts on the surface, about the
 //! tool origin, tool axes), and `J_v`, `J_w` the linear and angular rows of
 //! the tool Jacobian in world axes. `g(q)` is the nominal gravity torque: a
 //! project addition (the paper's Equation for tau has no gravity term), on
 //! by default and switchable.
+//!
+//! Two project choices differ from the paper's literal law, both because the
+//! literal form is unstable here:
+//! - The PID's derivative acts on the measured joint rates with the
+//!   reference's velocity fed forward, `Kd (q_ff' - q')`, instead of on
+//!   `d/dt (q_hat - q)`. With the free axes following the measurement,
+//!   `q_hat - q` is an oblique projection of the joint error: the literal
+//!   derivative leaves the free directions undamped and, together with the
+//!   non-symmetric joint-space stiffness `Kp J^-1 S J`, made the arm flutter
+//!   and diverge within 20 ms even in free space (the kinematic instability
+//!   of joint-space hybrid control).
+//! - Gravity compensation (above).
 //!
 //! Dynamic impedance needs the joint accelerations `a`: they are estimated
 //! here from the measured joint rates by a backward difference at the control
@@ -117,13 +133,13 @@ pub struct HybridParams {
 impl Default for HybridParams {
     fn default() -> Self {
         Self {
-            kp: [3000.0, 3000.0, 2000.0, 300.0, 300.0, 200.0],
-            ki: [3.0e4, 3.0e4, 2.0e4, 3000.0, 3000.0, 2000.0],
-            kd: [60.0, 60.0, 40.0, 4.0, 4.0, 3.0],
-            force_kp: 1.0,
-            force_ki: 50.0,
-            moment_kp: 1.0,
-            moment_ki: 50.0,
+            kp: [6000.0, 6000.0, 4000.0, 600.0, 600.0, 400.0],
+            ki: [1.5e5, 1.5e5, 1.0e5, 1.5e4, 1.5e4, 1.0e4],
+            kd: [180.0, 180.0, 120.0, 12.0, 12.0, 9.0],
+            force_kp: 4.0,
+            force_ki: 800.0,
+            moment_kp: 160.0,
+            moment_ki: 4000.0,
             gravity_compensation: true,
             accel_filter_hz: 100.0,
             ik_method: IkMethod::Search,
@@ -153,7 +169,10 @@ impl HybridParams {
                 return Err((format!("controller.{name}"), g));
             }
         }
-        for (name, v) in [("accel_filter_hz", self.accel_filter_hz), ("control_dt_s", self.control_dt_s)] {
+        for (name, v) in [
+            ("accel_filter_hz", self.accel_filter_hz),
+            ("control_dt_s", self.control_dt_s),
+        ] {
             if !v.is_finite() || v <= 0.0 {
                 return Err((format!("controller.{name}"), v));
             }
@@ -209,7 +228,7 @@ pub struct HybridController {
     impedance: Impedance,
     // State.
     q_hat: Option<JointVec<6>>,
-    prev_error: Option<JointVec<6>>,
+    prev_target_position: Option<Vec3>,
     joint_integral: JointVec<6>,
     force_integral: Vec3,
     moment_integral: Vec3,
@@ -226,18 +245,31 @@ impl HybridController {
     /// A controller at rest, updated every `params.control_dt_s`.
     /// `gravity_w` is the gravity it compensates (m/s^2, world). Parameters
     /// must have passed their `validate`.
-    pub fn new(model: &Arm, params: HybridParams, impedance: ImpedanceParams, axes: HybridAxes, gravity_w: Vec3) -> Self {
-        let active = std::array::from_fn(|i| if i < 3 { axes.force[i] } else { axes.moment[i - 3] });
+    pub fn new(
+        model: &Arm,
+        params: HybridParams,
+        impedance: ImpedanceParams,
+        axes: HybridAxes,
+        gravity_w: Vec3,
+    ) -> Self {
+        let control_dt = params.control_dt_s;
+        let active = std::array::from_fn(|i| {
+            if i < 3 {
+                axes.force[i]
+            } else {
+                axes.moment[i - 3]
+            }
+        });
         Self {
             model: model.clone(),
             params,
             axes,
             ik_options: IkOptions::default(),
             gravity_w,
-            dt: params.control_dt_s,
+            dt: control_dt,
             impedance: Impedance::new(impedance, active),
             q_hat: None,
-            prev_error: None,
+            prev_target_position: None,
             joint_integral: JointVec::zeros(),
             force_integral: Vec3::zeros(),
             moment_integral: Vec3::zeros(),
@@ -253,7 +285,11 @@ impl HybridController {
     /// Impedance coefficients at the last update.
     pub fn output(&self) -> HybridOutput {
         let (stiffness, damping, inertia) = self.impedance.coefficients();
-        HybridOutput { stiffness, damping, inertia }
+        HybridOutput {
+            stiffness,
+            damping,
+            inertia,
+        }
     }
 
     /// Diagnostics so far.
@@ -294,8 +330,14 @@ impl Controller for HybridController {
         let r_ref: Mat3 = target.pose.rotation;
 
         // Force and moment errors (tool axes), Section 3.3.
-        let f_err = select(&self.axes.force, &(target.force_tool - sensors.wrench_tool.force));
-        let m_err = select(&self.axes.moment, &(target.moment_tool - sensors.wrench_tool.moment));
+        let f_err = select(
+            &self.axes.force,
+            &(target.force_tool - sensors.wrench_tool.force),
+        );
+        let m_err = select(
+            &self.axes.moment,
+            &(target.moment_tool - sensors.wrench_tool.moment),
+        );
 
         // Impedance displacement on the force- and moment-controlled axes.
         self.estimate_acceleration(&sensors.v);
@@ -317,12 +359,27 @@ impl Controller for HybridController {
         let (x_lin, x_rot) = split(&self.impedance.update(&err6, &s_raw, self.dt));
 
         // Virtual target (Section 3.2): free axes follow the measurement.
-        let e_p = r_ref.transpose() * (target.pose.translation - p);
-        let p_hat = p + r_ref * (select_complement(&self.axes.force, &e_p) + select(&self.axes.force, &x_lin));
+        // Position switches act in world (= task) axes, since the position
+        // references do not tilt with the wall; the impedance displacement
+        // acts along the force axes of the task frame.
+        let e_p = target.pose.translation - p;
+        let p_hat = p
+            + select_complement(&self.axes.force, &e_p)
+            + r_ref * select(&self.axes.force, &x_lin);
         let free = free_angles(&(r_ref.transpose() * r), &self.axes.moment);
-        let r_hat = r_ref * free_rotation(&(free + select(&self.axes.moment, &x_rot)), &self.axes.moment);
+        let r_hat = r_ref
+            * free_rotation(
+                &(free + select(&self.axes.moment, &x_rot)),
+                &self.axes.moment,
+            );
         let seed = self.q_hat.unwrap_or(*q);
-        let q_hat = match ik::solve(&self.model, &Pose::new(r_hat, p_hat), &seed, self.params.ik_method, &self.ik_options) {
+        let q_hat = match ik::solve(
+            &self.model,
+            &Pose::new(r_hat, p_hat),
+            &seed,
+            self.params.ik_method,
+            &self.ik_options,
+        ) {
             Ok(sol) => {
                 self.ik_iterations += sol.iterations as u64;
                 self.ik_max_iterations = self.ik_max_iterations.max(sol.iterations);
@@ -337,25 +394,40 @@ impl Controller for HybridController {
 
         // Joint PID on the virtual target (Section 3.1).
         let e = JointVec::<6>::from_fn(|i, _| wrap_angle(q_hat[i] - q[i]));
-        let e_dot = self.prev_error.map_or(JointVec::zeros(), |prev| (e - prev) / self.dt);
-        self.prev_error = Some(e);
+        // Derivative on the measurement with the reference's velocity fed
+        // forward: e' ~ q_ff' - q', q_ff' = J^-1 [S_p-part of p_ref'; 0].
+        let p_ref_dot = self.prev_target_position.map_or(Vec3::zeros(), |prev| {
+            (target.pose.translation - prev) / self.dt
+        });
+        self.prev_target_position = Some(target.pose.translation);
+        let v_ff = select_complement(&self.axes.force, &p_ref_dot);
+        let twist = nalgebra::Vector6::new(v_ff.x, v_ff.y, v_ff.z, 0.0, 0.0, 0.0);
+        let q_ff_dot = jacobian.lu().solve(&twist).unwrap_or_else(JointVec::zeros);
+        let e_dot = q_ff_dot - sensors.v;
         self.joint_integral += e * self.dt;
         let pid = |i: usize| {
-            self.params.kp[i] * e[i] + self.params.ki[i] * self.joint_integral[i] + self.params.kd[i] * e_dot[i]
+            self.params.kp[i] * e[i]
+                + self.params.ki[i] * self.joint_integral[i]
+                + self.params.kd[i] * e_dot[i]
         };
         let tau_po = JointVec::<6>::from_fn(|i, _| pid(i));
 
         // Force and moment PI through J^T (Section 3.3).
         self.force_integral += f_err * self.dt;
         self.moment_integral += m_err * self.dt;
-        let f_cmd_w = r * (f_err * self.params.force_kp + self.force_integral * self.params.force_ki);
-        let m_cmd_w = r * (m_err * self.params.moment_kp + self.moment_integral * self.params.moment_ki);
+        let f_cmd_w =
+            r * (f_err * self.params.force_kp + self.force_integral * self.params.force_ki);
+        let m_cmd_w =
+            r * (m_err * self.params.moment_kp + self.moment_integral * self.params.moment_ki);
         let j_v = jacobian.fixed_rows::<3>(0);
         let j_w = jacobian.fixed_rows::<3>(3);
         let tau_fm = j_v.transpose() * f_cmd_w + j_w.transpose() * m_cmd_w;
 
-        let tau_g =
-            if self.params.gravity_compensation { gravity_torque(&self.model, q, &self.gravity_w) } else { JointVec::zeros() };
+        let tau_g = if self.params.gravity_compensation {
+            gravity_torque(&self.model, q, &self.gravity_w)
+        } else {
+            JointVec::zeros()
+        };
         tau_po + tau_fm + tau_g
     }
 }

@@ -90,7 +90,9 @@ pub fn free_rotation(angles: &Vec3, free: &AxisMask) -> Mat3 {
     decomposition_order(free)
         .iter()
         .filter(|&&axis| free[axis])
-        .fold(Mat3::identity(), |acc, &axis| acc * elementary_rotation(axis, angles[axis]))
+        .fold(Mat3::identity(), |acc, &axis| {
+            acc * elementary_rotation(axis, angles[axis])
+        })
 }
 
 #[cfg(test)]
@@ -101,15 +103,28 @@ mod tests {
     /// Round-trip tolerance of the decompositions (rad).
     const DECOMPOSITION_TOL_RAD: f64 = 1e-12;
 
-    const ALL_ORDERS: [[usize; 3]; 6] = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
+    const ALL_ORDERS: [[usize; 3]; 6] = [
+        [0, 1, 2],
+        [0, 2, 1],
+        [1, 0, 2],
+        [1, 2, 0],
+        [2, 0, 1],
+        [2, 1, 0],
+    ];
 
     #[test]
     fn tait_bryan_round_trips_for_every_order() {
         let mut rng = SplitMix64::new(3);
         for order in ALL_ORDERS {
             for _ in 0..200 {
-                let (a, b, c) = (rng.range(-3.0, 3.0), rng.range(-1.5, 1.5), rng.range(-3.0, 3.0));
-                let r = elementary_rotation(order[0], a) * elementary_rotation(order[1], b) * elementary_rotation(order[2], c);
+                let (a, b, c) = (
+                    rng.range(-3.0, 3.0),
+                    rng.range(-1.5, 1.5),
+                    rng.range(-3.0, 3.0),
+                );
+                let r = elementary_rotation(order[0], a)
+                    * elementary_rotation(order[1], b)
+                    * elementary_rotation(order[2], c);
                 let [a2, b2, c2] = tait_bryan(&r, order);
                 assert!((a2 - a).abs() < DECOMPOSITION_TOL_RAD, "{order:?}");
                 assert!((b2 - b).abs() < DECOMPOSITION_TOL_RAD, "{order:?}");
@@ -124,11 +139,19 @@ mod tests {
         let free: AxisMask = [true, false, true];
         let mut rng = SplitMix64::new(11);
         for _ in 0..500 {
-            let w = Vec3::new(rng.range(-0.5, 0.5), rng.range(-0.5, 0.5), rng.range(-0.5, 0.5));
+            let w = Vec3::new(
+                rng.range(-0.5, 0.5),
+                rng.range(-0.5, 0.5),
+                rng.range(-0.5, 0.5),
+            );
             let e = exp_so3(&w);
             let r_free = free_rotation(&free_angles(&e, &free), &free);
             let residual = log_so3(&(r_free.transpose() * e));
-            assert!(residual.x.abs() < DECOMPOSITION_TOL_RAD && residual.z.abs() < DECOMPOSITION_TOL_RAD, "{residual:?}");
+            assert!(
+                residual.x.abs() < DECOMPOSITION_TOL_RAD
+                    && residual.z.abs() < DECOMPOSITION_TOL_RAD,
+                "{residual:?}"
+            );
         }
     }
 

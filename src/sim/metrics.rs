@@ -4,10 +4,14 @@
 use serde::{Deserialize, Serialize};
 
 /// Names of the twelve metric channels, in order.
-pub const CHANNELS: [&str; 12] = ["x", "y", "z", "roll", "pitch", "yaw", "Fx", "Fy", "Fz", "Mx", "My", "Mz"];
+pub const CHANNELS: [&str; 12] = [
+    "x", "y", "z", "roll", "pitch", "yaw", "Fx", "Fy", "Fz", "Mx", "My", "Mz",
+];
 
 /// Units of the channels' errors, in order.
-pub const CHANNEL_UNITS: [&str; 12] = ["m", "m", "m", "deg", "deg", "deg", "N", "N", "N", "N m", "N m", "N m"];
+pub const CHANNEL_UNITS: [&str; 12] = [
+    "m", "m", "m", "deg", "deg", "deg", "N", "N", "N", "N m", "N m", "N m",
+];
 
 /// Metric windows: the scenario's `[metrics]` table.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -22,7 +26,10 @@ pub struct MetricsParams {
 
 impl Default for MetricsParams {
     fn default() -> Self {
-        Self { transient_s: 0.05, late_window_s: [0.5, 0.8] }
+        Self {
+            transient_s: 0.05,
+            late_window_s: [0.5, 0.8],
+        }
     }
 }
 
@@ -97,14 +104,28 @@ impl ChannelRecorder {
             }
         }
         let rms = (self.e.iter().map(|e| e * e).sum::<f64>() / self.e.len().max(1) as f64).sqrt();
-        let after: Vec<f64> =
-            self.t.iter().zip(&abs).filter(|&(&t, _)| t >= transient_end).map(|(_, &a)| a).collect();
-        let late_max =
-            self.t.iter().zip(&abs).filter(|&(&t, _)| t >= late[0] && t <= late[1]).map(|(_, &a)| a).fold(0.0, f64::max);
+        let after: Vec<f64> = self
+            .t
+            .iter()
+            .zip(&abs)
+            .filter(|&(&t, _)| t >= transient_end)
+            .map(|(_, &a)| a)
+            .collect();
+        let late_max = self
+            .t
+            .iter()
+            .zip(&abs)
+            .filter(|&(&t, _)| t >= late[0] && t <= late[1])
+            .map(|(_, &a)| a)
+            .fold(0.0, f64::max);
         let after_max = after.iter().copied().fold(0.0, f64::max);
         let p99 = percentile(after, 0.99);
         let final_error = self.e.last().copied().unwrap_or(0.0);
-        let scale = if pct && self.target != 0.0 { Some(100.0 / self.target.abs()) } else { None };
+        let scale = if pct && self.target != 0.0 {
+            Some(100.0 / self.target.abs())
+        } else {
+            None
+        };
         let p = |v: f64| scale.map(|s| v * s);
         ChannelMetrics {
             controlled,
@@ -145,7 +166,13 @@ mod tests {
         // e = 1 for t < 0.1 (transient), then 0.5, with one late spike of -0.7 at t = 0.6.
         for k in 0..=80 {
             let t = k as f64 * 0.01;
-            let e = if t < 0.1 { 1.0 } else if (t - 0.6).abs() < 1e-9 { -0.7 } else { 0.5 };
+            let e = if t < 0.1 {
+                1.0
+            } else if (t - 0.6).abs() < 1e-9 {
+                -0.7
+            } else {
+                0.5
+            };
             rec.push(t, e, 10.0);
         }
         let m = rec.finish(true, "N", 0.1, [0.5, 0.8], true);
@@ -158,7 +185,7 @@ mod tests {
         assert_eq!(m.max_abs_error_pct, Some(10.0));
         assert_eq!(m.final_error_pct, Some(5.0));
         let n = 81.0;
-        let expected_rms = ((10.0 * 1.0 + 0.49 + 70.0 * 0.25) / n as f64).sqrt();
+        let expected_rms = ((10.0 * 1.0 + 0.49 + 70.0 * 0.25) / n).sqrt();
         assert!((m.rms_error - expected_rms).abs() < 1e-15);
     }
 
@@ -166,7 +193,11 @@ mod tests {
     fn percent_is_null_without_a_target() {
         let mut rec = ChannelRecorder::default();
         rec.push(0.0, 0.1, 0.0);
-        assert_eq!(rec.finish(true, "N m", 0.0, [0.5, 0.8], true).max_abs_error_pct, None);
+        assert_eq!(
+            rec.finish(true, "N m", 0.0, [0.5, 0.8], true)
+                .max_abs_error_pct,
+            None
+        );
     }
 
     #[test]

@@ -19,8 +19,8 @@ use crate::control::{Controller, ControllerStats, HybridController, Sensors};
 use crate::kinematics::{forward_kinematics, manipulability, tool_jacobian_from};
 use crate::math::{Vec3, log_so3};
 use crate::model::JointVec;
-use crate::physics::{ArmSim, PhysicsError};
 use crate::physics::surface::{Surface, Wall};
+use crate::physics::{ArmSim, PhysicsError};
 use crate::scenario::Scenario;
 
 use metrics::{CHANNEL_UNITS, CHANNELS, ChannelMetrics, ChannelRecorder};
@@ -138,7 +138,10 @@ pub struct RunOptions<'a> {
 
 impl Default for RunOptions<'_> {
     fn default() -> Self {
-        Self { trace_every: 1, progress: None }
+        Self {
+            trace_every: 1,
+            progress: None,
+        }
     }
 }
 
@@ -163,13 +166,27 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, SimEr
 
     let wall = Wall::new(&scenario.wall)?;
     let surfaces: Vec<Box<dyn Surface>> = vec![Box::new(wall)];
-    let mut sim = ArmSim::new(arm, &scenario.q0, &JointVec::zeros(), &file.physics, &file.sensor, surfaces)?;
-    let mut controller =
-        HybridController::new(arm, file.controller.clone(), file.impedance.clone(), scenario.axes, gravity_w);
+    let mut sim = ArmSim::new(
+        arm,
+        &scenario.q0,
+        &JointVec::zeros(),
+        &file.physics,
+        surfaces,
+        &file.contact,
+    )?;
+    let mut controller = HybridController::new(
+        arm,
+        file.controller.clone(),
+        file.impedance.clone(),
+        scenario.axes,
+        gravity_w,
+    );
 
     let r_task_t = scenario.task_rotation.transpose();
     let mut recorders: Vec<ChannelRecorder> = vec![ChannelRecorder::default(); CHANNELS.len()];
-    let mut trace = Trace { values: Vec::with_capacity((steps / trace_every + 1) as usize * TRACE_COLUMNS) };
+    let mut trace = Trace {
+        values: Vec::with_capacity((steps / trace_every + 1) as usize * TRACE_COLUMNS),
+    };
     let mut tau = JointVec::<6>::zeros();
     let mut first_contact: Option<f64> = None;
     let (mut after_contact_steps, mut lost_steps, mut clipped_steps) = (0u64, 0u64, 0u64);
@@ -193,7 +210,12 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, SimEr
         }
         let target = scenario.target(t);
         if step % control_every == 0 && step < steps {
-            let sensors = Sensors { t, q, v, wrench_tool: sim.sensor_reading() };
+            let sensors = Sensors {
+                t,
+                q,
+                v,
+                wrench_tool: sim.sensor_reading(),
+            };
             tau = controller.step(&sensors, &target);
         }
 
@@ -203,21 +225,58 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, SimEr
         let p = poses.tool.translation;
         let posture_deg = log_so3(&(r_task_t * poses.tool.rotation)).map(f64::to_degrees);
         let posture_ref_deg = log_so3(&(r_task_t * target.pose.rotation)).map(f64::to_degrees);
-        let posture_err_deg = log_so3(&(target.pose.rotation.transpose() * poses.tool.rotation)).map(f64::to_degrees);
+        let posture_err_deg =
+            log_so3(&(target.pose.rotation.transpose() * poses.tool.rotation)).map(f64::to_degrees);
         let wrench = contact.wrench_tool;
         let values = [
-            (p.x, target.pose.translation.x, p.x - target.pose.translation.x),
-            (p.y, target.pose.translation.y, p.y - target.pose.translation.y),
-            (p.z, target.pose.translation.z, p.z - target.pose.translation.z),
+            (
+                p.x,
+                target.pose.translation.x,
+                p.x - target.pose.translation.x,
+            ),
+            (
+                p.y,
+                target.pose.translation.y,
+                p.y - target.pose.translation.y,
+            ),
+            (
+                p.z,
+                target.pose.translation.z,
+                p.z - target.pose.translation.z,
+            ),
             (posture_deg.x, posture_ref_deg.x, posture_err_deg.x),
             (posture_deg.y, posture_ref_deg.y, posture_err_deg.y),
             (posture_deg.z, posture_ref_deg.z, posture_err_deg.z),
-            (wrench.force.x, target.force_tool.x, wrench.force.x - target.force_tool.x),
-            (wrench.force.y, target.force_tool.y, wrench.force.y - target.force_tool.y),
-            (wrench.force.z, target.force_tool.z, wrench.force.z - target.force_tool.z),
-            (wrench.moment.x, target.moment_tool.x, wrench.moment.x - target.moment_tool.x),
-            (wrench.moment.y, target.moment_tool.y, wrench.moment.y - target.moment_tool.y),
-            (wrench.moment.z, target.moment_tool.z, wrench.moment.z - target.moment_tool.z),
+            (
+                wrench.force.x,
+                target.force_tool.x,
+                wrench.force.x - target.force_tool.x,
+            ),
+            (
+                wrench.force.y,
+                target.force_tool.y,
+                wrench.force.y - target.force_tool.y,
+            ),
+            (
+                wrench.force.z,
+                target.force_tool.z,
+                wrench.force.z - target.force_tool.z,
+            ),
+            (
+                wrench.moment.x,
+                target.moment_tool.x,
+                wrench.moment.x - target.moment_tool.x,
+            ),
+            (
+                wrench.moment.y,
+                target.moment_tool.y,
+                wrench.moment.y - target.moment_tool.y,
+            ),
+            (
+                wrench.moment.z,
+                target.moment_tool.z,
+                wrench.moment.z - target.moment_tool.z,
+            ),
         ];
         for (rec, &(_, reference, e)) in recorders.iter_mut().zip(&values) {
             rec.push(t, e, reference);
@@ -268,13 +327,24 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, SimEr
         axes.moment[1],
         axes.moment[2],
     ];
-    let metrics = ChannelTable(recorders
-        .iter()
-        .enumerate()
-        .map(|(i, rec)| {
-            (CHANNELS[i].to_string(), rec.finish(controlled[i], CHANNEL_UNITS[i], transient_end, m.late_window_s, i >= 6))
-        })
-        .collect());
+    let metrics = ChannelTable(
+        recorders
+            .iter()
+            .enumerate()
+            .map(|(i, rec)| {
+                (
+                    CHANNELS[i].to_string(),
+                    rec.finish(
+                        controlled[i],
+                        CHANNEL_UNITS[i],
+                        transient_end,
+                        m.late_window_s,
+                        i >= 6,
+                    ),
+                )
+            })
+            .collect(),
+    );
     let controller_stats = controller.stats();
     Ok(RunOutput {
         trace,
