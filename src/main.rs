@@ -318,18 +318,19 @@ fn git_commit() -> Option<String> {
 /// A progress bar on stderr when it is a terminal and output is not quiet.
 fn progress_bar(quiet: bool, label: &str) -> Option<impl Fn(f64) + '_> {
     use std::io::{IsTerminal, Write};
-    (!quiet && std::io::stderr().is_terminal()).then(move || {
-        move |f: f64| {
-            let width = 40;
-            let done = ((f * width as f64) as usize).min(width);
-            eprint!(
-                "\r{label} [{}{}] {:3.0}%",
-                "#".repeat(done),
-                " ".repeat(width - done),
-                f * 100.0
-            );
-            let _ = std::io::stderr().flush();
-        }
+    if quiet || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    Some(move |f: f64| {
+        let width = 40;
+        let done = ((f * width as f64) as usize).min(width);
+        eprint!(
+            "\r{label} [{}{}] {:3.0}%",
+            "#".repeat(done),
+            " ".repeat(width - done),
+            f * 100.0
+        );
+        let _ = std::io::stderr().flush();
     })
 }
 

@@ -310,8 +310,10 @@ impl Impedance {
 mod tests {
     use super::*;
 
-    /// Agreement between the filter and its closed-form solution (m).
-    const STEP_RESPONSE_TOL_M: f64 = 1e-4;
+    /// Agreement between the filter and its closed-form solution, relative to
+    /// the final displacement: semi-implicit Euler is first order, and
+    /// w_n dt = 5e-4 here.
+    const STEP_RESPONSE_REL_TOL: f64 = 2e-3;
 
     #[test]
     fn fixed_filter_settles_at_force_over_stiffness() {
@@ -358,7 +360,7 @@ mod tests {
                 * (1.0
                     - (-zeta * wn * t).exp() * ((wd * t).cos() + zeta * wn / wd * (wd * t).sin()));
             assert!(
-                (x - exact).abs() < STEP_RESPONSE_TOL_M * x_inf,
+                (x - exact).abs() < STEP_RESPONSE_REL_TOL * x_inf,
                 "t = {t}: {x} vs {exact}"
             );
         }

@@ -184,7 +184,7 @@ mod tests {
         assert_eq!(m.final_error, 0.5);
         assert_eq!(m.max_abs_error_pct, Some(10.0));
         assert_eq!(m.final_error_pct, Some(5.0));
-        let n = 81.0;
+        let n: f64 = 81.0;
         let expected_rms = ((10.0 * 1.0 + 0.49 + 70.0 * 0.25) / n).sqrt();
         assert!((m.rms_error - expected_rms).abs() < 1e-15);
     }

@@ -1,0 +1,137 @@
+//! The hybrid controller's torque recomputed independently from the paper's
+//! equations (Sections 3.1-3.3), written out here term by term.
+
+use dynimp::control::impedance::ImpedanceParams;
+use dynimp::control::{
+    Controller, HybridAxes, HybridController, HybridParams, Sensors, TaskTarget,
+};
+use dynimp::dynamics::gravity_torque;
+use dynimp::ik::{self, IkOptions};
+use dynimp::kinematics::{forward_kinematics, tool_jacobian_from};
+use dynimp::math::{Mat3, Pose, Vec3, Wrench, rot_x, rot_y, rot_z};
+use dynimp::model::{Arm, JointVec};
+
+/// Agreement between the controller and the recomputation (N m).
+const TORQUE_TOL_NM: f64 = 1e-9;
+
+fn arm() -> Arm {
+    Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap()
+}
+
+/// The paper's task axes: force on tool y, moments about tool x and z.
+fn axes() -> HybridAxes {
+    HybridAxes {
+        force: [false, true, false],
+        moment: [true, false, true],
+    }
+}
+
+#[test]
+fn torque_matches_the_equations_over_two_updates() {
+    let arm = arm();
+    let g_w = Vec3::new(0.0, 0.0, -9.81);
+    let params = HybridParams::default();
+    let dt = params.control_dt_s;
+    let mut controller =
+        HybridController::new(&arm, params.clone(), ImpedanceParams::None, axes(), g_w);
+
+    // A flush start pose of the wipe, and a measured state slightly off it.
+    let r_ref = Mat3::identity();
+    let p_ref = Vec3::new(0.1, 0.37, 0.6);
+    let seed = JointVec::<6>::from([0.0, -0.6, 1.6, 0.0, 0.6, 0.0]);
+    let q_flush = ik::solve(
+        &arm,
+        &Pose::new(r_ref, p_ref),
+        &seed,
+        params.ik_method,
+        &IkOptions::default(),
+    )
+    .unwrap()
+    .q;
+    let q1 = q_flush + JointVec::<6>::from([0.003, -0.002, 0.004, 0.01, -0.008, 0.006]);
+    let q2 = q1 + JointVec::<6>::from([0.0004, 0.0003, -0.0002, 0.001, 0.0007, -0.0005]);
+    let v = JointVec::<6>::from([0.1, -0.2, 0.05, 0.3, -0.1, 0.2]);
+    let wrench = Wrench {
+        force: Vec3::new(1.0, 7.0, -2.0),
+        moment: Vec3::new(0.01, 0.02, -0.03),
+    };
+    // The reference moves along -x at 0.3 m/s between the two updates.
+    let p_refs = [p_ref, p_ref - Vec3::new(0.3 * dt, 0.0, 0.0)];
+
+    let mut prev_p_ref: Option<Vec3> = None;
+    let mut int_e = JointVec::<6>::zeros();
+    let mut int_f = Vec3::zeros();
+    let mut int_m = Vec3::zeros();
+    let mut q_hat_prev = None;
+    for (k, q) in [q1, q2].iter().enumerate() {
+        let p_ref = p_refs[k];
+        let target = TaskTarget {
+            pose: Pose::new(r_ref, p_ref),
+            force_tool: Vec3::new(0.0, 10.0, 0.0),
+            moment_tool: Vec3::zeros(),
+        };
+        let tau = controller.step(
+            &Sensors {
+                t: k as f64 * dt,
+                q: *q,
+                v,
+                wrench_tool: wrench,
+            },
+            &target,
+        );
+
+        // Measured tool pose and Jacobian.
+        let poses = forward_kinematics(&arm, q);
+        let (p, r) = (poses.tool.translation, poses.tool.rotation);
+        let j = tool_jacobian_from(&poses);
+        // Virtual target: x and z from the reference, y from the measurement.
+        let p_hat = Vec3::new(p_ref.x, p.y, p_ref.z);
+        // Posture: E = R_ref^T R = Rx(a) Rz(c) Ry(b); keep Rx(a) Rz(c), drop Ry(b).
+        let e_rot = r_ref.transpose() * r;
+        let a = e_rot[(2, 1)].atan2(e_rot[(1, 1)]);
+        let c = (-e_rot[(0, 1)]).asin();
+        let r_hat = r_ref * rot_x(a) * rot_z(c);
+        // Check the split: the residual is a pure rotation about tool y.
+        let b = e_rot[(0, 2)].atan2(e_rot[(0, 0)]);
+        assert!((rot_x(a) * rot_z(c) * rot_y(b) - e_rot).norm() < 1e-12);
+        let q_hat = ik::solve(
+            &arm,
+            &Pose::new(r_hat, p_hat),
+            &q_hat_prev.unwrap_or(*q),
+            params.ik_method,
+            &IkOptions::default(),
+        )
+        .unwrap()
+        .q;
+        q_hat_prev = Some(q_hat);
+        // Joint PID; the derivative acts on the measured rates with the
+        // reference velocity (x and z only) fed forward through J^-1.
+        let e = q_hat - q;
+        int_e += e * dt;
+        let p_ref_dot = prev_p_ref.map_or(Vec3::zeros(), |prev| (p_ref - prev) / dt);
+        prev_p_ref = Some(p_ref);
+        let twist = nalgebra::Vector6::new(p_ref_dot.x, 0.0, p_ref_dot.z, 0.0, 0.0, 0.0);
+        let q_ff_dot = j.try_inverse().unwrap() * twist;
+        if k == 1 {
+            assert!((j * q_ff_dot - twist).norm() < 1e-9 && twist.x < 0.0);
+        }
+        let e_dot = q_ff_dot - v;
+        let tau_po = JointVec::<6>::from_fn(|i, _| {
+            params.kp[i] * e[i] + params.ki[i] * int_e[i] + params.kd[i] * e_dot[i]
+        });
+        // Force on y, moments on x and z, PI through J^T.
+        let f_err = Vec3::new(0.0, 10.0 - 7.0, 0.0);
+        let m_err = Vec3::new(-0.01, 0.0, 0.03);
+        int_f += f_err * dt;
+        int_m += m_err * dt;
+        let f_w = r * (f_err * params.force_kp + int_f * params.force_ki);
+        let m_w = r * (m_err * params.moment_kp + int_m * params.moment_ki);
+        let tau_fm =
+            j.fixed_rows::<3>(0).transpose() * f_w + j.fixed_rows::<3>(3).transpose() * m_w;
+        let expected = tau_po + tau_fm + gravity_torque(&arm, q, &g_w);
+        assert!(
+            (tau - expected).amax() < TORQUE_TOL_NM,
+            "update {k}: {tau} vs {expected}"
+        );
+    }
+}
