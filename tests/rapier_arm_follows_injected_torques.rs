@@ -258,3 +258,26 @@ fn deep_penetration_stops_the_run() {
         other => panic!("expected a penetration error, got {other}"),
     }
 }
+
+/// Agreement of Rapier's link frames with the model's forward kinematics (m, or rad).
+const FRAME_TOL: f64 = 1e-12;
+
+#[test]
+fn rapier_link_frames_are_the_models_body_frames() {
+    let m = model();
+    let q = JointVec::<6>::new(0.3, -0.6, 1.1, 0.4, -0.8, 0.2);
+    let v = JointVec::<6>::new(0.5, -1.0, 0.7, 2.0, -0.3, 1.5);
+    let mut s = sim(&m, &q, &v, vec![]);
+    for _ in 0..300 {
+        s.step(&JointVec::from_element(0.5)).unwrap();
+    }
+    let fk = forward_kinematics(&m, &s.q());
+    let rapier = s.poses();
+    for i in 0..6 {
+        assert!((rapier.bodies[i].rotation - fk.bodies[i].rotation).norm() < FRAME_TOL);
+        assert!((rapier.bodies[i].translation - fk.bodies[i].translation).norm() < FRAME_TOL);
+        assert!((rapier.axes_w[i] - fk.axes_w[i]).norm() < FRAME_TOL);
+    }
+    assert!((rapier.tool.translation - fk.tool.translation).norm() < FRAME_TOL);
+    assert!((s.q() - q).norm() > 0.1, "the arm moved");
+}

@@ -27,7 +27,8 @@ use super::contact::{ContactState, N_PAD_POINTS, pad_contact, pad_points_tool};
 use super::sensor::ForceTorqueSensor;
 use super::surface::Surface;
 use super::{
-    ContactParams, MAX_JOINT_SPEED_RAD_S, PhysicsError, PhysicsParams, check_nonneg, to_glam,
+    ContactParams, MAX_JOINT_SPEED_RAD_S, PhysicsError, PhysicsParams, check_nonneg, from_glam,
+    to_glam,
 };
 use crate::kinematics::{ChainPoses, forward_kinematics, tool_jacobian_from};
 use crate::math::{Mat3, Pose, Vec3, Wrench};
@@ -95,6 +96,8 @@ impl ArmSim {
         world.gravity = GVec::new(0.0, 0.0, -params.gravity);
         world.integration_parameters.dt = params.dt;
         world.integration_parameters.num_solver_iterations = params.solver_iterations;
+        // Nothing collides in Rapier (no colliders): no CCD pass.
+        world.integration_parameters.max_ccd_substeps = 0;
 
         let base = world.bodies.insert(RigidBodyBuilder::fixed());
         let mut parent = base;
@@ -357,7 +360,19 @@ impl ArmSim {
             self.v[i] = vel[self.dof_index[i]];
         }
         check_state(&self.q, &self.v, self.time(), self.steps)?;
-        self.poses = forward_kinematics(&self.model, &self.q);
+        // Rapier's link frames are the model's body frames (see the module
+        // doc): reuse them instead of recomputing forward kinematics.
+        for i in 0..DOF {
+            let x = mb
+                .link(self.link_ids[i])
+                .ok_or_else(|| PhysicsError::Build(format!("link {i} lost")))?
+                .local_to_world();
+            let r = rapier3d_f64::math::Matrix::from_quat(x.rotation);
+            let rotation = Mat3::from_fn(|row, col| r.col(col)[row]);
+            self.poses.bodies[i] = Pose::new(rotation, from_glam(x.translation));
+            self.poses.axes_w[i] = rotation * self.model.joints[i].axis;
+        }
+        self.poses.tool = self.poses.bodies[DOF - 1].compose(&self.model.tool);
         Ok(())
     }
 

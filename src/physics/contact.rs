@@ -41,6 +41,20 @@ pub fn friction_coefficient(f: &FrictionParams, v: f64) -> f64 {
     ramp.min(stribeck) + f.mu_viscous_s_per_m * v
 }
 
+/// `mu(s) / s` (s/m) for a sliding speed `s > 0` given as `s2 = s^2`.
+///
+/// Below v_dry (with mu1 >= mu2) the Stribeck term is >= mu1 >= the ramp, so
+/// `mu(s) = (mu1 / v_dry + mu3) s` exactly: the ratio is a constant and needs
+/// neither the square root nor the exponential.
+fn friction_per_speed(f: &FrictionParams, s2: f64) -> f64 {
+    if s2 <= f.v_dry_m_per_s * f.v_dry_m_per_s && f.mu_static >= f.mu_kinetic {
+        f.mu_static / f.v_dry_m_per_s + f.mu_viscous_s_per_m
+    } else {
+        let s = s2.sqrt();
+        friction_coefficient(f, s) / s
+    }
+}
+
 /// The force of the surface on one pad point (N, world axes), NOTES section 5.
 ///
 /// With `delta = contact.depth_m`, `n = contact.normal_w`, relative velocity
@@ -61,12 +75,11 @@ pub fn point_force(law: &PointLaw, contact: &SurfaceContact, v_point_w: &Vec3) -
         return Vec3::zeros();
     }
     let sliding = u - n * un;
-    let speed = sliding.norm();
-    let mut force = n * f_n;
-    if speed > 0.0 {
-        force -= sliding * (f_n * friction_coefficient(&law.friction, speed) / speed);
+    let s2 = sliding.norm_squared();
+    if s2 == 0.0 {
+        return n * f_n;
     }
-    force
+    n * f_n - sliding * (f_n * friction_per_speed(&law.friction, s2))
 }
 
 /// The pad's contact with every surface at one state and time.

@@ -187,6 +187,11 @@ pub(crate) fn to_glam(v: &Vec3) -> GVec {
     GVec::new(v.x, v.y, v.z)
 }
 
+/// glam -> nalgebra.
+pub(crate) fn from_glam(v: GVec) -> Vec3 {
+    Vec3::new(v.x, v.y, v.z)
+}
+
 /// Checks a scalar is finite and returns it.
 pub(crate) fn check_finite(quantity: &str, value: f64) -> Result<f64, PhysicsError> {
     if value.is_finite() {

@@ -10,7 +10,6 @@
 //! pad's contact forces come from the paper's penalty law, not from Rapier's
 //! contact solver.
 
-use rapier3d_f64::math::{Pose as GPose, Vector as GVec};
 use rapier3d_f64::parry::query::PointQuery;
 use rapier3d_f64::parry::shape::HalfSpace;
 use serde::{Deserialize, Serialize};
@@ -310,11 +309,11 @@ impl Wall {
 
     /// Depth of `p_w` below the plane whose surface point is `s_w`.
     fn depth(&self, s_w: &Vec3, p_w: &Vec3) -> f64 {
-        let pose = GPose::from_translation(to_glam(s_w));
-        // A half-space's signed distance is negative inside.
+        // The half-space sits at `s_w` with world axes: its local point is
+        // `p - s`, and its signed distance is negative inside.
         -self
             .shape
-            .distance_to_point(&pose, GVec::new(p_w.x, p_w.y, p_w.z), false)
+            .distance_to_local_point(to_glam(&(p_w - s_w)), false)
     }
 }
 

@@ -1,0 +1,113 @@
+//! One physics step of the arm pressing the wall with the 35-point contact
+//! (issue 3 section 6), dt = 1e-4, and the parts of that step.
+//!
+//! `cargo bench --bench step -- --warm-up-time 1 --measurement-time 3`
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use dynimp::dynamics::gravity_torque;
+use dynimp::kinematics::{forward_kinematics, tool_jacobian_from};
+use dynimp::math::Vec3;
+use dynimp::model::{Arm, JointVec};
+use dynimp::physics::contact::{pad_contact, pad_points_tool};
+use dynimp::physics::{ArmSim, ContactParams, PhysicsParams, Surface, Wall, WallParams};
+
+/// Steps per freshly built simulation (0.2 s of pressing; the arm stays pressed).
+const STEPS_PER_RUN: u64 = 2000;
+
+fn pose() -> JointVec<6> {
+    JointVec::<6>::new(0.1, 0.5, -0.7, 0.3, 0.4, -0.2)
+}
+
+/// The wall 0.1 mm behind the pad face: a 10 N press at q.
+fn wall(model: &Arm, q: &JointVec<6>) -> Wall {
+    let x_wt = forward_kinematics(model, q).tool;
+    let y = x_wt.rotation.column(1).into_owned();
+    Wall::new(&WallParams {
+        point_m: (x_wt.translation - y * 1e-4).into(),
+        normal: (-y).into(),
+        ..WallParams::default()
+    })
+    .unwrap()
+}
+
+/// Gravity compensation plus 10 N along tool +y through J_v^T.
+fn press_torque(model: &Arm, q: &JointVec<6>) -> JointVec<6> {
+    let poses = forward_kinematics(model, q);
+    let j = tool_jacobian_from(&poses);
+    let f = poses.tool.rotation.column(1) * 10.0;
+    gravity_torque(model, q, &Vec3::new(0.0, 0.0, -9.81)) + j.fixed_rows::<3>(0).transpose() * f
+}
+
+/// Times `iters` steps, rebuilding the simulation every `STEPS_PER_RUN` steps.
+fn time_steps(model: &Arm, with_wall: bool, iters: u64) -> Duration {
+    let q = pose();
+    let tau = press_torque(model, &q);
+    let mut total = Duration::ZERO;
+    let mut done = 0;
+    while done < iters {
+        let surfaces: Vec<Box<dyn Surface>> = if with_wall {
+            vec![Box::new(wall(model, &q))]
+        } else {
+            vec![]
+        };
+        let mut sim = ArmSim::new(
+            model,
+            &q,
+            &JointVec::zeros(),
+            &PhysicsParams::default(),
+            surfaces,
+            &ContactParams::default(),
+        )
+        .unwrap();
+        let n = STEPS_PER_RUN.min(iters - done);
+        let start = Instant::now();
+        for _ in 0..n {
+            black_box(sim.step(black_box(&tau)).unwrap());
+        }
+        total += start.elapsed();
+        if with_wall {
+            assert_eq!(sim.contact().n_contact, 35, "the pad must stay pressed");
+        }
+        done += n;
+    }
+    total
+}
+
+fn bench(c: &mut Criterion) {
+    let model = Arm::from_urdf_file("assets/rpy6.urdf").unwrap();
+    c.bench_function("step/pressing_wall_35_points", |b| {
+        b.iter_custom(|iters| time_steps(&model, true, iters))
+    });
+    c.bench_function("step/no_surfaces", |b| {
+        b.iter_custom(|iters| time_steps(&model, false, iters))
+    });
+    let q = pose();
+    let v = JointVec::<6>::new(0.01, -0.02, 0.03, 0.01, 0.02, -0.01);
+    c.bench_function("step/part/kinematics_fk_jacobian_twist", |b| {
+        b.iter(|| {
+            let poses = forward_kinematics(&model, black_box(&q));
+            black_box(tool_jacobian_from(&poses) * v)
+        })
+    });
+    let surfaces: Vec<Box<dyn Surface>> = vec![Box::new(wall(&model, &q))];
+    let points = pad_points_tool();
+    let x_wt = forward_kinematics(&model, &q).tool;
+    c.bench_function("step/part/pad_contact_35_points", |b| {
+        b.iter(|| {
+            black_box(pad_contact(
+                &surfaces,
+                &points,
+                black_box(&x_wt),
+                &Vec3::new(1e-3, 0.0, 0.0),
+                &Vec3::new(0.0, 0.0, 1e-3),
+                0.0,
+            ))
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
