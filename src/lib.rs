@@ -5,6 +5,7 @@
 //! Layers (dependencies point one way): [`math`] -> [`model`] ->
 //! [`kinematics`] -> the rest.
 
+pub mod crosscheck;
 pub mod dynamics;
 pub mod kinematics;
 pub mod math;

@@ -1,4 +1,4 @@
-//! The arm as a Rapier multibody built from the project's [`RobotModel`].
+//! The arm as a Rapier multibody built from the project's [`RobotModel`](crate::model::RobotModel).
 //!
 //! Not rapier3d-urdf (it drops joint dynamics and limits): each moving body
 //! becomes a dynamic rigid body whose frame is the model's body frame B_i,
@@ -7,7 +7,7 @@
 //! so Rapier's joint coordinate is the model's q_i. The base is fixed at the
 //! world origin. Rapier's default joint damping (0.1 N m s/rad per DoF) is
 //! zeroed: joint friction is applied here as a joint torque with exactly the
-//! model's terms, [`RobotModel::friction_torque`].
+//! model's terms, [`RobotModel::friction_torque`](crate::model::RobotModel::friction_torque).
 //!
 //! One step: clip the command to the URDF effort limits, subtract friction at
 //! the current velocity, inject each joint torque as `+tau a_i` on the child
