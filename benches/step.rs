@@ -86,11 +86,9 @@ fn bench(c: &mut Criterion) {
     });
     let q = pose();
     let v = JointVec::<6>::new(0.01, -0.02, 0.03, 0.01, 0.02, -0.01);
-    c.bench_function("step/part/kinematics_fk_jacobian_twist", |b| {
-        b.iter(|| {
-            let poses = forward_kinematics(&model, black_box(&q));
-            black_box(tool_jacobian_from(&poses) * v)
-        })
+    let poses = forward_kinematics(&model, &q);
+    c.bench_function("step/part/tool_twist_from_link_frames", |b| {
+        b.iter(|| black_box(tool_jacobian_from(black_box(&poses)) * v))
     });
     let surfaces: Vec<Box<dyn Surface>> = vec![Box::new(wall(&model, &q))];
     let points = pad_points_tool();

@@ -118,3 +118,26 @@ fn zero_amplitude_is_static() {
         assert_eq!(c.velocity_w, Vec3::zeros());
     }
 }
+
+#[test]
+fn default_wall_is_a_firm_eraser_on_a_rigid_wall() {
+    use dynimp::physics::surface::PAD_LINK_MASS_KG;
+    let model = dynimp::model::Arm::from_urdf_file("assets/rpy6.urdf").unwrap();
+    assert_eq!(PAD_LINK_MASS_KG, model.joints[5].body.mass);
+    let p = WallParams::default();
+    // At least 1e5 N/m in total: 10 N presses it in by at most 0.1 mm.
+    assert!(p.stiffness_n_per_m >= 1e5);
+    assert!(10.0 / p.stiffness_n_per_m <= 1e-4);
+    // Damping at most critical for the pad link alone on that stiffness.
+    let critical = 2.0 * (p.stiffness_n_per_m * PAD_LINK_MASS_KG).sqrt();
+    assert!(
+        p.damping_n_s_per_m <= critical,
+        "{} > {critical}",
+        p.damping_n_s_per_m
+    );
+    assert!(
+        (p.damping_n_s_per_m / critical - 0.5).abs() < 1e-12,
+        "half of critical"
+    );
+    assert!(p.friction.v_dry_m_per_s <= 0.01);
+}

@@ -258,6 +258,11 @@ impl ArmSim {
     }
 
     /// Advances one step `dt` under the commanded joint torques `tau_cmd` (N m).
+    ///
+    /// A non-finite command is rejected before anything moves (the run may
+    /// go on); a failure detected after Rapier's step (quarantine, state out
+    /// of bounds, penetration) halts the simulation: every later call
+    /// returns [`PhysicsError::Halted`].
     pub fn step(&mut self, tau_cmd: &JointVec<6>) -> Result<StepReport, PhysicsError> {
         if let Some(reason) = &self.halted {
             return Err(PhysicsError::Halted {
