@@ -5,9 +5,10 @@
 //! Layers (dependencies point one way): [`math`] -> [`model`] ->
 //! [`kinematics`] -> [`ik`], [`dynamics`] -> [`physics`] (the only user of
 //! Rapier) and [`control`] (never touches Rapier) -> [`scenario`] ->
-//! [`sim`] -> [`report`].
+//! [`sim`] -> [`report`]; [`crosscheck`] checks [`physics`] against [`dynamics`].
 
 pub mod control;
+pub mod crosscheck;
 pub mod dynamics;
 pub mod ik;
 pub mod kinematics;

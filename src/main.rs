@@ -10,6 +10,7 @@ use anyhow::{Context, anyhow};
 use clap::{Parser, Subcommand};
 use serde_json::{Value, json};
 
+use dynimp::crosscheck::{self, CrosscheckParams};
 use dynimp::dynamics::{bias, gravity_torque, mass_matrix, rnea};
 use dynimp::ik::{self, IkMethod, IkOptions};
 use dynimp::kinematics::{forward_kinematics, tool_jacobian_from};
@@ -48,6 +49,18 @@ enum Command {
         /// Keep every N-th physics step in trace.csv.
         #[arg(long, default_value_t = 1)]
         trace_every: usize,
+    },
+    /// Check Rapier against the analytic dynamics and the contact formulas.
+    Crosscheck {
+        /// URDF of the arm.
+        #[arg(long, default_value = DEFAULT_URDF)]
+        urdf: PathBuf,
+        /// Physics step (s).
+        #[arg(long, default_value_t = 1e-4)]
+        dt: f64,
+        /// Duration of the trajectory and energy checks (s).
+        #[arg(long, default_value_t = 0.5)]
+        duration: f64,
     },
     /// Analytic dynamics and kinematics at one state, as JSON.
     Dynamics {
@@ -118,6 +131,7 @@ fn main() -> ExitCode {
             quiet,
             trace_every,
         } => cmd_run(&scenario, out, quiet, trace_every),
+        Command::Crosscheck { urdf, dt, duration } => cmd_crosscheck(&urdf, dt, duration),
         Command::Dynamics {
             urdf,
             q,
@@ -378,4 +392,31 @@ fn cmd_run(
         );
     }
     Ok(())
+}
+
+fn cmd_crosscheck(urdf: &Path, dt: f64, duration: f64) -> Result<(), Failure> {
+    for (name, v) in [("dt", dt), ("duration", duration)] {
+        if !v.is_finite() || v <= 0.0 {
+            return Err(Failure::input(anyhow!(
+                "--{name}: {v} must be a positive number"
+            )));
+        }
+    }
+    let arm = load_arm(urdf)?;
+    let params = CrosscheckParams {
+        dt,
+        duration_s: duration,
+        ..CrosscheckParams::default()
+    };
+    let rows = crosscheck::run(&arm, &params).map_err(|e| Failure::run(e.into()))?;
+    println!("{}", crosscheck::format_table(&rows));
+    let failed = rows.iter().filter(|r| !r.pass).count();
+    if failed == 0 {
+        Ok(())
+    } else {
+        Err(Failure::run(anyhow!(
+            "{failed} of {} checks failed",
+            rows.len()
+        )))
+    }
 }
