@@ -39,21 +39,48 @@
 //!
 //! # The iterative search (method [`IkMethod::Search`])
 //!
-//! From `q_k` with tool pose `(p_k, R_k)`: Process 1 on the intermediate
-//! target `p_{k+1} = p_k + W_p (p_ref - p_k)`, then Process 2 on
+//! The paper's alternation (NOTES section 2): from `q_k` with tool pose
+//! `(p_k, R_k)`, Process 1 on the intermediate target
+//! `p_{k+1} = p_k + W_p (p_ref - p_k)`, then Process 2 on
 //! `R_{k+1} = R_k exp(W_p log(R_k^T R_ref))` with `R_k` updated for the new
 //! q1..q3; each time the branch nearest the current joints is taken (angle
-//! differences wrapped to (-pi, pi]), until the residuals
-//! `|p_ref - p|` (m) and `|log(R^T R_ref)|` (rad) are both below tolerance.
-//! When an intermediate position is out of reach of the frozen wrist, Process
-//! 1 takes the nearest reachable configuration (the `acos` arguments clamped)
-//! and the loop goes on; only the final residual decides success.
+//! differences wrapped to (-pi, pi]), until the residuals `|p_ref - p|` (m)
+//! and `|log(R^T R_ref)|` (rad) are both below tolerance. When an
+//! intermediate position is out of reach of the frozen wrist, Process 1 takes
+//! the nearest reachable configuration (the `acos` arguments clamped).
+//!
+//! Project choices, because the literal alternation does not converge often
+//! enough (measured in `tests/ik_round_trips_random_poses.rs`: about 60 % of
+//! random poses even when warm-started 0.05 rad away, mean 34 iterations,
+//! W_p = 0.5 worse): with W_p = 1 the alternation is a fixed-point map of the
+//! wrist angles, `y -> Phi(y)`, whose linearisation is
+//! `G = O_y^-1 O_x P_x^-1 P_y` (blocks of the tool Jacobian) and whose
+//! spectral radius often exceeds 1.
+//! - `search_newton` (default on): the wrist update of each alternation,
+//!   `f = Phi(y) - y`, is replaced by the Newton step `(I - G)^-1 f`, and the
+//!   arm follows to first order (`dq_arm = -P_x^-1 P_y dq_wrist`), so the
+//!   iteration converges quadratically (2-4 iterations warm).
+//! - `search_dls_steps` (default on): where Process 1 has no exact branch (the
+//!   frozen-wrist target is out of reach: near its own singularities, a
+//!   tangent shoulder or a straight elbow, which are not singularities of the
+//!   arm) or the Newton step is singular or longer than `max_step_rad`, that
+//!   iteration takes one DLS step instead.
+//! - `restarts` (default on): a failed attempt restarts from the up to 8
+//!   combinations of Process 1 and Process 2 branches at the seed.
+//! - `fallback_to_dls` (default on): a failed search is retried with DLS
+//!   (from the seed and the same restart seeds); the solution reports
+//!   `method = Dls` then.
+//!
+//! With all four off and W_p given, the search is the paper's plain
+//! alternation.
 //!
 //! # Damped least squares (method [`IkMethod::Dls`])
 //!
-//! `dq = J^T (J J^T + lambda^2 I)^-1 e` with `J` the 6x6 tool Jacobian
-//! ([`tool_jacobian_from`]) and `e = (p_ref - p, log(R_ref R^T))` (world),
-//! the step norm capped at [`IkOptions::max_step_rad`].
+//! `dq = J^T (J J^T + lambda^2 min(1, |e|) I)^-1 e` with `J` the 6x6 tool
+//! Jacobian ([`tool_jacobian_from`]) and `e = (p_ref - p, log(R_ref R^T))`
+//! (world; m and rad mixed in `|e|`), the step norm capped at
+//! [`IkOptions::max_step_rad`]; the damping fades near the solution so the
+//! last steps are Newton steps.
 //!
 //! # Joint limits and failure
 //!
@@ -62,7 +89,9 @@
 //! DLS iterate is clamped to the limits. A solve either returns a solution
 //! within the limits whose residuals are below tolerance, or an [`IkError`]
 //! carrying the final residual and iteration count: never a best effort.
-//! Nothing here allocates.
+//! Nothing here allocates. The iterations run on `chain_poses`, a forward
+//! kinematics specialised to the checked structure (unit-tested against
+//! [`crate::kinematics::forward_kinematics`]).
 
 use std::f64::consts::{PI, TAU};
 use std::fmt;
@@ -70,7 +99,7 @@ use std::str::FromStr;
 
 use nalgebra::SMatrix;
 
-use crate::kinematics::{ChainPoses, Jacobian, forward_kinematics, tool_jacobian_from};
+use crate::kinematics::{ChainPoses, Jacobian, tool_jacobian_from};
 use crate::math::{Mat3, Pose, Vec3, exp_so3, log_so3, rot_x, rot_z, wrap_angle};
 use crate::model::{Arm, JointVec};
 
@@ -155,7 +184,8 @@ pub struct IkOptions {
     /// Process 1 and Process 2 branches computed at the seed (default true).
     /// The reported iterations then add up over the attempts.
     pub restarts: bool,
-    /// DLS damping `lambda` (mixed units, m ~ rad; default 1e-3).
+    /// DLS damping `lambda` (mixed units, m ~ rad; default 1e-2), applied as
+    /// `lambda^2 min(1, |e|)` so that it fades near the solution.
     pub dls_damping: f64,
     /// Cap on the norm of one DLS step and of one Newton correction of the
     /// search (rad; default 0.5).
@@ -175,7 +205,7 @@ impl Default for IkOptions {
             search_newton: true,
             search_dls_steps: true,
             restarts: true,
-            dls_damping: 1e-3,
+            dls_damping: 1e-2,
             max_step_rad: 0.5,
             fallback_to_dls: true,
         }
@@ -315,14 +345,10 @@ impl<const K: usize> Branches<K> {
 /// The geometry the closed forms read from the model.
 #[derive(Debug, Clone, Copy)]
 struct Geometry {
-    /// Joint 1's origin in world (m).
-    d1: Vec3,
-    /// Joint 2's origin in body 1 (m).
-    d2: Vec3,
-    /// Joint 3's origin in body 2 (m).
-    d3: Vec3,
-    /// `R_6T`: tool axes in body 6.
-    r_6t: Mat3,
+    /// Joint origins `d_i` (m): joint 1's in world, joint i's in body i-1.
+    d: [Vec3; 6],
+    /// `X_B6T`: the tool frame in body 6.
+    tool: Pose,
     /// Sum of the translation lengths from joint 2 to the tool (m): no
     /// reachable tool point is farther than this from joint 1's origin.
     reach_bound_m: f64,
@@ -367,15 +393,51 @@ fn geometry(model: &Arm) -> Result<Geometry, IkError> {
         .sum::<f64>()
         + model.tool.translation.norm();
     Ok(Geometry {
-        d1: model.joints[0].origin.translation,
-        d2: model.joints[1].origin.translation,
-        d3,
-        r_6t: model.tool.rotation,
+        d: std::array::from_fn(|i| model.joints[i].origin.translation),
+        tool: model.tool,
         reach_bound_m,
     })
 }
 
-/// Process 1 core: the (q1, q2, q3) branches placing the tool at `p_wt` (m,
+/// `R * R_axis(angle)` for a coordinate axis (0 = x, 1 = y, 2 = z): only two
+/// columns of `R` change.
+fn rotate_columns(r: &Mat3, axis: usize, angle: f64) -> Mat3 {
+    let (s, c) = angle.sin_cos();
+    // Columns (i, j) turn as (c ci + s cj, -s ci + c cj) with (i, j) cyclic after the axis.
+    let (i, j) = ((axis + 1) % 3, (axis + 2) % 3);
+    let (ci, cj) = (r.column(i).into_owned(), r.column(j).into_owned());
+    let mut out = *r;
+    out.set_column(i, &(ci * c + cj * s));
+    out.set_column(j, &(cj * c - ci * s));
+    out
+}
+
+/// Joint axis of each joint as a coordinate-axis index (z, x, x, z, x, y).
+const AXIS_INDEX: [usize; 6] = [2, 0, 0, 2, 0, 1];
+
+/// Forward kinematics for the structure [`geometry`] has checked (joint
+/// origins pure translations, coordinate joint axes): the same
+/// [`ChainPoses`] as [`crate::kinematics::forward_kinematics`] for a fraction of its cost, each
+/// joint rotation applied to two columns. The search and DLS iterate on it.
+fn chain_poses(g: &Geometry, q: &JointVec<6>) -> ChainPoses<6> {
+    let mut bodies = [Pose::identity(); 6];
+    let mut axes_w = [Vec3::zeros(); 6];
+    let mut x = Pose::identity();
+    for i in 0..6 {
+        let p = x.transform_point(&g.d[i]);
+        let r = rotate_columns(&x.rotation, AXIS_INDEX[i], q[i]);
+        axes_w[i] = r.column(AXIS_INDEX[i]).into_owned();
+        x = Pose::new(r, p);
+        bodies[i] = x;
+    }
+    ChainPoses {
+        bodies,
+        axes_w,
+        tool: x.compose(&g.tool),
+    }
+}
+
+/// Process 1 core: the (q1, q2, q3) branches (rad, not wrapped) placing the tool at `p_wt` (m,
 /// world) for the wrist offset `w` (m, frame B3). With `clamp`, an out-of-reach
 /// target gives the nearest configuration instead of no branch, and the
 /// returned flag says whether clamping happened.
@@ -392,9 +454,9 @@ fn arm_branches(g: &Geometry, w: &Vec3, p_wt: &Vec3, clamp: bool) -> (Branches<4
             None
         }
     };
-    let u = p_wt - g.d1;
-    let c = g.d2.x + g.d3.x + w.x;
-    let r = u.x.hypot(u.y);
+    let u = p_wt - g.d[0];
+    let c = g.d[1].x + g.d[2].x + w.x;
+    let r = (u.x * u.x + u.y * u.y).sqrt();
     let phi = u.y.atan2(u.x);
     // On the z axis with no offset (r = c = 0) every q1 works; phi = 0 then
     // gives q1 = +-pi/2.
@@ -408,7 +470,7 @@ fn arm_branches(g: &Geometry, w: &Vec3, p_wt: &Vec3, clamp: bool) -> (Branches<4
     let Some(alpha) = acos_checked(ratio) else {
         return (out, clamped);
     };
-    let (ay, az) = (g.d3.y, g.d3.z);
+    let (ay, az) = (g.d[2].y, g.d[2].z);
     let (by, bz) = (w.y, w.z);
     let la2 = ay * ay + az * az;
     let lb2 = by * by + bz * bz;
@@ -423,8 +485,8 @@ fn arm_branches(g: &Geometry, w: &Vec3, p_wt: &Vec3, clamp: bool) -> (Branches<4
         }
         let (s1, c1) = q1.sin_cos();
         // Target in frame B1 minus joint 2's origin, (y, z) components.
-        let ty = -s1 * u.x + c1 * u.y - g.d2.y;
-        let tz = u.z - g.d2.z;
+        let ty = -s1 * u.x + c1 * u.y - g.d[1].y;
+        let tz = u.z - g.d[1].z;
         let cos_elbow = (ty * ty + tz * tz - la2 - lb2) / (2.0 * (la2 * lb2).sqrt());
         let Some(gamma) = acos_checked(cos_elbow) else {
             continue;
@@ -438,8 +500,9 @@ fn arm_branches(g: &Geometry, w: &Vec3, p_wt: &Vec3, clamp: bool) -> (Branches<4
             // A + Rot(q3) B in the (y, z) plane.
             let ey = ay + c3 * by - s3 * bz;
             let ez = az + s3 * by + c3 * bz;
-            let q2 = tz.atan2(ty) - ez.atan2(ey);
-            out.push([wrap_angle(q1), wrap_angle(q2), wrap_angle(q3)]);
+            // q2 turns E = A + Rot(q3) B onto T: the angle from E to T.
+            let q2 = (ey * tz - ez * ty).atan2(ey * ty + ez * tz);
+            out.push([q1, q2, q3]);
         }
     }
     (out, clamped)
@@ -448,7 +511,7 @@ fn arm_branches(g: &Geometry, w: &Vec3, p_wt: &Vec3, clamp: bool) -> (Branches<4
 /// Process 2 core: the two (q4, q5, q6) branches of `Rz(q4) Rx(q5) Ry(q6) = m`.
 /// At the wrist singularity q4 keeps `q4_now` (rad).
 fn wrist_branches(m: &Mat3, q4_now: f64) -> [[f64; 3]; 2] {
-    let cos_b = m[(0, 1)].hypot(m[(1, 1)]);
+    let cos_b = (m[(0, 1)] * m[(0, 1)] + m[(1, 1)] * m[(1, 1)]).sqrt();
     let b = m[(2, 1)].atan2(cos_b);
     let a = if cos_b > WRIST_SINGULAR_COS {
         (-m[(0, 1)]).atan2(m[(1, 1)])
@@ -487,8 +550,12 @@ pub fn process1(model: &Arm, p_wt: &Vec3, q: &JointVec<6>) -> Result<Branches<4>
     let g = geometry(model)?;
     check_finite("target translation", p_wt.as_slice())?;
     check_finite("joint angles", q.as_slice())?;
-    let w = wrist_offset(&forward_kinematics(model, q));
-    Ok(arm_branches(&g, &w, p_wt, false).0)
+    let w = wrist_offset(&chain_poses(&g, q));
+    let mut branches = arm_branches(&g, &w, p_wt, false).0;
+    for b in &mut branches.solutions[..branches.len] {
+        *b = b.map(wrap_angle);
+    }
+    Ok(branches)
 }
 
 /// Process 2 of the paper's search (Section 2.2, Table 2): the two (q4, q5,
@@ -501,7 +568,7 @@ pub fn process2(model: &Arm, r_wt: &Mat3, q: &JointVec<6>) -> Result<[[f64; 3]; 
     check_finite("joint angles", q.as_slice())?;
     let r_w3 = rot_z(q[0]) * rot_x(q[1] + q[2]);
     Ok(wrist_branches(
-        &(r_w3.transpose() * r_wt * g.r_6t.transpose()),
+        &(r_w3.transpose() * r_wt * g.tool.rotation.transpose()),
         q[3],
     ))
 }
@@ -532,13 +599,14 @@ fn take_nearest(
         let mut dist2 = 0.0;
         for k in 0..3 {
             let i = offset + k;
-            let near = q[i] + wrap_angle(b[k] - q[i]);
+            let diff = wrap_angle(b[k] - q[i]);
+            let near = q[i] + diff;
             let Some(v) = into_limits(near, lower[i], upper[i]) else {
                 offending = (i, near);
                 continue 'branches;
             };
             legal[k] = v;
-            dist2 += wrap_angle(b[k] - q[i]).powi(2);
+            dist2 += diff * diff;
         }
         if best.is_none_or(|(_, d)| dist2 < d) {
             best = Some((legal, dist2));
@@ -587,6 +655,7 @@ enum Step {
 /// method's step, the limits, until convergence or the budget runs out.
 fn iterate(
     model: &Arm,
+    g: &Geometry,
     target: &Pose,
     seed: &JointVec<6>,
     o: &IkOptions,
@@ -595,10 +664,10 @@ fn iterate(
     let (lower, upper) = (model.lower_limits(), model.upper_limits());
     let mut q = *seed;
     let mut iterations = 0;
-    // The joint (and the angle it wanted) the last step clamped to a limit.
-    let mut held_at_limit = None;
+    // The last joint a step clamped to a limit (and the angle it wanted).
+    let mut clamped_joint: Option<(usize, f64)> = None;
     loop {
-        let poses = forward_kinematics(model, &q);
+        let poses = chain_poses(g, &q);
         let (e_p, e_r) = residual(&poses.tool, target);
         let converged = e_p < o.position_tolerance_m && e_r < o.orientation_tolerance_rad;
         let mut run = Run {
@@ -608,7 +677,9 @@ fn iterate(
             orientation_error_rad: e_r,
             converged,
             clamped: false,
-            limit_violation: if converged { None } else { held_at_limit },
+            // Reported if that joint still sits on its limit.
+            limit_violation: clamped_joint
+                .filter(|&(i, _)| !converged && (q[i] == lower[i] || q[i] == upper[i])),
         };
         if converged || iterations == o.max_iterations {
             return run;
@@ -616,9 +687,11 @@ fn iterate(
         iterations += 1;
         match step(&poses, &q) {
             Step::To(next) => {
-                held_at_limit = (0..6)
-                    .find(|&i| into_limits(next[i], lower[i], upper[i]).is_none())
-                    .map(|i| (i, next[i]));
+                if let Some(i) =
+                    (0..6).find(|&i| into_limits(next[i], lower[i], upper[i]).is_none())
+                {
+                    clamped_joint = Some((i, next[i]));
+                }
                 q = bring_within_limits(&next, &lower, &upper);
             }
             Step::Stuck => return run,
@@ -651,11 +724,11 @@ fn branch_seeds(
     let (lower, upper) = (model.lower_limits(), model.upper_limits());
     let mut seeds = [*seed; 8];
     let mut len = 0;
-    let w = wrist_offset(&forward_kinematics(model, seed));
+    let w = wrist_offset(&chain_poses(g, seed));
     let (arm, _) = arm_branches(g, &w, &target.translation, true);
     for a in arm.as_slice() {
         let r_w3 = rot_z(a[0]) * rot_x(a[1] + a[2]);
-        let m = r_w3.transpose() * target.rotation * g.r_6t.transpose();
+        let m = r_w3.transpose() * target.rotation * g.tool.rotation.transpose();
         for b in wrist_branches(&m, seed[3]) {
             let q = JointVec::<6>::new(a[0], a[1], a[2], b[0], b[1], b[2]);
             seeds[len] = bring_within_limits(&q, &lower, &upper);
@@ -688,7 +761,10 @@ fn dls_step(poses: &ChainPoses<6>, target: &Pose, o: &IkOptions) -> Option<Joint
         .copy_from(&(target.translation - tool.translation));
     e.fixed_rows_mut::<3>(3)
         .copy_from(&log_so3(&(target.rotation * tool.rotation.transpose())));
-    let damping2 = SMatrix::<f64, 6, 6>::identity() * (o.dls_damping * o.dls_damping);
+    // lambda^2 fades with the error below 1 (m ~ rad) so that the last steps
+    // are Newton steps (quadratic convergence).
+    let lambda2 = o.dls_damping * o.dls_damping * e.norm().min(1.0);
+    let damping2 = SMatrix::<f64, 6, 6>::identity() * lambda2;
     let chol = (j * j.transpose() + damping2).cholesky()?;
     Some(capped(j.transpose() * chol.solve(&e), o.max_step_rad))
 }
@@ -722,7 +798,7 @@ fn alternation(
         let r_k = r_w3 * r_3t;
         r_k * exp_so3(&(log_so3(&(r_k.transpose() * target.rotation)) * w_p))
     };
-    let m = r_w3.transpose() * r_next * g.r_6t.transpose();
+    let m = r_w3.transpose() * r_next * g.tool.rotation.transpose();
     take_nearest(&wrist_branches(&m, q[3]), &mut q, 3, lower, upper)?;
     Ok((q, clamped))
 }
@@ -730,16 +806,18 @@ fn alternation(
 /// The Newton correction of the alternation's wrist update (module docs):
 /// `dq_w = S^-1 O_y f` with `S = O_y - O_x P_x^-1 P_y`, the blocks of the tool
 /// Jacobian `J = [P_x P_y; O_x O_y]` (rows position / orientation, columns
-/// q1..q3 / q4..q6). `None` where `P_x` or `S` is singular.
-fn newton_wrist_step(j: &Jacobian<6>, f: &Vec3) -> Option<Vec3> {
+/// q1..q3 / q4..q6). Also returns `H = P_x^-1 P_y`, with which Process 1's
+/// arm follows the corrected wrist to first order: `dq_a = -H dq_w`.
+/// `None` where `P_x` or `S` is singular.
+fn newton_wrist_step(j: &Jacobian<6>, f: &Vec3) -> Option<(Vec3, Mat3)> {
     let p_x: Mat3 = j.fixed_view::<3, 3>(0, 0).into_owned();
     let p_y: Mat3 = j.fixed_view::<3, 3>(0, 3).into_owned();
     let o_x: Mat3 = j.fixed_view::<3, 3>(3, 0).into_owned();
     let o_y: Mat3 = j.fixed_view::<3, 3>(3, 3).into_owned();
-    let h = p_x.lu().solve(&p_y)?;
+    let h = p_x.try_inverse()? * p_y;
     let schur = o_y - o_x * h;
-    let step = schur.lu().solve(&(o_y * f))?;
-    step.iter().all(|v| v.is_finite()).then_some(step)
+    let step = schur.try_inverse()? * (o_y * f);
+    step.iter().all(|v| v.is_finite()).then_some((step, h))
 }
 
 /// The paper's alternating search (module docs): one alternation per
@@ -749,7 +827,7 @@ fn newton_wrist_step(j: &Jacobian<6>, f: &Vec3) -> Option<Vec3> {
 fn run_search(model: &Arm, g: &Geometry, target: &Pose, seed: &JointVec<6>, o: &IkOptions) -> Run {
     let (lower, upper) = (model.lower_limits(), model.upper_limits());
     let mut clamped = false;
-    let mut run = iterate(model, target, seed, o, |poses, q| {
+    let mut run = iterate(model, g, target, seed, o, |poses, q| {
         let dls =
             |q: &JointVec<6>| dls_step(poses, target, o).map_or(Step::Stuck, |dq| Step::To(q + dq));
         let mut next = match alternation(g, poses, target, o.search_weight, q, (&lower, &upper)) {
@@ -765,9 +843,13 @@ fn run_search(model: &Arm, g: &Geometry, target: &Pose, seed: &JointVec<6>, o: &
         if o.search_newton {
             let f = Vec3::from_fn(|i, _| wrap_angle(next[3 + i] - q[3 + i]));
             match newton_wrist_step(&tool_jacobian_from(poses), &f) {
-                Some(step) if step.norm() <= o.max_step_rad => {
+                Some((step, h)) if step.norm() <= o.max_step_rad => {
+                    // Process 1 solved for the old wrist: the arm follows
+                    // the wrist's change to first order.
+                    let arm_follow = -(h * step);
                     for i in 0..3 {
                         next[3 + i] = q[3 + i] + step[i];
+                        next[i] += arm_follow[i];
                     }
                 }
                 _ if o.search_dls_steps => return dls(q),
@@ -781,8 +863,8 @@ fn run_search(model: &Arm, g: &Geometry, target: &Pose, seed: &JointVec<6>, o: &
 }
 
 /// Damped least squares (module docs).
-fn run_dls(model: &Arm, target: &Pose, seed: &JointVec<6>, o: &IkOptions) -> Run {
-    iterate(model, target, seed, o, |poses, q| {
+fn run_dls(model: &Arm, g: &Geometry, target: &Pose, seed: &JointVec<6>, o: &IkOptions) -> Run {
+    iterate(model, g, target, seed, o, |poses, q| {
         dls_step(poses, target, o).map_or(Step::Stuck, |dq| Step::To(q + dq))
     })
 }
@@ -841,39 +923,37 @@ pub fn solve(
 ) -> Result<IkSolution, IkError> {
     let g = geometry(model)?;
     validate(target, seed, options)?;
-    let distance_m = (target.translation - g.d1).norm();
+    let distance_m = (target.translation - g.d[0]).norm();
     let beyond_reach = distance_m > g.reach_bound_m;
 
     // The method from the seed, then from the branch seeds, then the fallback.
     let attempt = |method, from: &JointVec<6>| match method {
         IkMethod::Search => run_search(model, &g, target, from, options),
-        IkMethod::Dls => run_dls(model, target, from, options),
+        IkMethod::Dls => run_dls(model, &g, target, from, options),
     };
-    let (seeds, n_seeds) = branch_seeds(model, &g, target, seed);
-    let restarts = if options.restarts && !beyond_reach {
-        n_seeds
-    } else {
-        0
-    };
-    let fallback = method == IkMethod::Search && options.fallback_to_dls && !beyond_reach;
-    let fallback_plan = std::iter::once(seed)
-        .chain(&seeds[..restarts])
-        .map(|from| (IkMethod::Dls, from))
-        .take(if fallback { restarts + 1 } else { 0 });
-    let plan = seeds[..restarts]
-        .iter()
-        .map(|from| (method, from))
-        .chain(fallback_plan);
     let mut used = method;
     let mut run = attempt(method, seed);
     let mut total_iterations = run.iterations;
-    for (m, from) in plan {
-        if run.converged {
-            break;
+    if !run.converged && !beyond_reach {
+        let (seeds, n_seeds) = branch_seeds(model, &g, target, seed);
+        let restarts = if options.restarts { n_seeds } else { 0 };
+        let fallback = method == IkMethod::Search && options.fallback_to_dls;
+        let fallback_plan = std::iter::once(seed)
+            .chain(&seeds[..restarts])
+            .map(|from| (IkMethod::Dls, from))
+            .take(if fallback { restarts + 1 } else { 0 });
+        let plan = seeds[..restarts]
+            .iter()
+            .map(|from| (method, from))
+            .chain(fallback_plan);
+        for (m, from) in plan {
+            if run.converged {
+                break;
+            }
+            run = attempt(m, from);
+            used = m;
+            total_iterations += run.iterations;
         }
-        run = attempt(m, from);
-        used = m;
-        total_iterations += run.iterations;
     }
     run.iterations = total_iterations;
 
@@ -909,4 +989,34 @@ pub fn solve(
         });
     }
     Err(IkError::NotConverged { residual })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::forward_kinematics;
+    use crate::math::SplitMix64;
+
+    /// Agreement of the fast chain poses with the generic FK (m, and
+    /// rotation-matrix entries).
+    const SAME_FK_TOL: f64 = 1e-14;
+
+    #[test]
+    fn chain_poses_equal_the_generic_forward_kinematics() {
+        let model =
+            Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap();
+        let g = geometry(&model).unwrap();
+        let mut rng = SplitMix64::new(5);
+        for _ in 0..1000 {
+            let q = JointVec::<6>::from_fn(|_, _| rng.range(-PI, PI));
+            let (a, b) = (chain_poses(&g, &q), forward_kinematics(&model, &q));
+            for i in 0..6 {
+                assert!((a.bodies[i].rotation - b.bodies[i].rotation).norm() < SAME_FK_TOL);
+                assert!((a.bodies[i].translation - b.bodies[i].translation).norm() < SAME_FK_TOL);
+                assert!((a.axes_w[i] - b.axes_w[i]).norm() < SAME_FK_TOL);
+            }
+            assert!((a.tool.rotation - b.tool.rotation).norm() < SAME_FK_TOL);
+            assert!((a.tool.translation - b.tool.translation).norm() < SAME_FK_TOL);
+        }
+    }
 }

@@ -168,6 +168,10 @@ pub fn rot_to_rpy(r: &Mat3) -> Vec3 {
 
 /// Wraps an angle (rad) to (-pi, pi].
 pub fn wrap_angle(a: f64) -> f64 {
+    // Fast path: most angles are already in range (IK calls this in its loop).
+    if a > -std::f64::consts::PI && a <= std::f64::consts::PI {
+        return a;
+    }
     let two_pi = std::f64::consts::TAU;
     let mut w = a.rem_euclid(two_pi);
     if w > std::f64::consts::PI {

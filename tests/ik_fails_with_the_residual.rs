@@ -70,20 +70,28 @@ fn an_iteration_budget_too_small_gives_not_converged_with_the_residual() {
     }
 }
 
-#[test]
-fn a_target_needing_a_joint_beyond_its_limits_is_refused() {
-    // Joint 1 limited to [-0.1, 0.1] rad: a target at +90 deg about the base
-    // needs q1 near pi/2 (or -pi/2 for the other shoulder branch).
+/// The arm with joint 1 limited to [-0.1, 0.1] rad, and a target at +90 deg
+/// about the base, which needs q1 near +-pi/2 (either shoulder branch).
+fn limited_arm_and_target() -> (Arm, Pose) {
     let text = urdf().replacen(
         r#"lower="-3.141592653589793" upper="3.141592653589793""#,
         r#"lower="-0.1" upper="0.1""#,
         1,
     );
     let model = Arm::from_urdf_str(&text).unwrap();
+    assert_eq!(model.joints[0].upper, 0.1);
     let target = tool_pose(
         &arm(),
         &JointVec::<6>::new(std::f64::consts::FRAC_PI_2, -0.5, 0.8, 0.2, -0.4, 0.6),
     );
+    (model, target)
+}
+
+#[test]
+fn a_target_needing_a_joint_beyond_its_limits_is_refused() {
+    // Either error is honest here: the local methods end in a local minimum
+    // of the residual (NotConverged) or held on the limit (OutsideJointLimits).
+    let (model, target) = limited_arm_and_target();
     for method in [IkMethod::Search, IkMethod::Dls] {
         let err = solve(
             &model,
@@ -93,15 +101,53 @@ fn a_target_needing_a_joint_beyond_its_limits_is_refused() {
             &IkOptions::default(),
         )
         .unwrap_err();
-        let IkError::OutsideJointLimits {
-            joint, residual, ..
-        } = &err
-        else {
-            panic!("{method}: expected OutsideJointLimits, got {err}");
-        };
-        assert_eq!(*joint, 0, "{err}");
+        assert!(
+            matches!(
+                err,
+                IkError::NotConverged { .. } | IkError::OutsideJointLimits { .. }
+            ),
+            "{method}: {err}"
+        );
+        let residual = err
+            .residual()
+            .expect("an iteration failure carries its residual");
         assert!(residual.position_error_m > 1e-3, "{err}");
     }
+}
+
+#[test]
+fn the_plain_alternation_names_the_joint_no_branch_can_bring_within_limits() {
+    // Process 1's q1 branches are all near +-pi/2, outside [-0.1, 0.1].
+    let (model, target) = limited_arm_and_target();
+    let plain = IkOptions {
+        search_newton: false,
+        search_dls_steps: false,
+        restarts: false,
+        fallback_to_dls: false,
+        ..IkOptions::default()
+    };
+    let err = solve(
+        &model,
+        &target,
+        &JointVec::zeros(),
+        IkMethod::Search,
+        &plain,
+    )
+    .unwrap_err();
+    let IkError::OutsideJointLimits {
+        joint,
+        angle_rad,
+        upper_rad,
+        residual,
+        ..
+    } = &err
+    else {
+        panic!("expected OutsideJointLimits, got {err}");
+    };
+    assert_eq!(*joint, 0, "{err}");
+    assert!(angle_rad.abs() > *upper_rad, "{err}");
+    assert_eq!(residual.iterations, 1);
+    assert!(err.to_string().contains("joint 0"), "{err}");
 }
 
 #[test]
