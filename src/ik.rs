@@ -405,10 +405,12 @@ fn rotate_columns(r: &Mat3, axis: usize, angle: f64) -> Mat3 {
     let (s, c) = angle.sin_cos();
     // Columns (i, j) turn as (c ci + s cj, -s ci + c cj) with (i, j) cyclic after the axis.
     let (i, j) = ((axis + 1) % 3, (axis + 2) % 3);
-    let (ci, cj) = (r.column(i).into_owned(), r.column(j).into_owned());
     let mut out = *r;
-    out.set_column(i, &(ci * c + cj * s));
-    out.set_column(j, &(cj * c - ci * s));
+    for k in 0..3 {
+        let (a, b) = (r[(k, i)], r[(k, j)]);
+        out[(k, i)] = c * a + s * b;
+        out[(k, j)] = c * b - s * a;
+    }
     out
 }
 
