@@ -104,18 +104,22 @@ fn torque_matches_the_equations_over_two_updates() {
         .unwrap()
         .q;
         q_hat_prev = Some(q_hat);
-        // Joint PID; the derivative acts on the measured rates with the
-        // reference velocity (x and z only) fed forward through J^-1.
+        // Joint PID; the derivative acts on the measured rates, with the
+        // reference velocity (x and z) fed forward and the motion along the
+        // force axis (tool y) left undamped: both through J^-1.
         let e = q_hat - q;
         int_e += e * dt;
         let p_ref_dot = prev_p_ref.map_or(Vec3::zeros(), |prev| (p_ref - prev) / dt);
         prev_p_ref = Some(p_ref);
-        let twist = nalgebra::Vector6::new(p_ref_dot.x, 0.0, p_ref_dot.z, 0.0, 0.0, 0.0);
-        let q_ff_dot = j.try_inverse().unwrap() * twist;
+        let v_tool = j.fixed_rows::<3>(0) * v;
+        let y_tool = r.column(1).into_owned();
+        let v_free = Vec3::new(p_ref_dot.x, 0.0, p_ref_dot.z) + y_tool * y_tool.dot(&v_tool);
+        let twist = nalgebra::Vector6::new(v_free.x, v_free.y, v_free.z, 0.0, 0.0, 0.0);
+        let q_free_dot = j.try_inverse().unwrap() * twist;
         if k == 1 {
-            assert!((j * q_ff_dot - twist).norm() < 1e-9 && twist.x < 0.0);
+            assert!(p_ref_dot.x < 0.0, "the reference moved");
         }
-        let e_dot = q_ff_dot - v;
+        let e_dot = q_free_dot - v;
         let tau_po = JointVec::<6>::from_fn(|i, _| {
             params.kp[i] * e[i] + params.ki[i] * int_e[i] + params.kd[i] * e_dot[i]
         });

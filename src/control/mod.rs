@@ -15,10 +15,11 @@
 //! E       = R_ref^T R = R_free R_ctrl                 posture decomposition (posture.rs)
 //! R_hat   = R_ref R_free(angles_free + S_m x_e,rot)   virtual target posture
 //! q_hat   = IK(p_hat, R_hat)                          warm-started at the last q_hat
-//! tau_po  = Kp e + Ki int(e) + Kd (q_ff' - q')       joint PID (Section 3.1), e = q_hat - q
-//! q_ff'   = J^-1 [S_p p_ref'; 0]                      reference velocity, fed forward
+//! tau_po  = Kp e + Ki int(e) + Kd (q_f' - q')        joint PID (Section 3.1), e = q_hat - q
+//! q_f'    = J^-1 [S_p p_ref' + R S_f R^T J_v q'; 0]   reference velocity fed forward,
+//!                                                     force-axis motion left undamped
 //! f_err   = S_f (f_ref - f),  m_err = S_m (m_ref - m) tool axes
-//! tau_f   = J_v^T R (Kfp f_err + Kfi int(f_err))      Section 3.3
+//! tau_f   = J_v^T R (Kfp f_err + Kfi int(f_err))      Section 3.3 (integral clamped)
 //! tau_m   = J_w^T R (Kmp m_err + Kmi int(m_err))
 //! tau     = tau_po + tau_f + tau_m + g(q)
 //! ```
@@ -38,13 +39,15 @@
 //! Two project choices differ from the paper's literal law, both because the
 //! literal form is unstable here:
 //! - The PID's derivative acts on the measured joint rates with the
-//!   reference's velocity fed forward, `Kd (q_ff' - q')`, instead of on
+//!   reference's velocity fed forward, `Kd (q_f' - q')`, instead of on
 //!   `d/dt (q_hat - q)`. With the free axes following the measurement,
 //!   `q_hat - q` is an oblique projection of the joint error: the literal
 //!   derivative leaves the free directions undamped and, together with the
 //!   non-symmetric joint-space stiffness `Kp J^-1 S J`, made the arm flutter
 //!   and diverge within 20 ms even in free space (the kinematic instability
-//!   of joint-space hybrid control).
+//!   of joint-space hybrid control). Here only the translation along the
+//!   force axes is left undamped, as in the paper (joint damping there
+//!   would resist following a moving wall); the free rotations are damped.
 //! - Gravity compensation (above).
 //!
 //! Dynamic impedance needs the joint accelerations `a`: they are estimated
@@ -119,6 +122,12 @@ pub struct HybridParams {
     pub moment_kp: f64,
     /// Moment integral gain Kmi (N m per N m s).
     pub moment_ki: f64,
+    /// Anti-windup: bound on each component of the force integral's
+    /// contribution `Kfi int(f_err)` (N). A project addition: without it
+    /// the integral winds up whenever contact is lost.
+    pub force_integral_limit_n: f64,
+    /// Anti-windup: bound on each component of `Kmi int(m_err)` (N m).
+    pub moment_integral_limit_n_m: f64,
     /// Add the nominal gravity torque g(q) (a project addition).
     pub gravity_compensation: bool,
     /// Cut-off of the joint-acceleration estimate's low-pass filter (Hz).
@@ -136,10 +145,12 @@ impl Default for HybridParams {
             kp: [6000.0, 6000.0, 4000.0, 600.0, 600.0, 400.0],
             ki: [1.5e5, 1.5e5, 1.0e5, 1.5e4, 1.5e4, 1.0e4],
             kd: [180.0, 180.0, 120.0, 12.0, 12.0, 9.0],
-            force_kp: 4.0,
-            force_ki: 800.0,
+            force_kp: 16.0,
+            force_ki: 50000.0,
             moment_kp: 160.0,
             moment_ki: 4000.0,
+            force_integral_limit_n: 300.0,
+            moment_integral_limit_n_m: 10.0,
             gravity_compensation: true,
             accel_filter_hz: 100.0,
             ik_method: IkMethod::Search,
@@ -164,6 +175,8 @@ impl HybridParams {
             ("force_ki", self.force_ki),
             ("moment_kp", self.moment_kp),
             ("moment_ki", self.moment_ki),
+            ("force_integral_limit_n", self.force_integral_limit_n),
+            ("moment_integral_limit_n_m", self.moment_integral_limit_n_m),
         ] {
             if !g.is_finite() || g < 0.0 {
                 return Err((format!("controller.{name}"), g));
@@ -315,6 +328,16 @@ impl HybridController {
     }
 }
 
+/// Clamps an integral state so that each component of `gain * integral`
+/// stays within `+-limit` (anti-windup).
+fn clamp_integral(integral: Vec3, gain: f64, limit: f64) -> Vec3 {
+    if gain <= 0.0 {
+        return integral;
+    }
+    let bound = limit / gain;
+    integral.map(|v| v.clamp(-bound, bound))
+}
+
 /// Splits a 6-vector of task axes into its linear and angular parts.
 fn split(v: &[f64; TASK_AXES]) -> (Vec3, Vec3) {
     (Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5]))
@@ -394,16 +417,18 @@ impl Controller for HybridController {
 
         // Joint PID on the virtual target (Section 3.1).
         let e = JointVec::<6>::from_fn(|i, _| wrap_angle(q_hat[i] - q[i]));
-        // Derivative on the measurement with the reference's velocity fed
-        // forward: e' ~ q_ff' - q', q_ff' = J^-1 [S_p-part of p_ref'; 0].
+        // Derivative on the measured rates, with the reference's velocity fed
+        // forward and the motion along the force axes left free:
+        // e' = J^-1 [S_p p_ref' + R S_f R^T v_T; 0] - q', v_T = J_v q'.
         let p_ref_dot = self.prev_target_position.map_or(Vec3::zeros(), |prev| {
             (target.pose.translation - prev) / self.dt
         });
         self.prev_target_position = Some(target.pose.translation);
-        let v_ff = select_complement(&self.axes.force, &p_ref_dot);
-        let twist = nalgebra::Vector6::new(v_ff.x, v_ff.y, v_ff.z, 0.0, 0.0, 0.0);
-        let q_ff_dot = jacobian.lu().solve(&twist).unwrap_or_else(JointVec::zeros);
-        let e_dot = q_ff_dot - sensors.v;
+        let v_tool = jacobian.fixed_rows::<3>(0) * sensors.v;
+        let v_free = select_complement(&self.axes.force, &p_ref_dot)
+            + r * select(&self.axes.force, &(r.transpose() * v_tool));
+        let twist = nalgebra::Vector6::new(v_free.x, v_free.y, v_free.z, 0.0, 0.0, 0.0);
+        let e_dot = jacobian.lu().solve(&twist).unwrap_or_else(JointVec::zeros) - sensors.v;
         self.joint_integral += e * self.dt;
         let pid = |i: usize| {
             self.params.kp[i] * e[i]
@@ -413,8 +438,16 @@ impl Controller for HybridController {
         let tau_po = JointVec::<6>::from_fn(|i, _| pid(i));
 
         // Force and moment PI through J^T (Section 3.3).
-        self.force_integral += f_err * self.dt;
-        self.moment_integral += m_err * self.dt;
+        self.force_integral = clamp_integral(
+            self.force_integral + f_err * self.dt,
+            self.params.force_ki,
+            self.params.force_integral_limit_n,
+        );
+        self.moment_integral = clamp_integral(
+            self.moment_integral + m_err * self.dt,
+            self.params.moment_ki,
+            self.params.moment_integral_limit_n_m,
+        );
         let f_cmd_w =
             r * (f_err * self.params.force_kp + self.force_integral * self.params.force_ki);
         let m_cmd_w =
