@@ -303,7 +303,7 @@ fn cmd_ik(
         Vec3::new(p[0], p[1], p[2]),
     );
     let sol = ik::solve(&arm, &target, &seed, method, &IkOptions::default())
-        .map_err(|e| Failure::input(anyhow!("pose unreachable: {e}")))?;
+        .map_err(|e| Failure::input(anyhow!("--position/--rpy: {e}")))?;
     let out = json!({
         "q": vec_json(sol.q.as_slice()),
         "iterations": sol.iterations,

@@ -135,9 +135,11 @@ pub struct ScenarioFile {
     pub metrics: MetricsParams,
 }
 
-/// A bad scenario: names the file, the key and the value.
+/// A bad scenario: names the file, the key and the value (a message that
+/// already names them, e.g. from the physics' own validation, leaves `key`
+/// empty).
 #[derive(Debug, thiserror::Error)]
-#[error("{file}: {key} = {value}: {message}")]
+#[error("{file}: {}{message}", if key.is_empty() { String::new() } else { format!("{key} = {value}: ") })]
 pub struct ScenarioError {
     /// The scenario file.
     pub file: String,
@@ -183,7 +185,7 @@ impl Scenario {
         let text = std::fs::read_to_string(path)
             .map_err(|e| err("(file)", file_name.clone(), e.to_string()))?;
         let file: ScenarioFile = toml::from_str(&text).map_err(|e| {
-            let line = e.span().map(|s| text[..s.start].lines().count().max(1));
+            let line = e.span().map(|s| text[..s.start].matches('\n').count() + 1);
             let key = line.map_or("(file)".to_string(), |l| format!("(line {l})"));
             let snippet = e
                 .span()
@@ -328,7 +330,7 @@ impl Scenario {
             damping_n_s_per_m: w.damping_n_s_per_m,
             friction: w.friction,
         };
-        Wall::new(&wall).map_err(|e| err("wall", String::from("(see message)"), &e.to_string()))?;
+        Wall::new(&wall).map_err(|e| err("", String::new(), &e.to_string()))?;
 
         // The flush posture: the untilted flush posture (tool +y = -normal,
         // tool x = world x projected) rotated with the wall.
