@@ -214,8 +214,6 @@ pub struct ControllerStats {
     pub ik_mean_iterations: f64,
     /// Largest IK iteration count.
     pub ik_max_iterations: usize,
-    /// The impedance's statistics.
-    pub impedance: ImpedanceStats,
 }
 
 /// What the controller computed at its last update, for the recorder.
@@ -312,8 +310,12 @@ impl HybridController {
             ik_failures: self.ik_failures,
             ik_mean_iterations: self.ik_iterations as f64 / self.updates.max(1) as f64,
             ik_max_iterations: self.ik_max_iterations,
-            impedance: self.impedance.stats(),
         }
+    }
+
+    /// The impedance's statistics so far.
+    pub fn impedance_stats(&self) -> ImpedanceStats {
+        self.impedance.stats()
     }
 
     /// Low-passed backward-difference estimate of the joint accelerations (rad/s^2).

@@ -358,7 +358,7 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, SimEr
             contact_loss_fraction: lost_steps as f64 / after_contact_steps.max(1) as f64,
             torque_saturation_fraction: clipped_steps as f64 / steps.max(1) as f64,
             min_manipulability: min_manip,
-            impedance: controller_stats.impedance.clone(),
+            impedance: controller.impedance_stats(),
             controller: controller_stats,
             metrics,
         },
