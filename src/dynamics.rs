@@ -16,7 +16,8 @@
 //! Two independent algorithms, both on fixed-size nalgebra types without heap
 //! allocation, read the same immutable [`RobotModel`]:
 //! - [`rnea`], recursive Newton-Euler (`tau = M a + h`), from which [`bias`]
-//!   and [`gravity_torque`] follow with `a = 0` (and `v = 0`);
+//!   follows with `a = 0`; [`gravity_torque`], its `v = a = 0` case, has
+//!   its own cheaper pass over the subtrees' centres of mass;
 //! - [`mass_matrix`], the composite-rigid-body algorithm.
 //!
 //! Both work in world axes on the poses of [`forward_kinematics`], so no
@@ -194,13 +195,40 @@ pub fn bias<const N: usize>(
 }
 
 /// Gravity torques `g(q) = dV/dq` (N m): the torques that hold the arm at
-/// rest at `q`.
+/// rest at `q` (equal to [`rnea`] with `v = a = 0`).
 pub fn gravity_torque<const N: usize>(
     model: &RobotModel<N>,
     q: &JointVec<N>,
     gravity_w: &Vec3,
 ) -> JointVec<N> {
-    rnea(model, q, &JointVec::zeros(), &JointVec::zeros(), gravity_w)
+    gravity_torque_from(model, &forward_kinematics(model, q), gravity_w)
+}
+
+/// [`gravity_torque`] on the poses `forward_kinematics(model, q)` already
+/// computed.
+///
+/// At rest each body only carries its weight `m_k gravity_w` at its CoM
+/// `c_k` (world), so joint i holds the moment of its subtree's weight about
+/// its origin `o_i`: with the subtree's mass `m = sum_{k>=i} m_k` and first
+/// moment `h = sum_{k>=i} m_k c_k` (kg m),
+/// `g_i = -a_i . ((h - m o_i) x gravity_w)`. One backward pass, no
+/// velocities or inertias (a fraction of the cost of [`rnea`]).
+pub fn gravity_torque_from<const N: usize>(
+    model: &RobotModel<N>,
+    poses: &ChainPoses<N>,
+    gravity_w: &Vec3,
+) -> JointVec<N> {
+    let mut tau = JointVec::<N>::zeros();
+    let mut m = 0.0;
+    let mut h = Vec3::zeros();
+    for i in (0..N).rev() {
+        let x = &poses.bodies[i];
+        let body = &model.joints[i].body;
+        m += body.mass;
+        h += x.transform_point(&body.com) * body.mass;
+        tau[i] = -poses.axes_w[i].dot(&(h - x.translation * m).cross(gravity_w));
+    }
+    tau
 }
 
 fn check_finite<const N: usize>(
@@ -323,4 +351,33 @@ where
         q: q + (v + (v2 + v3) * 2.0 + v4) * sixth,
         v: v + (a1 + (a2 + a3) * 2.0 + a4) * sixth,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::SplitMix64;
+    use crate::model::Arm;
+
+    /// Agreement of the two gravity algorithms (N m).
+    const GRAVITY_TOL_NM: f64 = 1e-10;
+
+    #[test]
+    fn gravity_pass_matches_rnea_at_rest() {
+        let arm = Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf"))
+            .unwrap();
+        let mut rng = SplitMix64::new(7);
+        // A tilted gravity vector exercises every component of the CoMs.
+        let gravity_w = Vec3::new(1.5, -2.0, -9.0);
+        for _ in 0..50 {
+            let q = JointVec::<6>::from_fn(|_, _| rng.range(-3.0, 3.0));
+            let zero = JointVec::zeros();
+            let by_rnea = rnea(&arm, &q, &zero, &zero, &gravity_w);
+            let by_pass = gravity_torque(&arm, &q, &gravity_w);
+            assert!(
+                (by_pass - by_rnea).amax() < GRAVITY_TOL_NM,
+                "q = {q}: {by_pass} vs RNEA {by_rnea}"
+            );
+        }
+    }
 }

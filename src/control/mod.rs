@@ -61,9 +61,9 @@ pub mod posture;
 
 use serde::{Deserialize, Serialize};
 
-use crate::dynamics::gravity_torque;
+use crate::dynamics::gravity_torque_from;
 use crate::ik::{self, IkMethod, IkOptions};
-use crate::kinematics::{forward_kinematics, tool_jacobian_from};
+use crate::kinematics::{ChainPoses, forward_kinematics, tool_jacobian_from};
 use crate::math::{Mat3, Pose, Vec3, Wrench, wrap_angle};
 use crate::model::{Arm, JointVec};
 
@@ -322,10 +322,25 @@ fn split(v: &[f64; TASK_AXES]) -> (Vec3, Vec3) {
 
 impl Controller for HybridController {
     fn step(&mut self, sensors: &Sensors, target: &TaskTarget) -> JointVec<6> {
+        let poses = forward_kinematics(&self.model, &sensors.q);
+        self.step_with_poses(sensors, &poses, target)
+    }
+}
+
+impl HybridController {
+    /// [`Controller::step`] with the chain poses of the measured joints,
+    /// `forward_kinematics(model, sensors.q)`, already computed (e.g. the
+    /// simulation's link frames of the same state), so they are not
+    /// recomputed.
+    pub fn step_with_poses(
+        &mut self,
+        sensors: &Sensors,
+        poses: &ChainPoses<6>,
+        target: &TaskTarget,
+    ) -> JointVec<6> {
         self.updates += 1;
         let q = &sensors.q;
-        let poses = forward_kinematics(&self.model, q);
-        let jacobian = tool_jacobian_from(&poses);
+        let jacobian = tool_jacobian_from(poses);
         let (p, r) = (poses.tool.translation, poses.tool.rotation);
         let r_ref: Mat3 = target.pose.rotation;
 
@@ -342,15 +357,13 @@ impl Controller for HybridController {
         // Impedance displacement on the force- and moment-controlled axes.
         self.estimate_acceleration(&sensors.v);
         let s_raw: [f64; TASK_AXES] = if self.impedance.is_dynamic() {
-            let mut j_task = jacobian;
-            let rt = r_ref.transpose();
-            for c in 0..6 {
-                let lin = rt * jacobian.fixed_view::<3, 1>(0, c);
-                let ang = rt * jacobian.fixed_view::<3, 1>(3, c);
-                j_task.fixed_view_mut::<3, 1>(0, c).copy_from(&lin);
-                j_task.fixed_view_mut::<3, 1>(3, c).copy_from(&ang);
-            }
-            let jt_a = j_task.transpose() * self.accel;
+            // J_task = diag(R_ref^T, R_ref^T) J, so J_task^T a =
+            // J^T diag(R_ref, R_ref) a: rotate the 6-vector, not the 6x6.
+            let a = &self.accel;
+            let a_lin = r_ref * a.fixed_rows::<3>(0);
+            let a_ang = r_ref * a.fixed_rows::<3>(3);
+            let a_w = nalgebra::Vector6::new(a_lin.x, a_lin.y, a_lin.z, a_ang.x, a_ang.y, a_ang.z);
+            let jt_a = jacobian.tr_mul(&a_w);
             std::array::from_fn(|i| self.model.joints[i].damping * jt_a[i])
         } else {
             [0.0; TASK_AXES]
@@ -424,7 +437,7 @@ impl Controller for HybridController {
         let tau_fm = j_v.transpose() * f_cmd_w + j_w.transpose() * m_cmd_w;
 
         let tau_g = if self.params.gravity_compensation {
-            gravity_torque(&self.model, q, &self.gravity_w)
+            gravity_torque_from(&self.model, poses, &self.gravity_w)
         } else {
             JointVec::zeros()
         };

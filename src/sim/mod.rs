@@ -15,8 +15,8 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::control::impedance::{ImpedanceStats, TASK_AXIS_NAMES};
-use crate::control::{Controller, ControllerStats, HybridController, Sensors};
-use crate::kinematics::{forward_kinematics, manipulability, tool_jacobian_from};
+use crate::control::{ControllerStats, HybridController, Sensors};
+use crate::kinematics::{manipulability, tool_jacobian_from};
 use crate::math::{Vec3, log_so3};
 use crate::model::JointVec;
 use crate::physics::surface::{Surface, Wall};
@@ -216,12 +216,12 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, SimEr
                 v,
                 wrench_tool: sim.sensor_reading(),
             };
-            tau = controller.step(&sensors, &target);
+            tau = controller.step_with_poses(&sensors, sim.poses(), &target);
         }
 
-        // Measured pose and errors.
-        let poses = forward_kinematics(arm, &q);
-        min_manip = min_manip.min(manipulability(&tool_jacobian_from(&poses)));
+        // Measured pose and errors, on the physics' link frames of this state.
+        let poses = sim.poses();
+        min_manip = min_manip.min(manipulability(&tool_jacobian_from(poses)));
         let p = poses.tool.translation;
         let posture_deg = log_so3(&(r_task_t * poses.tool.rotation)).map(f64::to_degrees);
         let posture_ref_deg = log_so3(&(r_task_t * target.pose.rotation)).map(f64::to_degrees);
