@@ -77,6 +77,15 @@ pub struct ChannelRecorder {
 }
 
 impl ChannelRecorder {
+    /// An empty recorder with room for `samples` samples.
+    pub fn with_capacity(samples: usize) -> Self {
+        Self {
+            t: Vec::with_capacity(samples),
+            e: Vec::with_capacity(samples),
+            target: 0.0,
+        }
+    }
+
     /// Records the error `e` at time `t` (s); `target` is the reference value
     /// (only its magnitude at the last sample is used for `_pct`).
     pub fn push(&mut self, t: f64, e: f64, target: f64) {
@@ -151,9 +160,8 @@ fn percentile(mut values: Vec<f64>, q: f64) -> f64 {
     if values.is_empty() {
         return 0.0;
     }
-    values.sort_by(f64::total_cmp);
     let rank = ((q * values.len() as f64).ceil() as usize).clamp(1, values.len());
-    values[rank - 1]
+    *values.select_nth_unstable_by(rank - 1, f64::total_cmp).1
 }
 
 #[cfg(test)]

@@ -183,7 +183,10 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, SimEr
     );
 
     let r_task_t = scenario.task_rotation.transpose();
-    let mut recorders: Vec<ChannelRecorder> = vec![ChannelRecorder::default(); CHANNELS.len()];
+    let mut recorders: Vec<ChannelRecorder> = CHANNELS
+        .iter()
+        .map(|_| ChannelRecorder::with_capacity(steps as usize + 1))
+        .collect();
     let mut trace = Trace {
         values: Vec::with_capacity((steps / trace_every + 1) as usize * TRACE_COLUMNS),
     };
