@@ -364,8 +364,8 @@ mod tests {
 
     #[test]
     fn gravity_pass_matches_rnea_at_rest() {
-        let arm = Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf"))
-            .unwrap();
+        let arm =
+            Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap();
         let mut rng = SplitMix64::new(7);
         // A tilted gravity vector exercises every component of the CoMs.
         let gravity_w = Vec3::new(1.5, -2.0, -9.0);
