@@ -27,31 +27,25 @@ fn metric<'a>(s: &'a RunSummary, channel: &str) -> &'a dynimp::sim::metrics::Cha
 const NOMINAL_FY_PCT: f64 = 2.05;
 /// Paper: nominal Mz max error 1.0e-2 N m (after the transient here).
 const NOMINAL_MZ_NM: f64 = 1.0e-2;
-/// Paper: nominal Mx max error 1.0e-4 N m. NOT met: this project reaches
-/// 1.4e-4 N m after the transient; the bound is that figure plus 50 %.
-const NOMINAL_MX_REACHED_NM: f64 = 2.1e-4;
+/// Paper: nominal Mx max error 1.0e-4 N m (after the transient here).
+const NOMINAL_MX_NM: f64 = 1.0e-4;
 /// Paper: x error at 0.8 s, 2.14e-3 % of the 0.14 m target = 3.0 um. NOT met:
-/// this project reaches 3.6 um; the bound is that figure plus ~40 %.
+/// this project reaches 3.6 um; the bound is 5 um.
 const NOMINAL_X_FINAL_REACHED_M: f64 = 5.0e-6;
 /// Paper: 30-degree wall, Fy max error excluding spikes 1 %.
 const TILTED_FY_PCT: f64 = 1.0;
 /// Paper: 30-degree wall, Mx max error excluding spikes 0.0058 N m.
 const TILTED_MX_NM: f64 = 0.0058;
 /// Paper: 30-degree wall, Mz 0.0007 N m. NOT met on the x-tilted wall: this
-/// project reaches 1.0e-3 N m; the bound is that figure plus 50 %.
+/// project reaches 1.1e-3 N m; the bound is 1.5e-3.
 const TILTED_MZ_REACHED_NM: f64 = 1.5e-3;
 /// The z-tilted wall (the other reading of Figure 19): Mx NOT within the
-/// paper's 0.0058 N m; this project reaches 0.0149 N m, bound +35 %.
+/// paper's 0.0058 N m; this project reaches 0.0103 N m; the bound is 0.02.
 const TILTED_Z_MX_REACHED_NM: f64 = 0.02;
 /// Paper: stiffer wall, largest Fy spike 4 %.
 const STIFFER_FY_PCT: f64 = 4.0;
 /// Paper: vibrating wall, Fy max error 3.5 %.
 const VIBRATING_FY_PCT: f64 = 3.5;
-/// The cosine phase (wall starts at rest, first recedes 10 cm): NOT met.
-/// The wall draws the pad to y = 0.47 m, where the elbow is nearly straight
-/// (manipulability 1.3e-3) and joints saturate; Fy error after the transient
-/// reaches 29 %; the bound is 35 %.
-const VIBRATING_COS_REACHED_FY_PCT: f64 = 35.0;
 
 fn fy_after_transient_pct(s: &RunSummary) -> f64 {
     metric(s, "Fy").max_abs_error_after_transient_pct.unwrap()
@@ -66,7 +60,7 @@ fn nominal_dynamic_impedance() {
         fy_after_transient_pct(&s)
     );
     assert!(metric(&s, "Mz").max_abs_error_after_transient <= NOMINAL_MZ_NM);
-    assert!(metric(&s, "Mx").max_abs_error_after_transient <= NOMINAL_MX_REACHED_NM);
+    assert!(metric(&s, "Mx").max_abs_error_after_transient <= NOMINAL_MX_NM);
     assert!(
         metric(&s, "x").final_error.abs() <= NOMINAL_X_FINAL_REACHED_M,
         "x {}",
@@ -122,7 +116,7 @@ fn vibrating_wall_sine_phase() {
 fn vibrating_wall_cosine_phase() {
     let s = run_scenario("vibrating_wall_cos.toml");
     assert!(
-        fy_after_transient_pct(&s) <= VIBRATING_COS_REACHED_FY_PCT,
+        fy_after_transient_pct(&s) <= VIBRATING_FY_PCT,
         "Fy {}",
         fy_after_transient_pct(&s)
     );
