@@ -16,7 +16,8 @@ use dynimp::ik::{self, IkMethod, IkOptions};
 use dynimp::kinematics::{forward_kinematics, tool_jacobian_from};
 use dynimp::math::{Pose, SplitMix64, Vec3, rpy_to_rot};
 use dynimp::model::{Arm, JointVec};
-use dynimp::report::{self, Provenance};
+use dynimp::report::reproduce::{self, ReproduceOptions};
+use dynimp::report::{self, Provenance, RunFiles, compare};
 use dynimp::scenario::Scenario;
 use dynimp::sim::{self, RunOptions};
 
@@ -49,6 +50,34 @@ enum Command {
         /// Keep every N-th physics step in trace.csv.
         #[arg(long, default_value_t = 1)]
         trace_every: usize,
+        /// Do not write the figures (position, posture, force, moment, impedance .svg).
+        #[arg(long)]
+        no_plots: bool,
+    },
+    /// Run two scenarios and compare them: overlaid figures, a metric table (A, B, B/A).
+    Compare {
+        /// Scenario A (TOML), e.g. the "before".
+        a: PathBuf,
+        /// Scenario B (TOML), e.g. the "after".
+        b: PathBuf,
+        /// Output folder; default `runs/<A stem>_vs_<B stem>/`.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Run every paper case with every impedance mode and write the reproduction report.
+    Reproduce {
+        /// Output folder; default `runs/reproduce/`.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+        /// Folder of the paper's scenario files.
+        #[arg(long, default_value = "scenarios")]
+        scenarios: PathBuf,
     },
     /// Check Rapier against the analytic dynamics and the contact formulas.
     Crosscheck {
@@ -130,7 +159,14 @@ fn main() -> ExitCode {
             out,
             quiet,
             trace_every,
-        } => cmd_run(&scenario, out, quiet, trace_every),
+            no_plots,
+        } => cmd_run(&scenario, out, quiet, trace_every, no_plots),
+        Command::Compare { a, b, out, quiet } => cmd_compare(&a, &b, out, quiet),
+        Command::Reproduce {
+            out,
+            quiet,
+            scenarios,
+        } => cmd_reproduce(&scenarios, out, quiet),
         Command::Crosscheck { urdf, dt, duration } => cmd_crosscheck(&urdf, dt, duration),
         Command::Dynamics {
             urdf,
@@ -318,17 +354,6 @@ fn cmd_ik(
     Ok(())
 }
 
-/// The git commit of the working directory's checkout, if any.
-fn git_commit() -> Option<String> {
-    let out = std::process::Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .output()
-        .ok()?;
-    out.status
-        .success()
-        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
-}
-
 /// A progress bar on stderr when it is a terminal and output is not quiet.
 fn progress_bar(quiet: bool, label: &str) -> Option<impl Fn(f64) + '_> {
     use std::io::{IsTerminal, Write};
@@ -353,6 +378,7 @@ fn cmd_run(
     out: Option<PathBuf>,
     quiet: bool,
     trace_every: usize,
+    no_plots: bool,
 ) -> Result<(), Failure> {
     if trace_every == 0 {
         return Err(Failure::input(anyhow!("--trace-every: must be at least 1")));
@@ -368,12 +394,12 @@ fn cmd_run(
     if bar.is_some() {
         eprintln!();
     }
-    let provenance = Provenance {
-        scenario: scenario.name.clone(),
-        dynimp_version: env!("CARGO_PKG_VERSION").to_string(),
-        git_commit: git_commit(),
+    let provenance = Provenance::current(&scenario.name);
+    let files = RunFiles {
+        trace: true,
+        plots: !no_plots,
     };
-    report::write_run(&dir, &scenario, &output, &provenance)
+    report::write_run(&dir, &scenario, &output, &provenance, files)
         .with_context(|| format!("writing {}", dir.display()))
         .map_err(Failure::run)?;
     if !quiet {
@@ -389,6 +415,54 @@ fn cmd_run(
             fy.max_abs_error_after_transient_pct.unwrap_or(f64::NAN),
             x.final_error,
             dir.display()
+        );
+    }
+    Ok(())
+}
+
+fn cmd_compare(a: &Path, b: &Path, out: Option<PathBuf>, quiet: bool) -> Result<(), Failure> {
+    let sa = Scenario::load(a).map_err(|e| Failure::input(e.into()))?;
+    let sb = Scenario::load(b).map_err(|e| Failure::input(e.into()))?;
+    let dir =
+        out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{}_vs_{}", sa.name, sb.name)));
+    let result = compare::compare(&sa, &sb).map_err(|e| Failure::run(e.into()))?;
+    compare::write_compare(&dir, &sa, &sb, &result)
+        .with_context(|| format!("writing {}", dir.display()))
+        .map_err(Failure::run)?;
+    if !quiet {
+        print!("{}", result.comparison.to_markdown());
+        println!("-> {}", dir.display());
+    }
+    Ok(())
+}
+
+fn cmd_reproduce(scenarios: &Path, out: Option<PathBuf>, quiet: bool) -> Result<(), Failure> {
+    let started = std::time::Instant::now();
+    let cases = reproduce::load_cases(scenarios).map_err(|e| Failure::input(e.into()))?;
+    let dir = out.unwrap_or_else(|| PathBuf::from("runs").join("reproduce"));
+    let bar = progress_bar(quiet, "reproduce");
+    let options = ReproduceOptions {
+        progress: bar.as_ref().map(|b| b as &(dyn Fn(f64) + Sync)),
+        ..ReproduceOptions::default()
+    };
+    let result = reproduce::reproduce(&cases, &options).map_err(|e| Failure::input(e.into()))?;
+    if bar.is_some() {
+        eprintln!();
+    }
+    reproduce::write_reproduction(&dir, &result)
+        .with_context(|| format!("writing {}", dir.display()))
+        .map_err(Failure::run)?;
+    if !quiet {
+        let r = &result.report;
+        let met = r.rows.iter().filter(|row| row.verdict == "met").count();
+        let failed = r.runs.iter().filter(|run| run.status != "ok").count();
+        println!(
+            "{} runs ({failed} failed) in {:.2} s, {:.2} s in all; {met} of {} paper figures met -> {}",
+            r.runs.len(),
+            r.wall_time_s,
+            started.elapsed().as_secs_f64(),
+            r.rows.len(),
+            dir.join("report.md").display()
         );
     }
     Ok(())

@@ -1,8 +1,16 @@
-//! Run outputs on disk: `scenario.resolved.toml`, `trace.csv`, `summary.json`.
+//! Run outputs on disk: `scenario.resolved.toml`, `trace.csv`,
+//! `summary.json` and the figures ([`figures`], drawn by [`plot`]); the
+//! before/after comparison ([`compare`]) and the paper reproduction
+//! ([`reproduce`]).
 //!
 //! Everything is written into a temporary sibling folder that is renamed
 //! onto the output folder only when complete, so a failure never leaves a
 //! half-written output behind.
+
+pub mod compare;
+pub mod figures;
+pub mod plot;
+pub mod reproduce;
 
 use std::fs;
 use std::io::{BufWriter, Write};
@@ -22,6 +30,39 @@ pub struct Provenance {
     pub dynimp_version: String,
     /// The git commit of the source tree, or null.
     pub git_commit: Option<String>,
+}
+
+impl Provenance {
+    /// The provenance of a run of `scenario` by this build, in this checkout.
+    pub fn current(scenario: &str) -> Self {
+        Self {
+            scenario: scenario.to_string(),
+            dynimp_version: env!("CARGO_PKG_VERSION").to_string(),
+            git_commit: git_commit(),
+        }
+    }
+}
+
+/// The git commit of the working directory's checkout, if any.
+pub fn git_commit() -> Option<String> {
+    let out = std::process::Command::new("git")
+        .args(["rev-parse", "HEAD"])
+        .output()
+        .ok()?;
+    out.status
+        .success()
+        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+}
+
+/// A table number: four significant digits, `-` for null.
+pub fn fmt_number(v: Option<f64>) -> String {
+    match v {
+        None => "-".into(),
+        Some(0.0) => "0".into(),
+        Some(v) if v.fract() == 0.0 && v.abs() < 1e9 => format!("{v:.0}"),
+        Some(v) if v.abs() >= 1e4 || v.abs() < 1e-2 => format!("{v:.3e}"),
+        Some(v) => format!("{v:.4}"),
+    }
 }
 
 /// `summary.json`: provenance plus the run's summary.
@@ -53,24 +94,88 @@ pub fn write_trace_csv(output: &RunOutput, path: &Path) -> std::io::Result<()> {
     w.flush()
 }
 
+/// Which of a run's files [`write_run`] writes besides
+/// `scenario.resolved.toml` and `summary.json`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunFiles {
+    /// `trace.csv`.
+    pub trace: bool,
+    /// The figures (`position.svg`, `posture.svg`, `force.svg`,
+    /// `moment.svg`, `impedance.svg`).
+    pub plots: bool,
+}
+
+impl Default for RunFiles {
+    fn default() -> Self {
+        Self {
+            trace: true,
+            plots: true,
+        }
+    }
+}
+
+/// The text of `summary.json`.
+pub fn summary_json(output: &RunOutput, provenance: &Provenance) -> String {
+    let summary = Summary {
+        provenance,
+        run: &output.summary,
+    };
+    serde_json::to_string_pretty(&summary).expect("a summary serialises") + "\n"
+}
+
+/// Writes a run's files into `dir` (staged in `tmp` by [`write_atomically`]).
+fn write_run_files(
+    dir: &Path,
+    scenario: &Scenario,
+    output: &RunOutput,
+    provenance: &Provenance,
+    files: RunFiles,
+) -> std::io::Result<()> {
+    fs::create_dir_all(dir)?;
+    fs::write(dir.join("scenario.resolved.toml"), scenario.resolved_toml())?;
+    if files.trace {
+        write_trace_csv(output, &dir.join("trace.csv"))?;
+    }
+    fs::write(dir.join("summary.json"), summary_json(output, provenance))?;
+    if files.plots {
+        let run = figures::PlotRun {
+            label: &scenario.name,
+            style: 0,
+            scenario,
+            output,
+        };
+        figures::write_figures(dir, &[run], &scenario.name)?;
+    }
+    Ok(())
+}
+
 /// Writes a run's files into `dir` atomically (replacing an existing `dir`).
 pub fn write_run(
     dir: &Path,
     scenario: &Scenario,
     output: &RunOutput,
     provenance: &Provenance,
+    files: RunFiles,
+) -> std::io::Result<()> {
+    write_atomically(dir, |tmp| {
+        write_run_files(tmp, scenario, output, provenance, files)
+    })
+}
+
+/// Fills a fresh temporary sibling of `dir` with `fill`, then renames it onto
+/// `dir` (replacing an existing `dir`); on an error the sibling is removed
+/// and `dir` is left as it was.
+pub fn write_atomically(
+    dir: &Path,
+    fill: impl FnOnce(&Path) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
     let tmp = temporary_sibling(dir);
     let result = (|| {
+        if tmp.exists() {
+            fs::remove_dir_all(&tmp)?;
+        }
         fs::create_dir_all(&tmp)?;
-        fs::write(tmp.join("scenario.resolved.toml"), scenario.resolved_toml())?;
-        write_trace_csv(output, &tmp.join("trace.csv"))?;
-        let summary = Summary {
-            provenance,
-            run: &output.summary,
-        };
-        let json = serde_json::to_string_pretty(&summary).map_err(std::io::Error::other)?;
-        fs::write(tmp.join("summary.json"), json + "\n")?;
+        fill(&tmp)?;
         if dir.exists() {
             fs::remove_dir_all(dir)?;
         }

@@ -1,0 +1,308 @@
+//! `dynimp compare A.toml B.toml`: two runs side by side, like the paper's
+//! before/after Figures 12-15.
+//!
+//! Both scenarios run (in parallel: they are independent, so the results are
+//! those of running them one after the other); the figures overlay them in
+//! two styles labelled with their file stems; the metric table lists every
+//! number of every channel of `summary.json` (and the run-level numbers)
+//! for A, B and B/A, written to `compare.md` and `compare.json`.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use crate::control::impedance::TASK_AXIS_NAMES;
+use crate::scenario::Scenario;
+use crate::sim::{self, RunOptions, RunOutput, RunSummary, SimError};
+
+use super::figures::{self, PlotRun};
+use super::{Provenance, fmt_number};
+
+/// One line of the comparison table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CompareRow {
+    /// `metrics` for a channel's statistic, `impedance` for a per-axis
+    /// impedance number, `run` for a run-level number.
+    pub section: String,
+    /// The channel (`x` .. `Mz`), the task axis of an impedance number, or `run`.
+    pub channel: String,
+    /// The statistic's key in `summary.json` (e.g. `max_abs_error_after_transient`).
+    pub statistic: String,
+    /// Unit of the values (`%` for the `_pct` statistics; empty for counts and fractions).
+    pub unit: String,
+    /// Run A's value (null where `summary.json` has null).
+    pub a: Option<f64>,
+    /// Run B's value.
+    pub b: Option<f64>,
+    /// B / A, null when either is null or A is 0.
+    pub b_over_a: Option<f64>,
+}
+
+/// One side of a comparison.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CompareSide {
+    /// The label: the scenario's file stem.
+    pub label: String,
+    /// The scenario file.
+    pub file: String,
+}
+
+/// A comparison of two runs: `compare.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Comparison {
+    /// Run A.
+    pub a: CompareSide,
+    /// Run B.
+    pub b: CompareSide,
+    /// The dynimp version.
+    pub dynimp_version: String,
+    /// The git commit of the source tree, or null.
+    pub git_commit: Option<String>,
+    /// The table.
+    pub rows: Vec<CompareRow>,
+}
+
+/// The numbers of a summary as `(section, channel, statistic, unit, value)`,
+/// read from its JSON form so that every key is included: each metric
+/// channel's numeric statistics, then the run-level numbers.
+fn numbers(summary: &RunSummary) -> Vec<(String, String, String, String, Option<f64>)> {
+    let mut out = Vec::new();
+    let json = serde_json::to_value(summary).expect("a summary serialises");
+    if let Some(Value::Object(channels)) = json.get("metrics") {
+        for (channel, stats) in channels {
+            let Value::Object(stats) = stats else {
+                continue;
+            };
+            let unit = stats.get("unit").and_then(Value::as_str).unwrap_or("");
+            for (key, v) in stats {
+                if v.is_number() || v.is_null() {
+                    let u = if key.ends_with("_pct") {
+                        "%"
+                    } else if key.starts_with("t_of") {
+                        "s"
+                    } else {
+                        unit
+                    };
+                    out.push((
+                        "metrics".into(),
+                        channel.clone(),
+                        key.clone(),
+                        u.to_string(),
+                        v.as_f64(),
+                    ));
+                }
+            }
+        }
+    }
+    if let Value::Object(top) = &json {
+        for (key, v) in top {
+            if key != "metrics" {
+                flatten_run(key, v, &mut out);
+            }
+        }
+    }
+    out
+}
+
+/// Appends the numbers under `key` of a summary's run level: nested objects
+/// as dotted keys (the controller's copy of the impedance statistics is
+/// skipped), per-axis arrays under the axis name, `[min, max]` pairs as
+/// `.min` / `.max`.
+fn flatten_run(key: &str, v: &Value, out: &mut Vec<(String, String, String, String, Option<f64>)>) {
+    let unit = |k: &str| {
+        if k.ends_with("_s") || k.ends_with("dt") {
+            "s"
+        } else {
+            ""
+        }
+    };
+    match v {
+        Value::Object(map) => {
+            for (k, v) in map {
+                if key == "controller" && k == "impedance" {
+                    continue;
+                }
+                flatten_run(&format!("{key}.{k}"), v, out);
+            }
+        }
+        Value::Array(items) if items.len() == TASK_AXIS_NAMES.len() => {
+            for (axis, item) in TASK_AXIS_NAMES.iter().zip(items) {
+                let parts: Vec<(String, Option<f64>)> = match item {
+                    Value::Array(pair) => ["min", "max"]
+                        .iter()
+                        .zip(pair)
+                        .map(|(m, x)| (format!("{key}.{m}"), x.as_f64()))
+                        .collect(),
+                    x => vec![(key.to_string(), x.as_f64())],
+                };
+                for (statistic, value) in parts {
+                    out.push((
+                        "impedance".into(),
+                        axis.to_string(),
+                        statistic,
+                        String::new(),
+                        value,
+                    ));
+                }
+            }
+        }
+        Value::Number(_) | Value::Null => out.push((
+            "run".into(),
+            "run".into(),
+            key.to_string(),
+            unit(key).into(),
+            v.as_f64(),
+        )),
+        _ => {}
+    }
+}
+
+/// B / A when both are finite and A is not 0.
+pub fn ratio(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(a), Some(b)) if a != 0.0 && a.is_finite() && b.is_finite() => Some(b / a),
+        _ => None,
+    }
+}
+
+impl Comparison {
+    /// The table of two summaries. Rows follow A's keys; a key only B has is
+    /// appended.
+    pub fn new(a: CompareSide, sa: &RunSummary, b: CompareSide, sb: &RunSummary) -> Self {
+        let (na, nb) = (numbers(sa), numbers(sb));
+        let mut rows: Vec<CompareRow> = na
+            .iter()
+            .map(|(section, channel, statistic, unit, va)| {
+                let vb = nb
+                    .iter()
+                    .find(|r| &r.0 == section && &r.1 == channel && &r.2 == statistic)
+                    .and_then(|r| r.4);
+                CompareRow {
+                    section: section.clone(),
+                    channel: channel.clone(),
+                    statistic: statistic.clone(),
+                    unit: unit.clone(),
+                    a: *va,
+                    b: vb,
+                    b_over_a: ratio(*va, vb),
+                }
+            })
+            .collect();
+        for (section, channel, statistic, unit, vb) in &nb {
+            if !rows.iter().any(|r| {
+                &r.section == section && &r.channel == channel && &r.statistic == statistic
+            }) {
+                rows.push(CompareRow {
+                    section: section.clone(),
+                    channel: channel.clone(),
+                    statistic: statistic.clone(),
+                    unit: unit.clone(),
+                    a: None,
+                    b: *vb,
+                    b_over_a: None,
+                });
+            }
+        }
+        // Impedance numbers that are 0 in both runs are inactive axes.
+        let zero = |v: Option<f64>| v.is_none_or(|x| x == 0.0);
+        rows.retain(|r| r.section != "impedance" || !(zero(r.a) && zero(r.b)));
+        let provenance = Provenance::current("");
+        Self {
+            a,
+            b,
+            dynimp_version: provenance.dynimp_version,
+            git_commit: provenance.git_commit,
+            rows,
+        }
+    }
+
+    /// The table as Markdown (`compare.md`, also printed by the CLI).
+    pub fn to_markdown(&self) -> String {
+        let mut s = format!(
+            "# dynimp compare: A = {} ({}), B = {} ({})\n\n\
+             dynimp {} , commit {}\n\n\
+             | channel | statistic | unit | A: {} | B: {} | B/A |\n| --- | --- | --- | ---: | ---: | ---: |\n",
+            self.a.label,
+            self.a.file,
+            self.b.label,
+            self.b.file,
+            self.dynimp_version,
+            self.git_commit.as_deref().unwrap_or("unknown"),
+            self.a.label,
+            self.b.label
+        );
+        for r in &self.rows {
+            s.push_str(&format!(
+                "| {} | {} | {} | {} | {} | {} |\n",
+                r.channel,
+                r.statistic,
+                r.unit,
+                fmt_number(r.a),
+                fmt_number(r.b),
+                fmt_number(r.b_over_a)
+            ));
+        }
+        s
+    }
+}
+
+/// Two finished runs and their table.
+#[derive(Debug, Clone)]
+pub struct CompareOutput {
+    /// Run A's output.
+    pub a: RunOutput,
+    /// Run B's output.
+    pub b: RunOutput,
+    /// The table.
+    pub comparison: Comparison,
+}
+
+/// Runs `a` and `b` (in parallel) and tabulates them.
+pub fn compare(a: &Scenario, b: &Scenario) -> Result<CompareOutput, SimError> {
+    let (ra, rb) = rayon::join(
+        || sim::run(a, &RunOptions::default()),
+        || sim::run(b, &RunOptions::default()),
+    );
+    let (ra, rb) = (ra?, rb?);
+    let side = |s: &Scenario| CompareSide {
+        label: s.name.clone(),
+        file: s.path.display().to_string(),
+    };
+    let comparison = Comparison::new(side(a), &ra.summary, side(b), &rb.summary);
+    Ok(CompareOutput {
+        a: ra,
+        b: rb,
+        comparison,
+    })
+}
+
+/// Writes `compare.md`, `compare.json` and the overlaid figures into `dir`,
+/// atomically.
+pub fn write_compare(
+    dir: &Path,
+    a: &Scenario,
+    b: &Scenario,
+    out: &CompareOutput,
+) -> std::io::Result<()> {
+    super::write_atomically(dir, |tmp| {
+        std::fs::write(tmp.join("compare.md"), out.comparison.to_markdown())?;
+        let json = serde_json::to_string_pretty(&out.comparison).map_err(std::io::Error::other)?;
+        std::fs::write(tmp.join("compare.json"), json + "\n")?;
+        let runs = [
+            PlotRun {
+                label: &a.name,
+                style: 0,
+                scenario: a,
+                output: &out.a,
+            },
+            PlotRun {
+                label: &b.name,
+                style: 1,
+                scenario: b,
+                output: &out.b,
+            },
+        ];
+        figures::write_figures(tmp, &runs, &format!("{} vs {}", a.name, b.name))
+    })
+}
