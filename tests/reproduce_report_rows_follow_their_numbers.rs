@@ -1,0 +1,230 @@
+//! `reproduce` (on a shortened horizon, to keep the suite fast) runs every
+//! paper case in every impedance mode, writes a `report.json` that parses
+//! back to the same report and holds a row for every figure of NOTES
+//! section 6, each row's verdict follows from the two numbers beside it, and
+//! a failing run is reported as such without stopping the others.
+
+use std::path::{Path, PathBuf};
+
+use dynimp::report::reproduce::{
+    self, Case, MODES, NOTES_ROWS, PAPER_CASES, Report, ReproduceOptions,
+};
+use dynimp::scenario::Scenario;
+
+/// Long enough to pass the transient window and the force spikes, short
+/// enough for the suite.
+const HORIZON_S: f64 = 0.25;
+
+/// The (case, channel) pairs of NOTES section 6's table, row by row.
+const EXPECTED: [(usize, &[&str], &[&str]); NOTES_ROWS] = [
+    (1, &["wipe_dynamic"], &["x", "y", "z"]),
+    (2, &["wipe_dynamic"], &["roll", "pitch", "yaw"]),
+    (3, &["wipe_dynamic"], &["Fy"]),
+    (4, &["wipe_dynamic"], &["Fy"]),
+    (5, &["wipe_dynamic"], &["Mx", "Mz"]),
+    (6, &["tilted_wall_30", "tilted_wall_30_about_z"], &["Fy"]),
+    (
+        7,
+        &["tilted_wall_30", "tilted_wall_30_about_z"],
+        &["Mx", "Mz"],
+    ),
+    (8, &["stiffer_wall_5pct"], &["Fy"]),
+    (9, &["vibrating_wall", "vibrating_wall_cos"], &["Fy"]),
+];
+
+fn cases() -> Vec<Case> {
+    reproduce::load_cases(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios")).unwrap()
+}
+
+fn options() -> ReproduceOptions<'static> {
+    ReproduceOptions {
+        horizon_s: Some(HORIZON_S),
+        ..ReproduceOptions::default()
+    }
+}
+
+/// Every row's verdict against its numbers.
+fn check_verdicts(report: &Report) {
+    for r in &report.rows {
+        match r.ours {
+            Some(ours) => {
+                let met = ours.abs() <= r.paper.abs();
+                assert_eq!(
+                    r.verdict,
+                    if met { "met" } else { "not met" },
+                    "{} {} {}: ours {ours} against {}",
+                    r.case,
+                    r.channel,
+                    r.quantity,
+                    r.paper
+                );
+            }
+            None => {
+                let why = r.reason.as_deref().unwrap_or_default();
+                assert!(
+                    (r.verdict == "not met" && why.starts_with("run failed: "))
+                        || r.verdict == "not measurable",
+                    "{} {}: no number, verdict {} ({why})",
+                    r.case,
+                    r.channel,
+                    r.verdict
+                );
+                assert!(!why.is_empty(), "a row without a number says why");
+            }
+        }
+    }
+}
+
+#[test]
+fn the_report_holds_every_row_and_parses_back() {
+    let dir: PathBuf =
+        std::env::temp_dir().join(format!("dynimp-reproduce-{}", std::process::id()));
+    let cases = cases();
+    let result = reproduce::reproduce(&cases, &options()).unwrap();
+    reproduce::write_reproduction(&dir, &result).unwrap();
+
+    // 6 cases x 3 modes + the half-step run.
+    assert_eq!(result.runs.len(), PAPER_CASES.len() * MODES.len() + 1);
+    let report: Report =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report, result.report, "report.json round-trips");
+    let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
+
+    for (notes_row, cases, channels) in EXPECTED {
+        for case in cases {
+            for channel in channels {
+                let row = report
+                    .rows
+                    .iter()
+                    .find(|r| r.notes_row == notes_row && r.case == *case && r.channel == *channel)
+                    .unwrap_or_else(|| panic!("no row {notes_row} for {case} {channel}"));
+                assert!(
+                    md.contains(&format!(
+                        "| {notes_row} | {case} | {} | {} | {channel} |",
+                        row.mode, row.quantity
+                    )),
+                    "report.md lacks row {notes_row} {case} {channel}"
+                );
+            }
+        }
+    }
+    check_verdicts(&report);
+    // The rows that need the full 0.8 s say so on the short horizon.
+    for r in report.rows.iter().filter(|r| [1, 4].contains(&r.notes_row)) {
+        assert_eq!(
+            r.verdict, "not measurable",
+            "row {} {}",
+            r.notes_row, r.channel
+        );
+    }
+    // The rest are measured when their run succeeded.
+    for r in report
+        .rows
+        .iter()
+        .filter(|r| ![1, 4].contains(&r.notes_row))
+    {
+        let failed = r
+            .reason
+            .as_deref()
+            .is_some_and(|w| w.starts_with("run failed"));
+        assert!(
+            r.ours.is_some() || failed,
+            "row {} {} {}",
+            r.notes_row,
+            r.case,
+            r.channel
+        );
+    }
+
+    // Every paper figure of Section 6 is listed; each counterpart exists.
+    for n in (12..=18).chain(20..=25) {
+        let links: Vec<_> = report
+            .figures
+            .iter()
+            .filter(|f| f.paper_figure == n)
+            .collect();
+        assert!(!links.is_empty(), "Figure {n} is listed");
+        for f in links {
+            let ours = f.ours.as_ref().expect("a counterpart");
+            assert!(dir.join(ours).is_file(), "{ours} exists");
+        }
+    }
+    // A paragraph per case; the parameters and the ambiguous readings.
+    assert_eq!(report.cases.len(), PAPER_CASES.len());
+    assert!(report.cases.iter().all(|c| !c.paragraph.is_empty()));
+    for key in [
+        "controller.kp",
+        "wall.stiffness_n_per_m",
+        "wall.friction.mu_static",
+        "impedance.design_gain",
+        "impedance.s_floor",
+    ] {
+        assert!(
+            report.parameters.iter().any(|p| p.key == key),
+            "parameter {key}"
+        );
+    }
+    for point in ["D J^T a", "Regularisation", "Tilt axis", "vibration"] {
+        assert!(
+            report.readings.iter().any(|r| r.point.contains(point)),
+            "reading of {point}"
+        );
+    }
+    assert_eq!(report.dynimp_version, env!("CARGO_PKG_VERSION"));
+    // The convergence check compares the two steps.
+    let c = &report.convergence;
+    assert_eq!(c.half_dt * 2.0, c.dt);
+    assert!(
+        c.rows
+            .iter()
+            .all(|r| r.at_dt.is_some() && r.at_half_dt.is_some())
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_failing_run_is_reported_and_the_others_carry_on() {
+    let mut cases = cases();
+    // The stiffer-wall case with a penetration bound the 10 N press exceeds
+    // (10 N on 1.05e5 N/m is 0.095 mm): its runs stop with a physics error.
+    let k = cases
+        .iter()
+        .position(|c| c.spec.stem == "stiffer_wall_5pct")
+        .unwrap();
+    let s = &cases[k].scenario;
+    let mut file = s.file.clone();
+    file.contact.max_penetration_m = 1e-5;
+    cases[k].scenario = Scenario::from_file(file, s.name.clone(), &s.path).unwrap();
+    let options = ReproduceOptions {
+        horizon_s: Some(0.06),
+        ..ReproduceOptions::default()
+    };
+    let result = reproduce::reproduce(&cases, &options).unwrap();
+    for r in &result.runs {
+        assert_eq!(
+            r.result.is_err(),
+            r.case == "stiffer_wall_5pct",
+            "{} {}: {:?}",
+            r.case,
+            r.mode,
+            r.result.as_ref().err()
+        );
+    }
+    let row = result
+        .report
+        .rows
+        .iter()
+        .find(|r| r.notes_row == 8)
+        .unwrap();
+    assert_eq!(row.verdict, "not met");
+    assert!(row.reason.as_deref().unwrap().starts_with("run failed: "));
+    assert!(row.ours.is_none());
+    let line = result
+        .report
+        .runs
+        .iter()
+        .find(|r| r.case == "stiffer_wall_5pct" && r.mode == "dynamic")
+        .unwrap();
+    assert_eq!(line.status, "failed");
+    check_verdicts(&result.report);
+}
