@@ -454,6 +454,7 @@ fn cmd_reproduce(scenarios: &Path, out: Option<PathBuf>, quiet: bool) -> Result<
         .map_err(Failure::run)?;
     if !quiet {
         let r = &result.report;
+        print!("{}", r.rows_markdown());
         let met = r.rows.iter().filter(|row| row.verdict == "met").count();
         let failed = r.runs.iter().filter(|run| run.status != "ok").count();
         println!(

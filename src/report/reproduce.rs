@@ -1505,26 +1505,11 @@ impl Report {
         }
     }
 
-    /// The report as Markdown (`report.md`).
-    pub fn to_markdown(&self) -> String {
+    /// The table of the paper's figures against ours, as Markdown.
+    pub fn rows_markdown(&self) -> String {
         let o = |v: Option<f64>| fmt_number(v);
         let mut s = String::new();
-        s += "# dynimp reproduction of Hosoyama & Huang (2026), Section 6\n\n";
-        s += &format!(
-            "dynimp {}, commit {}. {} runs in {:.2} s on {} thread(s){}.\n\n",
-            self.dynimp_version,
-            self.git_commit.as_deref().unwrap_or("unknown"),
-            self.runs.len(),
-            self.wall_time_s,
-            self.threads,
-            match self.horizon_s {
-                Some(h) => format!(", every case cut to a {h} s horizon"),
-                None => String::new(),
-            }
-        );
-        s += "## The paper's figures against ours\n\n";
-        s += &self.rule;
-        s += "\n\n| NOTES row | case | mode | quantity | channel | paper | ours | unit | at t (s) | whole-run max | verdict |\n";
+        s += "| NOTES row | case | mode | quantity | channel | paper | ours | unit | at t (s) | whole-run max | verdict |\n";
         s += "| ---: | --- | --- | --- | --- | ---: | ---: | --- | ---: | ---: | --- |\n";
         for r in &self.rows {
             let verdict = match &r.reason {
@@ -1546,7 +1531,32 @@ impl Report {
             );
         }
         let met = self.rows.iter().filter(|r| r.verdict == "met").count();
-        s += &format!("\n{met} of {} figures met.\n\n", self.rows.len());
+        s += &format!("\n{met} of {} figures met.\n", self.rows.len());
+        s
+    }
+
+    /// The report as Markdown (`report.md`).
+    pub fn to_markdown(&self) -> String {
+        let o = |v: Option<f64>| fmt_number(v);
+        let mut s = String::new();
+        s += "# dynimp reproduction of Hosoyama & Huang (2026), Section 6\n\n";
+        s += &format!(
+            "dynimp {}, commit {}. {} runs in {:.2} s on {} thread(s){}.\n\n",
+            self.dynimp_version,
+            self.git_commit.as_deref().unwrap_or("unknown"),
+            self.runs.len(),
+            self.wall_time_s,
+            self.threads,
+            match self.horizon_s {
+                Some(h) => format!(", every case cut to a {h} s horizon"),
+                None => String::new(),
+            }
+        );
+        s += "## The paper's figures against ours\n\n";
+        s += &self.rule;
+        s += "\n\n";
+        s += &self.rows_markdown();
+        s += "\n";
 
         s += "## The cases\n\n";
         for c in &self.cases {
