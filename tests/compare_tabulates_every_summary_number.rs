@@ -1,6 +1,7 @@
 //! `dynimp compare A B` writes `compare.json` and `compare.md` holding every
 //! number of every channel of the two runs' `summary.json` (as `dynimp run`
-//! writes them), with B/A, and the figures overlaying both runs.
+//! writes them; a statistic null in both is left out), with B/A, and the
+//! figures overlaying both runs.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -54,6 +55,15 @@ fn the_table_holds_both_summaries_and_their_ratio() {
                 continue;
             }
             let vb = &sb["metrics"][channel][key];
+            if va.is_null() && vb.is_null() {
+                // A percentage without a target: nothing to compare.
+                assert!(
+                    !cmp.rows
+                        .iter()
+                        .any(|r| &r.channel == channel && &r.statistic == key)
+                );
+                continue;
+            }
             let row = cmp
                 .rows
                 .iter()
@@ -80,8 +90,8 @@ fn the_table_holds_both_summaries_and_their_ratio() {
             checked += 1;
         }
     }
-    // 12 channels, at least the 8 statistics every channel has.
-    assert!(checked >= 12 * 8, "{checked} statistics checked");
+    // 12 channels with their 8 statistics, and Fy's 5 percentages.
+    assert_eq!(checked, 12 * 8 + 5, "statistics checked");
     // The run-level numbers too.
     for key in [
         "contact_loss_fraction",

@@ -68,41 +68,65 @@ pub struct Comparison {
 /// channel's numeric statistics, then the run-level numbers.
 fn numbers(summary: &RunSummary) -> Vec<(String, String, String, String, Option<f64>)> {
     let mut out = Vec::new();
-    let json = serde_json::to_value(summary).expect("a summary serialises");
-    if let Some(Value::Object(channels)) = json.get("metrics") {
-        for (channel, stats) in channels {
-            let Value::Object(stats) = stats else {
-                continue;
-            };
-            let unit = stats.get("unit").and_then(Value::as_str).unwrap_or("");
-            for (key, v) in stats {
-                if v.is_number() || v.is_null() {
-                    let u = if key.ends_with("_pct") {
-                        "%"
-                    } else if key.starts_with("t_of") {
-                        "s"
-                    } else {
-                        unit
-                    };
-                    out.push((
-                        "metrics".into(),
-                        channel.clone(),
-                        key.clone(),
-                        u.to_string(),
-                        v.as_f64(),
-                    ));
-                }
+    for (channel, metrics) in &summary.metrics.0 {
+        let unit = metrics.unit.as_str();
+        for (key, v) in in_field_order(metrics) {
+            if v.is_number() || v.is_null() {
+                let u = if key.ends_with("_pct") {
+                    "%"
+                } else if key.starts_with("t_of") {
+                    "s"
+                } else {
+                    unit
+                };
+                out.push((
+                    "metrics".into(),
+                    channel.clone(),
+                    key,
+                    u.to_string(),
+                    v.as_f64(),
+                ));
             }
         }
     }
-    if let Value::Object(top) = &json {
-        for (key, v) in top {
-            if key != "metrics" {
-                flatten_run(key, v, &mut out);
-            }
+    for (key, v) in in_field_order(summary) {
+        if key != "metrics" {
+            flatten_run(&key, &v, &mut out);
         }
     }
     out
+}
+
+/// The top-level fields of a value's JSON object in their serialisation
+/// order (a `serde_json::Map` would sort them).
+fn in_field_order<T: Serialize>(value: &T) -> Vec<(String, Value)> {
+    struct Ordered(Vec<(String, Value)>);
+    impl<'de> Deserialize<'de> for Ordered {
+        fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            struct Visit;
+            impl<'de> serde::de::Visitor<'de> for Visit {
+                type Value = Ordered;
+                fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                    f.write_str("a JSON object")
+                }
+                fn visit_map<A: serde::de::MapAccess<'de>>(
+                    self,
+                    mut map: A,
+                ) -> Result<Ordered, A::Error> {
+                    let mut fields = Vec::new();
+                    while let Some(entry) = map.next_entry()? {
+                        fields.push(entry);
+                    }
+                    Ok(Ordered(fields))
+                }
+            }
+            d.deserialize_map(Visit)
+        }
+    }
+    let text = serde_json::to_string(value).expect("a summary serialises");
+    serde_json::from_str::<Ordered>(&text)
+        .map(|o| o.0)
+        .unwrap_or_default()
 }
 
 /// Appends the numbers under `key` of a summary's run level: nested objects
@@ -204,9 +228,13 @@ impl Comparison {
                 });
             }
         }
-        // Impedance numbers that are 0 in both runs are inactive axes.
+        // Impedance numbers that are 0 in both runs are inactive axes; a
+        // statistic null in both runs (a percentage without a target) says nothing.
         let zero = |v: Option<f64>| v.is_none_or(|x| x == 0.0);
-        rows.retain(|r| r.section != "impedance" || !(zero(r.a) && zero(r.b)));
+        rows.retain(|r| {
+            (r.section != "impedance" || !(zero(r.a) && zero(r.b)))
+                && (r.a.is_some() || r.b.is_some())
+        });
         let provenance = Provenance::current("");
         Self {
             a,
@@ -221,7 +249,7 @@ impl Comparison {
     pub fn to_markdown(&self) -> String {
         let mut s = format!(
             "# dynimp compare: A = {} ({}), B = {} ({})\n\n\
-             dynimp {} , commit {}\n\n\
+             dynimp {}, commit {}\n\n\
              | channel | statistic | unit | A: {} | B: {} | B/A |\n| --- | --- | --- | ---: | ---: | ---: |\n",
             self.a.label,
             self.a.file,
