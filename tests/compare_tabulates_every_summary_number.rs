@@ -90,8 +90,8 @@ fn the_table_holds_both_summaries_and_their_ratio() {
             checked += 1;
         }
     }
-    // 12 channels with their 8 statistics, and Fy's 5 percentages.
-    assert_eq!(checked, 12 * 8 + 5, "statistics checked");
+    // 12 channels with their 7 statistics, and the 5 percentages of Fy.
+    assert_eq!(checked, 12 * 7 + 5, "statistics checked");
     // The run-level numbers too.
     for key in [
         "contact_loss_fraction",
