@@ -1708,3 +1708,66 @@ pub fn write_reproduction(dir: &Path, reproduction: &Reproduction) -> std::io::R
         Ok(())
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn modes_are_overridden_with_their_constants() {
+        let fixed_file = ScenarioFile::default();
+        assert_eq!(fixed_file.impedance, ImpedanceParams::default());
+        assert_eq!(
+            with_mode(&fixed_file, "none").impedance,
+            ImpedanceParams::None
+        );
+        assert_eq!(
+            with_mode(&fixed_file, "fixed").impedance,
+            ImpedanceParams::default()
+        );
+        // From fixed to dynamic: the documented defaults.
+        let dynamic = with_mode(&fixed_file, "dynamic").impedance;
+        let expected: ImpedanceParams = toml::from_str("mode = \"dynamic\"").unwrap();
+        assert_eq!(dynamic, expected);
+        // A dynamic file keeps its own constants, and gets Table 5 for fixed.
+        let mut own = fixed_file.clone();
+        own.impedance = ImpedanceParams::Dynamic {
+            design_gain: 1.0,
+            zeta: 0.5,
+            omega_n: 10.0,
+            s_floor: 0.1,
+        };
+        assert_eq!(with_mode(&own, "dynamic").impedance, own.impedance);
+        assert_eq!(
+            with_mode(&own, "fixed").impedance,
+            ImpedanceParams::default()
+        );
+    }
+
+    #[test]
+    fn a_shorter_horizon_keeps_the_start_and_the_speed() {
+        let file = ScenarioFile::default();
+        let cut = with_horizon(&file, 0.2);
+        assert_eq!(cut.task.duration_s, 0.2);
+        assert_eq!(cut.task.start_m, file.task.start_m);
+        for i in 0..3 {
+            let speed = (file.task.end_m[i] - file.task.start_m[i]) / file.task.duration_s;
+            let cut_speed = (cut.task.end_m[i] - cut.task.start_m[i]) / cut.task.duration_s;
+            assert!((speed - cut_speed).abs() < 1e-12, "axis {i}");
+        }
+        let half = with_half_step(&file);
+        assert_eq!(half.physics.dt * 2.0, file.physics.dt);
+        assert_eq!(
+            half.controller.control_dt_s * 2.0,
+            file.controller.control_dt_s
+        );
+    }
+
+    #[test]
+    fn verdicts_compare_magnitudes() {
+        assert_eq!(verdict(0.005, -0.0058), "met");
+        assert_eq!(verdict(-0.006, -0.0058), "not met");
+        assert_eq!(verdict(2.05, 2.05), "met");
+        assert_eq!(verdict(f64::NAN, 1.0), "not met");
+    }
+}
