@@ -1251,6 +1251,11 @@ fn case_paragraph(spec: &CaseSpec, runs: &[RunRecord], rows: &[Row]) -> String {
     p.join(" ")
 }
 
+/// Text for a Markdown table cell: `|` escaped.
+fn md_cell(text: &str) -> String {
+    text.replace('|', "\\|")
+}
+
 /// The readings of the ambiguous points, with the values used.
 fn readings(cases: &[Case], runs: &[RunRecord]) -> Vec<Reading> {
     let file_of = |stem: &str| {
@@ -1513,7 +1518,7 @@ impl Report {
         s += "| ---: | --- | --- | --- | --- | ---: | ---: | --- | ---: | ---: | --- |\n";
         for r in &self.rows {
             let verdict = match &r.reason {
-                Some(why) => format!("{} ({why})", r.verdict),
+                Some(why) => format!("{} ({})", r.verdict, md_cell(why)),
                 None => r.verdict.clone(),
             };
             s += &format!(
@@ -1579,7 +1584,7 @@ impl Report {
         s += "| --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
         for r in &self.runs {
             let status = match &r.error {
-                Some(e) => format!("failed: {e}"),
+                Some(e) => format!("failed: {}", md_cell(e)),
                 None => r.status.clone(),
             };
             s += &format!(
