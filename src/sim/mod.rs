@@ -128,6 +128,11 @@ impl Serialize for ChannelTable {
     }
 }
 
+/// Four 3-vectors laid end to end, in the order of [`CHANNELS`].
+fn stack(parts: [Vec3; 4]) -> [f64; 12] {
+    std::array::from_fn(|i| parts[i / 3][i % 3])
+}
+
 /// Options of one run.
 pub struct RunOptions<'a> {
     /// Keep every N-th physics step in the trace (1 = all).
@@ -231,58 +236,22 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, SimEr
         let posture_err_deg =
             log_so3(&(target.pose.rotation.transpose() * poses.tool.rotation)).map(f64::to_degrees);
         let wrench = contact.wrench_tool;
-        let values = [
-            (
-                p.x,
-                target.pose.translation.x,
-                p.x - target.pose.translation.x,
-            ),
-            (
-                p.y,
-                target.pose.translation.y,
-                p.y - target.pose.translation.y,
-            ),
-            (
-                p.z,
-                target.pose.translation.z,
-                p.z - target.pose.translation.z,
-            ),
-            (posture_deg.x, posture_ref_deg.x, posture_err_deg.x),
-            (posture_deg.y, posture_ref_deg.y, posture_err_deg.y),
-            (posture_deg.z, posture_ref_deg.z, posture_err_deg.z),
-            (
-                wrench.force.x,
-                target.force_tool.x,
-                wrench.force.x - target.force_tool.x,
-            ),
-            (
-                wrench.force.y,
-                target.force_tool.y,
-                wrench.force.y - target.force_tool.y,
-            ),
-            (
-                wrench.force.z,
-                target.force_tool.z,
-                wrench.force.z - target.force_tool.z,
-            ),
-            (
-                wrench.moment.x,
-                target.moment_tool.x,
-                wrench.moment.x - target.moment_tool.x,
-            ),
-            (
-                wrench.moment.y,
-                target.moment_tool.y,
-                wrench.moment.y - target.moment_tool.y,
-            ),
-            (
-                wrench.moment.z,
-                target.moment_tool.z,
-                wrench.moment.z - target.moment_tool.z,
-            ),
-        ];
-        for (rec, &(_, reference, e)) in recorders.iter_mut().zip(&values) {
-            rec.push(t, e, reference);
+        // Channels in the order of CHANNELS: measured, reference, error.
+        let measured = stack([p, posture_deg, wrench.force, wrench.moment]);
+        let reference = stack([
+            target.pose.translation,
+            posture_ref_deg,
+            target.force_tool,
+            target.moment_tool,
+        ]);
+        for (i, rec) in recorders.iter_mut().enumerate() {
+            // Posture errors are the rotation vector of R_ref^T R, not a difference of angles.
+            let e = if (3..6).contains(&i) {
+                posture_err_deg[i - 3]
+            } else {
+                measured[i] - reference[i]
+            };
+            rec.push(t, e, reference[i]);
         }
         if step % trace_every == 0 {
             let out = controller.output();
@@ -290,10 +259,10 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, SimEr
             trace.values.extend(q.iter());
             trace.values.extend(v.iter());
             trace.values.extend(tau.iter());
-            trace.values.extend(values[..6].iter().map(|v| v.0));
-            trace.values.extend(values[..6].iter().map(|v| v.1));
-            trace.values.extend(values[6..].iter().map(|v| v.0));
-            trace.values.extend(values[6..].iter().map(|v| v.1));
+            trace.values.extend(&measured[..6]);
+            trace.values.extend(&reference[..6]);
+            trace.values.extend(&measured[6..]);
+            trace.values.extend(&reference[6..]);
             trace.values.push(n_contact as f64);
             trace.values.extend(out.stiffness);
             trace.values.extend(out.damping);
