@@ -29,9 +29,8 @@ const NOMINAL_FY_PCT: f64 = 2.05;
 const NOMINAL_MZ_NM: f64 = 1.0e-2;
 /// Paper: nominal Mx max error 1.0e-4 N m (after the transient here).
 const NOMINAL_MX_NM: f64 = 1.0e-4;
-/// Paper: x error at 0.8 s, 2.14e-3 % of the 0.14 m target = 3.0 um. NOT met:
-/// this project reaches 3.6 um; the bound is 5 um.
-const NOMINAL_X_FINAL_REACHED_M: f64 = 5.0e-6;
+/// Paper: x error at 0.8 s, 2.14e-3 % of the 0.14 m target = 3.0 um.
+const NOMINAL_X_FINAL_M: f64 = 2.14e-5 * 0.14;
 /// Paper: 30-degree wall, Fy max error excluding spikes 1 %.
 const TILTED_FY_PCT: f64 = 1.0;
 /// Paper: 30-degree wall, Mx max error excluding spikes 0.0058 N m.
@@ -40,7 +39,7 @@ const TILTED_MX_NM: f64 = 0.0058;
 /// project reaches 1.1e-3 N m; the bound is 1.5e-3.
 const TILTED_MZ_REACHED_NM: f64 = 1.5e-3;
 /// The z-tilted wall (the other reading of Figure 19): Mx NOT within the
-/// paper's 0.0058 N m; this project reaches 0.0103 N m; the bound is 0.02.
+/// paper's 0.0058 N m; this project reaches 0.0127 N m; the bound is 0.02.
 const TILTED_Z_MX_REACHED_NM: f64 = 0.02;
 /// Paper: stiffer wall, largest Fy spike 4 %.
 const STIFFER_FY_PCT: f64 = 4.0;
@@ -62,7 +61,7 @@ fn nominal_dynamic_impedance() {
     assert!(metric(&s, "Mz").max_abs_error_after_transient <= NOMINAL_MZ_NM);
     assert!(metric(&s, "Mx").max_abs_error_after_transient <= NOMINAL_MX_NM);
     assert!(
-        metric(&s, "x").final_error.abs() <= NOMINAL_X_FINAL_REACHED_M,
+        metric(&s, "x").final_error.abs() <= NOMINAL_X_FINAL_M,
         "x {}",
         metric(&s, "x").final_error
     );
