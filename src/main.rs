@@ -390,7 +390,8 @@ fn cmd_run(
         trace_every,
         progress: bar.as_ref().map(|b| b as &dyn Fn(f64)),
     };
-    let output = sim::run(&scenario, &options).map_err(|e| Failure::run(e.into()))?;
+    let output = sim::run(&scenario, &options)
+        .map_err(|e| Failure::run(anyhow!("{}: the run failed: {e}", scenario.name)))?;
     if bar.is_some() {
         eprintln!();
     }

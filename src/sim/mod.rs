@@ -29,7 +29,7 @@ use metrics::{CHANNEL_UNITS, CHANNELS, ChannelMetrics, ChannelRecorder};
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {
     /// The physics failed (non-finite state, quarantine, deep penetration).
-    #[error("physics failure: {0}")]
+    #[error(transparent)]
     Physics(#[from] PhysicsError),
 }
 
