@@ -390,11 +390,12 @@ fn cmd_run(
         trace_every,
         progress: bar.as_ref().map(|b| b as &dyn Fn(f64)),
     };
-    let output = sim::run(&scenario, &options)
-        .map_err(|e| Failure::run(anyhow!("{}: the run failed: {e}", scenario.name)))?;
+    let result = sim::run(&scenario, &options);
     if bar.is_some() {
         eprintln!();
     }
+    let output =
+        result.map_err(|e| Failure::run(anyhow!("{}: the run failed: {e}", scenario.name)))?;
     let provenance = Provenance::current(&scenario.name);
     let files = RunFiles {
         trace: true,
