@@ -385,6 +385,7 @@ fn cmd_run(
     }
     let scenario = Scenario::load(path).map_err(|e| Failure::input(e.into()))?;
     let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&scenario.name));
+    report::check_output_dir(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
     let bar = progress_bar(quiet, &scenario.name);
     let options = RunOptions {
         trace_every,
@@ -413,7 +414,7 @@ fn cmd_run(
             scenario.name,
             s.steps,
             s.wall_time_s,
-            fy.max_abs_error_after_transient,
+            fy.max_abs_error_after_transient.unwrap_or(f64::NAN),
             fy.max_abs_error_after_transient_pct.unwrap_or(f64::NAN),
             x.final_error,
             dir.display()
@@ -427,6 +428,7 @@ fn cmd_compare(a: &Path, b: &Path, out: Option<PathBuf>, quiet: bool) -> Result<
     let sb = Scenario::load(b).map_err(|e| Failure::input(e.into()))?;
     let dir =
         out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{}_vs_{}", sa.name, sb.name)));
+    report::check_output_dir(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
     let result = compare::compare(&sa, &sb).map_err(|e| Failure::run(e.into()))?;
     compare::write_compare(&dir, &sa, &sb, &result)
         .with_context(|| format!("writing {}", dir.display()))
@@ -442,6 +444,7 @@ fn cmd_reproduce(scenarios: &Path, out: Option<PathBuf>, quiet: bool) -> Result<
     let started = std::time::Instant::now();
     let cases = reproduce::load_cases(scenarios).map_err(|e| Failure::input(e.into()))?;
     let dir = out.unwrap_or_else(|| PathBuf::from("runs").join("reproduce"));
+    report::check_output_dir(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
     let bar = progress_bar(quiet, "reproduce");
     let options = ReproduceOptions {
         progress: bar.as_ref().map(|b| b as &(dyn Fn(f64) + Sync)),
@@ -467,6 +470,19 @@ fn cmd_reproduce(scenarios: &Path, out: Option<PathBuf>, quiet: bool) -> Result<
             r.rows.len(),
             dir.join("report.md").display()
         );
+    }
+    let failed = result
+        .report
+        .runs
+        .iter()
+        .filter(|run| run.status != "ok")
+        .count();
+    if failed > 0 {
+        return Err(Failure::run(anyhow!(
+            "{failed} of {} runs failed (see {})",
+            result.report.runs.len(),
+            dir.join("report.md").display()
+        )));
     }
     Ok(())
 }

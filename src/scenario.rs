@@ -116,7 +116,10 @@ impl Default for WallFile {
 pub struct ScenarioFile {
     /// Free text describing the case.
     pub description: String,
-    /// URDF of the arm, relative to the working directory (default `assets/rpy6.urdf`).
+    /// URDF of the arm. A relative path is taken relative to the scenario
+    /// file's folder (then to the working directory); the default is the
+    /// project's `assets/rpy6.urdf` (in the working directory, or beside the
+    /// scenario's folder).
     pub urdf: Option<String>,
     /// The task.
     pub task: TaskParams,
@@ -134,6 +137,26 @@ pub struct ScenarioFile {
     /// Metric windows.
     pub metrics: MetricsParams,
 }
+
+/// The URDF a scenario at `scenario_path` names (see [`ScenarioFile::urdf`]).
+fn resolve_urdf(urdf: Option<&str>, scenario_path: &Path) -> String {
+    let folder = scenario_path.parent().unwrap_or(Path::new("."));
+    let candidates = match urdf {
+        Some(u) => vec![folder.join(u), PathBuf::from(u)],
+        None => vec![
+            PathBuf::from(DEFAULT_URDF),
+            folder.join("..").join(DEFAULT_URDF),
+        ],
+    };
+    let found = candidates
+        .iter()
+        .find(|c| c.is_file())
+        .unwrap_or(&candidates[0]);
+    found.display().to_string()
+}
+
+/// The project's arm, relative to the repository root.
+const DEFAULT_URDF: &str = "assets/rpy6.urdf";
 
 /// A bad scenario: names the file, the key and the value (a message that
 /// already names them, e.g. from the physics' own validation, leaves `key`
@@ -187,10 +210,14 @@ impl Scenario {
         let file: ScenarioFile = toml::from_str(&text).map_err(|e| {
             let line = e.span().map(|s| text[..s.start].matches('\n').count() + 1);
             let key = line.map_or("(file)".to_string(), |l| format!("(line {l})"));
-            let snippet = e
+            // The offending text, first line only, at most 60 characters.
+            let snippet: String = e
                 .span()
-                .map(|s| text[s].trim().to_string())
-                .unwrap_or_default();
+                .and_then(|s| text[s].trim().lines().next().map(str::to_string))
+                .unwrap_or_default()
+                .chars()
+                .take(60)
+                .collect();
             err(&key, snippet, e.message().replace('\n', " "))
         })?;
         let name = path
@@ -202,7 +229,7 @@ impl Scenario {
 
     /// Validates a parsed scenario.
     pub fn from_file(
-        file: ScenarioFile,
+        mut file: ScenarioFile,
         name: String,
         path: &Path,
     ) -> Result<Scenario, ScenarioError> {
@@ -279,21 +306,26 @@ impl Scenario {
         }
         file.controller
             .validate()
-            .map_err(|(k, v)| err(&k, v.to_string(), "must be finite and not negative"))?;
+            .map_err(|(k, v, requirement)| err(&k, v.to_string(), requirement))?;
         file.impedance
             .validate()
-            .map_err(|(k, v)| err(&k, v.to_string(), "must be finite and not negative"))?;
+            .map_err(|(k, v, requirement)| err(&k, v.to_string(), requirement))?;
+        // The physics' own checks name the key and the value.
+        file.physics
+            .validate()
+            .map_err(|e| err("", String::new(), &e.to_string()))?;
+        file.contact
+            .validate()
+            .map_err(|e| err("", String::new(), &e.to_string()))?;
 
-        let urdf = file
-            .urdf
-            .clone()
-            .unwrap_or_else(|| "assets/rpy6.urdf".to_string());
+        let urdf = resolve_urdf(file.urdf.as_deref(), path);
+        file.urdf = Some(urdf.clone());
         let arm =
             Arm::from_urdf_file(&urdf).map_err(|e| err("urdf", urdf.clone(), &e.to_string()))?;
 
         // The wall through the path's start, tilted about an axis through it.
         let w = &file.wall;
-        num("wall.offset_m", w.offset_m.abs(), false)?;
+        num("wall.offset_m", w.offset_m, false)?;
         let normal = vec3("wall.normal", w.normal)?;
         if normal.norm() < 1e-9 {
             return Err(err(

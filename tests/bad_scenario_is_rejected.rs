@@ -154,3 +154,89 @@ fn a_good_scenario_is_accepted_by_the_same_path() {
     assert_eq!(code, 0, "{stderr}");
     assert!(exists, "a successful run writes its output folder");
 }
+
+#[test]
+fn negative_gravity() {
+    assert_rejected(
+        "neg_gravity",
+        Some("[physics]\ngravity = -9.81\n"),
+        &["physics.gravity", "-9.81"],
+    );
+}
+
+#[test]
+fn zero_solver_iterations() {
+    assert_rejected(
+        "zero_iterations",
+        Some("[physics]\nsolver_iterations = 0\n"),
+        &["physics.solver_iterations"],
+    );
+}
+
+#[test]
+fn negative_penetration_bound() {
+    assert_rejected(
+        "neg_penetration",
+        Some("[contact]\nmax_penetration_m = -1.0\n"),
+        &["contact.max_penetration_m", "-1"],
+    );
+}
+
+#[test]
+fn negative_sensor_noise() {
+    assert_rejected(
+        "neg_noise",
+        Some("[contact.sensor]\nnoise_force_std_n = -1.0\n"),
+        &["contact.sensor.noise_force_std_n", "-1"],
+    );
+}
+
+#[test]
+fn a_wall_already_inside_the_pad() {
+    assert_rejected(
+        "neg_offset",
+        Some("[wall]\noffset_m = -0.02\n"),
+        &["wall.offset_m", "-0.02"],
+    );
+}
+
+#[test]
+fn unknown_key_in_a_tagged_table_is_one_line() {
+    assert_rejected(
+        "tagged",
+        Some("[impedance]\nmode = \"fixed\"\nfoo = 1\n"),
+        &["foo"],
+    );
+}
+
+#[test]
+fn zero_damping_ratio_says_positive() {
+    assert_rejected(
+        "zeta",
+        Some("[impedance]\nmode = \"dynamic\"\nzeta = 0.0\n"),
+        &["impedance.zeta", "positive"],
+    );
+}
+
+#[test]
+fn a_foreign_output_folder_is_never_replaced() {
+    let dir = std::env::temp_dir().join(format!("dynimp-foreign-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("notes.txt"), "precious").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["run", "scenarios/wipe_dynamic.toml", "--quiet", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let kept = std::fs::read_to_string(dir.join("notes.txt")).ok();
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not written by dynimp"));
+    assert_eq!(kept.as_deref(), Some("precious"));
+}

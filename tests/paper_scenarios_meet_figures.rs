@@ -58,14 +58,14 @@ fn nominal_dynamic_impedance() {
         "Fy {}",
         fy_after_transient_pct(&s)
     );
-    assert!(metric(&s, "Mz").max_abs_error_after_transient <= NOMINAL_MZ_NM);
-    assert!(metric(&s, "Mx").max_abs_error_after_transient <= NOMINAL_MX_NM);
+    assert!(metric(&s, "Mz").max_abs_error_after_transient.unwrap() <= NOMINAL_MZ_NM);
+    assert!(metric(&s, "Mx").max_abs_error_after_transient.unwrap() <= NOMINAL_MX_NM);
     assert!(
         metric(&s, "x").final_error.abs() <= NOMINAL_X_FINAL_M,
         "x {}",
         metric(&s, "x").final_error
     );
-    assert_eq!(s.contact_loss_fraction, 0.0);
+    assert_eq!(s.contact_loss_fraction, Some(0.0));
     assert!(
         s.min_manipulability > 1e-3,
         "the wipe passes near a singularity"
@@ -77,22 +77,22 @@ fn nominal_fixed_impedance_keeps_contact_and_force() {
     let s = run_scenario("wipe_fixed.toml");
     assert_eq!(s.impedance.mode, "fixed");
     assert!(fy_after_transient_pct(&s) <= NOMINAL_FY_PCT);
-    assert_eq!(s.contact_loss_fraction, 0.0);
+    assert_eq!(s.contact_loss_fraction, Some(0.0));
 }
 
 #[test]
 fn tilted_wall_about_x() {
     let s = run_scenario("tilted_wall_30.toml");
     assert!(fy_after_transient_pct(&s) <= TILTED_FY_PCT);
-    assert!(metric(&s, "Mx").max_abs_error_after_transient <= TILTED_MX_NM);
-    assert!(metric(&s, "Mz").max_abs_error_after_transient <= TILTED_MZ_REACHED_NM);
+    assert!(metric(&s, "Mx").max_abs_error_after_transient.unwrap() <= TILTED_MX_NM);
+    assert!(metric(&s, "Mz").max_abs_error_after_transient.unwrap() <= TILTED_MZ_REACHED_NM);
 }
 
 #[test]
 fn tilted_wall_about_z_tracks_the_inclined_surface() {
     let s = run_scenario("tilted_wall_30_about_z.toml");
     assert!(fy_after_transient_pct(&s) <= TILTED_FY_PCT);
-    assert!(metric(&s, "Mx").max_abs_error_after_transient <= TILTED_Z_MX_REACHED_NM);
+    assert!(metric(&s, "Mx").max_abs_error_after_transient.unwrap() <= TILTED_Z_MX_REACHED_NM);
     // The pad follows the wall 0.14 m in y while x tracks its reference.
     assert!(metric(&s, "y").final_error.abs() > 0.1);
     assert!(metric(&s, "x").final_error.abs() < 1e-3);
@@ -108,7 +108,7 @@ fn stiffer_wall() {
 fn vibrating_wall_sine_phase() {
     let s = run_scenario("vibrating_wall.toml");
     assert!(fy_after_transient_pct(&s) <= VIBRATING_FY_PCT);
-    assert_eq!(s.contact_loss_fraction, 0.0);
+    assert_eq!(s.contact_loss_fraction, Some(0.0));
 }
 
 #[test]
@@ -119,5 +119,5 @@ fn vibrating_wall_cosine_phase() {
         "Fy {}",
         fy_after_transient_pct(&s)
     );
-    assert_eq!(s.contact_loss_fraction, 0.0);
+    assert_eq!(s.contact_loss_fraction, Some(0.0));
 }

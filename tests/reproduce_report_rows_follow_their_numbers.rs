@@ -174,11 +174,19 @@ fn the_report_holds_every_row_and_parses_back() {
     // The convergence check compares the two steps.
     let c = &report.convergence;
     assert_eq!(c.half_dt * 2.0, c.dt);
-    assert!(
-        c.rows
-            .iter()
-            .all(|r| r.at_dt.is_some() && r.at_half_dt.is_some())
-    );
+    // Every statistic is measured at both steps, except those of the late
+    // window, which the shortened horizon does not reach (null, not 0).
+    for r in &c.rows {
+        let late = r.statistic.contains("late");
+        assert_eq!(r.at_dt.is_some(), !late, "{} {}", r.channel, r.statistic);
+        assert_eq!(
+            r.at_half_dt.is_some(),
+            !late,
+            "{} {}",
+            r.channel,
+            r.statistic
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -107,12 +107,18 @@ impl ImpedanceParams {
         }
     }
 
-    /// Checks every constant: finite and non-negative; zeta, w_n positive.
-    /// Returns the offending key and value.
-    pub fn validate(&self) -> Result<(), (String, f64)> {
+    /// Checks every constant: finite and non-negative; the dynamic
+    /// constants positive. Returns the offending key, its value and the
+    /// requirement it breaks.
+    pub fn validate(&self) -> Result<(), (String, f64, &'static str)> {
         let check = |key: String, v: f64, positive: bool| {
             if !v.is_finite() || v < 0.0 || (positive && v == 0.0) {
-                Err((key, v))
+                let requirement = if positive {
+                    "must be finite and positive"
+                } else {
+                    "must be finite and not negative"
+                };
+                Err((key, v, requirement))
             } else {
                 Ok(())
             }

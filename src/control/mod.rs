@@ -18,6 +18,7 @@
 //! tau_po  = Kp e + Ki int(e) + Kd (q_f' - q')        joint PID (Section 3.1), e = q_hat - q
 //! q_f'    = J^-1 [S_p p_ref' + R S_f R^T J_v q'; 0]   reference velocity fed forward,
 //!                                                     force-axis motion left undamped
+//!                                                     while the sensor feels contact
 //! f_err   = S_f (f_ref - f),  m_err = S_m (m_ref - m) tool axes
 //! tau_f   = J_v^T R (Kfp f_err + Kfi int(f_err))      Section 3.3 (integral clamped)
 //! tau_m   = J_w^T R (Kmp m_err + Kmi int(m_err))
@@ -128,6 +129,11 @@ pub struct HybridParams {
     pub force_integral_limit_n: f64,
     /// Anti-windup: bound on each component of `Kmi int(m_err)` (N m).
     pub moment_integral_limit_n_m: f64,
+    /// Force (N) along the force axes above which the sensor counts as
+    /// touching. Below it (a gap, or contact lost) the approach is guarded:
+    /// the force axes are damped like the others and the force integral is
+    /// held. A project addition: without it the free force axis runs away.
+    pub contact_force_threshold_n: f64,
     /// Add the nominal gravity torque g(q) (a project addition).
     pub gravity_compensation: bool,
     /// Cut-off of the joint-acceleration estimate's low-pass filter (Hz).
@@ -151,6 +157,7 @@ impl Default for HybridParams {
             moment_ki: 4000.0,
             force_integral_limit_n: 300.0,
             moment_integral_limit_n_m: 10.0,
+            contact_force_threshold_n: 0.05,
             gravity_compensation: true,
             accel_filter_hz: 100.0,
             ik_method: IkMethod::Search,
@@ -161,12 +168,15 @@ impl Default for HybridParams {
 
 impl HybridParams {
     /// Checks every gain is finite and non-negative and the filter cut-off
-    /// positive; returns the offending key and value.
-    pub fn validate(&self) -> Result<(), (String, f64)> {
+    /// and control period positive; returns the offending key, its value and
+    /// the requirement it breaks.
+    pub fn validate(&self) -> Result<(), (String, f64, &'static str)> {
+        const NON_NEGATIVE: &str = "must be finite and not negative";
+        const POSITIVE: &str = "must be finite and positive";
         for (name, gains) in [("kp", &self.kp), ("ki", &self.ki), ("kd", &self.kd)] {
             for (i, &g) in gains.iter().enumerate() {
                 if !g.is_finite() || g < 0.0 {
-                    return Err((format!("controller.{name}[{i}]"), g));
+                    return Err((format!("controller.{name}[{i}]"), g, NON_NEGATIVE));
                 }
             }
         }
@@ -177,9 +187,10 @@ impl HybridParams {
             ("moment_ki", self.moment_ki),
             ("force_integral_limit_n", self.force_integral_limit_n),
             ("moment_integral_limit_n_m", self.moment_integral_limit_n_m),
+            ("contact_force_threshold_n", self.contact_force_threshold_n),
         ] {
             if !g.is_finite() || g < 0.0 {
-                return Err((format!("controller.{name}"), g));
+                return Err((format!("controller.{name}"), g, NON_NEGATIVE));
             }
         }
         for (name, v) in [
@@ -187,7 +198,7 @@ impl HybridParams {
             ("control_dt_s", self.control_dt_s),
         ] {
             if !v.is_finite() || v <= 0.0 {
-                return Err((format!("controller.{name}"), v));
+                return Err((format!("controller.{name}"), v, POSITIVE));
             }
         }
         Ok(())
@@ -393,6 +404,10 @@ impl HybridController {
         } else {
             [0.0; TASK_AXES]
         };
+        // Until the sensor feels the surface, the force axes are damped like
+        // the others and the force integral is held: a guarded approach.
+        let touching = select(&self.axes.force, &sensors.wrench_tool.force).norm()
+            > self.params.contact_force_threshold_n;
         let err6 = [f_err.x, f_err.y, f_err.z, m_err.x, m_err.y, m_err.z];
         let (x_lin, x_rot) = split(&self.impedance.update(&err6, &s_raw, self.dt));
 
@@ -440,8 +455,12 @@ impl HybridController {
         });
         self.prev_target_position = Some(target.pose.translation);
         let v_tool = jacobian.fixed_rows::<3>(0) * sensors.v;
-        let v_free = select_complement(&self.axes.force, &p_ref_dot)
-            + r * select(&self.axes.force, &(r.transpose() * v_tool));
+        let v_force = if touching {
+            r * select(&self.axes.force, &(r.transpose() * v_tool))
+        } else {
+            Vec3::zeros()
+        };
+        let v_free = select_complement(&self.axes.force, &p_ref_dot) + v_force;
         let twist = nalgebra::Vector6::new(v_free.x, v_free.y, v_free.z, 0.0, 0.0, 0.0);
         let e_dot = jacobian.lu().solve(&twist).unwrap_or_else(JointVec::zeros) - sensors.v;
         self.joint_integral += e * self.dt;
@@ -453,8 +472,9 @@ impl HybridController {
         let tau_po = JointVec::<6>::from_fn(|i, _| pid(i));
 
         // Force and moment PI through J^T (Section 3.3).
+        let f_integrated = if touching { f_err } else { Vec3::zeros() };
         self.force_integral = clamp_integral(
-            self.force_integral + f_err * self.dt,
+            self.force_integral + f_integrated * self.dt,
             self.params.force_ki,
             self.params.force_integral_limit_n,
         );

@@ -27,8 +27,7 @@ use super::contact::{ContactState, N_PAD_POINTS, pad_contact, pad_points_tool};
 use super::sensor::ForceTorqueSensor;
 use super::surface::Surface;
 use super::{
-    ContactParams, MAX_JOINT_SPEED_RAD_S, PhysicsError, PhysicsParams, check_nonneg, from_glam,
-    to_glam,
+    ContactParams, MAX_JOINT_SPEED_RAD_S, PhysicsError, PhysicsParams, from_glam, to_glam,
 };
 use crate::kinematics::{ChainPoses, forward_kinematics, tool_jacobian_from};
 use crate::math::{Mat3, Pose, Vec3, Wrench};
@@ -86,7 +85,7 @@ impl ArmSim {
         contact: &ContactParams,
     ) -> Result<Self, PhysicsError> {
         params.validate()?;
-        check_nonneg("contact.max_penetration_m", contact.max_penetration_m)?;
+        contact.validate()?;
         check_joint_vec("q0", q0)?;
         check_joint_vec("v0", v0)?;
         check_state(q0, v0, 0.0, 0)?;

@@ -91,6 +91,14 @@ pub struct ContactParams {
     pub sensor: SensorParams,
 }
 
+impl ContactParams {
+    /// Checks the penetration bound and the sensor model (names the key and value).
+    pub fn validate(&self) -> Result<(), PhysicsError> {
+        check_nonneg("contact.max_penetration_m", self.max_penetration_m)?;
+        sensor::ForceTorqueSensor::new(&self.sensor).map(|_| ())
+    }
+}
+
 impl Default for ContactParams {
     fn default() -> Self {
         Self {

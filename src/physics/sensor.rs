@@ -46,12 +46,19 @@ pub struct ForceTorqueSensor {
 impl ForceTorqueSensor {
     /// A sensor with validated `params` and no reading yet.
     pub fn new(params: &SensorParams) -> Result<Self, PhysicsError> {
-        check_nonneg("sensor.noise_force_std_n", params.noise_force_std_n)?;
-        check_nonneg("sensor.noise_moment_std_n_m", params.noise_moment_std_n_m)?;
-        check_nonneg("sensor.lowpass_cutoff_hz", params.lowpass_cutoff_hz)?;
+        check_nonneg("contact.sensor.noise_force_std_n", params.noise_force_std_n)?;
+        check_nonneg(
+            "contact.sensor.noise_moment_std_n_m",
+            params.noise_moment_std_n_m,
+        )?;
+        check_nonneg("contact.sensor.lowpass_cutoff_hz", params.lowpass_cutoff_hz)?;
         let bias = Wrench {
-            force: check_vector("sensor.bias_force_n", params.bias_force_n, false)?,
-            moment: check_vector("sensor.bias_moment_n_m", params.bias_moment_n_m, false)?,
+            force: check_vector("contact.sensor.bias_force_n", params.bias_force_n, false)?,
+            moment: check_vector(
+                "contact.sensor.bias_moment_n_m",
+                params.bias_moment_n_m,
+                false,
+            )?,
         };
         Ok(Self {
             params: *params,

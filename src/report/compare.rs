@@ -287,11 +287,14 @@ pub struct CompareOutput {
 }
 
 /// Runs `a` and `b` (in parallel) and tabulates them.
-pub fn compare(a: &Scenario, b: &Scenario) -> Result<CompareOutput, SimError> {
-    let (ra, rb) = rayon::join(
-        || sim::run(a, &RunOptions::default()),
-        || sim::run(b, &RunOptions::default()),
-    );
+pub fn compare(a: &Scenario, b: &Scenario) -> Result<CompareOutput, CompareError> {
+    let run = |s: &Scenario| {
+        sim::run(s, &RunOptions::default()).map_err(|error| CompareError {
+            scenario: s.name.clone(),
+            error,
+        })
+    };
+    let (ra, rb) = rayon::join(|| run(a), || run(b));
     let (ra, rb) = (ra?, rb?);
     let side = |s: &Scenario| CompareSide {
         label: s.name.clone(),
@@ -303,6 +306,16 @@ pub fn compare(a: &Scenario, b: &Scenario) -> Result<CompareOutput, SimError> {
         b: rb,
         comparison,
     })
+}
+
+/// One of the two runs of a comparison failed.
+#[derive(Debug, thiserror::Error)]
+#[error("{scenario}: the run failed: {error}")]
+pub struct CompareError {
+    /// The failed scenario's name.
+    pub scenario: String,
+    /// Why it failed.
+    pub error: SimError,
 }
 
 /// Writes `compare.md`, `compare.json` and the overlaid figures into `dir`,

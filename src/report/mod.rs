@@ -162,24 +162,72 @@ pub fn write_run(
     })
 }
 
-/// Fills a fresh temporary sibling of `dir` with `fill`, then renames it onto
-/// `dir` (replacing an existing `dir`); on an error the sibling is removed
-/// and `dir` is left as it was.
+/// Name of the marker file in every folder dynimp writes: only a folder
+/// holding it (or an empty one) is ever replaced.
+pub const OUTPUT_MARKER: &str = ".dynimp-output";
+
+/// Checks that `dir` may be (re)written: it does not exist, or it is an
+/// empty folder, or a folder dynimp wrote before (it holds
+/// [`OUTPUT_MARKER`]); and it is neither the working directory nor one of
+/// its parents. Returns a message naming the folder otherwise.
+pub fn check_output_dir(dir: &Path) -> Result<(), String> {
+    if !dir.exists() {
+        return Ok(());
+    }
+    let shown = dir.display();
+    if !dir.is_dir() {
+        return Err(format!("--out {shown}: exists and is not a folder"));
+    }
+    if let (Ok(d), Ok(cwd)) = (
+        dir.canonicalize(),
+        std::env::current_dir().and_then(|c| c.canonicalize()),
+    ) && cwd.starts_with(&d)
+    {
+        return Err(format!(
+            "--out {shown}: is the working directory or one of its parents"
+        ));
+    }
+    let empty = fs::read_dir(dir)
+        .map(|mut it| it.next().is_none())
+        .unwrap_or(false);
+    if empty || dir.join(OUTPUT_MARKER).is_file() {
+        Ok(())
+    } else {
+        Err(format!(
+            "--out {shown}: exists and was not written by dynimp (no {OUTPUT_MARKER} in it); refusing to replace it"
+        ))
+    }
+}
+
+/// Fills a fresh temporary sibling of `dir` with `fill`, then puts it in
+/// place of `dir`: the old `dir` (allowed by [`check_output_dir`]) is moved
+/// aside first and removed only once the new one is in place. On an error
+/// the sibling is removed and `dir` is left as it was.
 pub fn write_atomically(
     dir: &Path,
     fill: impl FnOnce(&Path) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
-    let tmp = temporary_sibling(dir);
+    check_output_dir(dir).map_err(std::io::Error::other)?;
+    let tmp = temporary_sibling(dir, "tmp");
     let result = (|| {
         if tmp.exists() {
             fs::remove_dir_all(&tmp)?;
         }
         fs::create_dir_all(&tmp)?;
         fill(&tmp)?;
+        fs::write(
+            tmp.join(OUTPUT_MARKER),
+            "written by dynimp; this folder may be replaced by the next run\n",
+        )?;
+        let old = temporary_sibling(dir, "old");
         if dir.exists() {
-            fs::remove_dir_all(dir)?;
+            fs::rename(dir, &old)?;
         }
-        fs::rename(&tmp, dir)
+        fs::rename(&tmp, dir)?;
+        if old.exists() {
+            fs::remove_dir_all(&old)?;
+        }
+        Ok(())
     })();
     if result.is_err() {
         let _ = fs::remove_dir_all(&tmp);
@@ -188,10 +236,10 @@ pub fn write_atomically(
 }
 
 /// A not-yet-existing folder beside `dir` for staging its contents.
-fn temporary_sibling(dir: &Path) -> PathBuf {
+fn temporary_sibling(dir: &Path, kind: &str) -> PathBuf {
     let name = dir
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
-    dir.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+    dir.with_file_name(format!(".{name}.{kind}-{}", std::process::id()))
 }

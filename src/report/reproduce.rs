@@ -1026,7 +1026,7 @@ fn run_line(r: &RunRecord) -> RunLine {
         mx_max_after_transient: g("Mx", "max_abs_error_after_transient"),
         mz_max_after_transient: g("Mz", "max_abs_error_after_transient"),
         x_final_error: g("x", "final_error"),
-        contact_loss_fraction: s.map(|s| s.contact_loss_fraction),
+        contact_loss_fraction: s.and_then(|s| s.contact_loss_fraction),
         torque_saturation_fraction: s.map(|s| s.torque_saturation_fraction),
     }
 }
@@ -1153,13 +1153,13 @@ fn case_paragraph(spec: &CaseSpec, runs: &[RunRecord], rows: &[Row]) -> String {
         }
         text += ".";
         p.push(text);
-        p.push(if s.contact_loss_fraction > 0.0 {
-            format!(
+        p.push(match s.contact_loss_fraction {
+            None => "The pad never touches the wall.".to_string(),
+            Some(lost) if lost > 0.0 => format!(
                 "Contact is lost on {} % of the steps after first contact.",
-                num(100.0 * s.contact_loss_fraction)
-            )
-        } else {
-            "Contact is never lost after first contact.".to_string()
+                num(100.0 * lost)
+            ),
+            Some(_) => "Contact is never lost after first contact.".to_string(),
         });
         // What the dynamic impedance did, so that it cannot pass for fixed.
         let imp = &s.impedance;

@@ -49,12 +49,13 @@ pub struct ChannelMetrics {
     pub final_error: f64,
     /// Time of max |e| (s).
     pub t_of_max_abs_error: f64,
-    /// max |e| after the transient window (from first contact + transient_s).
-    pub max_abs_error_after_transient: f64,
+    /// max |e| after the transient window (from first contact + transient_s);
+    /// null when the run ends inside the window.
+    pub max_abs_error_after_transient: Option<f64>,
     /// 99th percentile of |e| after the transient window.
-    pub p99_abs_error_after_transient: f64,
-    /// max |e| over the late window.
-    pub max_abs_error_late: f64,
+    pub p99_abs_error_after_transient: Option<f64>,
+    /// max |e| over the late window; null when the run does not reach it.
+    pub max_abs_error_late: Option<f64>,
     /// The same five statistics as a percentage of |reference| (forces and
     /// moments with a non-zero target only; null otherwise).
     pub max_abs_error_pct: Option<f64>,
@@ -120,14 +121,17 @@ impl ChannelRecorder {
             .filter(|&(&t, _)| t >= transient_end)
             .map(|(_, &a)| a)
             .collect();
-        let late_max = self
-            .t
-            .iter()
-            .zip(&abs)
-            .filter(|&(&t, _)| t >= late[0] && t <= late[1])
-            .map(|(_, &a)| a)
-            .fold(0.0, f64::max);
-        let after_max = after.iter().copied().fold(0.0, f64::max);
+        // Empty windows (a run shorter than them) give None: null in JSON.
+        let max_of = |it: &mut dyn Iterator<Item = f64>| it.reduce(f64::max);
+        let late_max = max_of(
+            &mut self
+                .t
+                .iter()
+                .zip(&abs)
+                .filter(|&(&t, _)| t >= late[0] && t <= late[1])
+                .map(|(_, &a)| a),
+        );
+        let after_max = max_of(&mut after.iter().copied());
         let p99 = percentile(after, 0.99);
         let final_error = self.e.last().copied().unwrap_or(0.0);
         let scale = if pct && self.target != 0.0 {
@@ -136,6 +140,7 @@ impl ChannelRecorder {
             None
         };
         let p = |v: f64| scale.map(|s| v * s);
+        let po = |v: Option<f64>| v.and_then(p);
         ChannelMetrics {
             controlled,
             unit: unit.to_string(),
@@ -148,20 +153,20 @@ impl ChannelRecorder {
             max_abs_error_late: late_max,
             max_abs_error_pct: p(max),
             final_error_pct: p(final_error),
-            max_abs_error_after_transient_pct: p(after_max),
-            p99_abs_error_after_transient_pct: p(p99),
-            max_abs_error_late_pct: p(late_max),
+            max_abs_error_after_transient_pct: po(after_max),
+            p99_abs_error_after_transient_pct: po(p99),
+            max_abs_error_late_pct: po(late_max),
         }
     }
 }
 
-/// The `q`-quantile of `values` (nearest rank; 0 for an empty set).
-fn percentile(mut values: Vec<f64>, q: f64) -> f64 {
+/// The `q`-quantile of `values` (nearest rank; None for an empty set).
+fn percentile(mut values: Vec<f64>, q: f64) -> Option<f64> {
     if values.is_empty() {
-        return 0.0;
+        return None;
     }
     let rank = ((q * values.len() as f64).ceil() as usize).clamp(1, values.len());
-    *values.select_nth_unstable_by(rank - 1, f64::total_cmp).1
+    Some(*values.select_nth_unstable_by(rank - 1, f64::total_cmp).1)
 }
 
 #[cfg(test)]
@@ -186,15 +191,28 @@ mod tests {
         let m = rec.finish(true, "N", 0.1, [0.5, 0.8], true);
         assert_eq!(m.max_abs_error, 1.0);
         assert_eq!(m.t_of_max_abs_error, 0.0);
-        assert_eq!(m.max_abs_error_after_transient, 0.7);
-        assert_eq!(m.max_abs_error_late, 0.7);
-        assert_eq!(m.p99_abs_error_after_transient, 0.7);
+        assert_eq!(m.max_abs_error_after_transient, Some(0.7));
+        assert_eq!(m.max_abs_error_late, Some(0.7));
+        assert_eq!(m.p99_abs_error_after_transient, Some(0.7));
         assert_eq!(m.final_error, 0.5);
         assert_eq!(m.max_abs_error_pct, Some(10.0));
         assert_eq!(m.final_error_pct, Some(5.0));
         let n: f64 = 81.0;
         let expected_rms = ((10.0 * 1.0 + 0.49 + 70.0 * 0.25) / n).sqrt();
         assert!((m.rms_error - expected_rms).abs() < 1e-15);
+    }
+
+    #[test]
+    fn windows_the_run_never_reaches_are_null() {
+        let mut rec = ChannelRecorder::default();
+        rec.push(0.0, 0.1, 10.0);
+        rec.push(0.1, 0.2, 10.0);
+        let m = rec.finish(true, "N", 5.0, [0.5, 0.8], true);
+        assert_eq!(m.max_abs_error_after_transient, None);
+        assert_eq!(m.p99_abs_error_after_transient, None);
+        assert_eq!(m.max_abs_error_late, None);
+        assert_eq!(m.max_abs_error_late_pct, None);
+        assert_eq!(m.max_abs_error, 0.2);
     }
 
     #[test]
@@ -211,6 +229,7 @@ mod tests {
     #[test]
     fn nearest_rank_percentile() {
         let v: Vec<f64> = (1..=100).map(f64::from).collect();
-        assert_eq!(percentile(v, 0.99), 99.0);
+        assert_eq!(percentile(v, 0.99), Some(99.0));
+        assert_eq!(percentile(Vec::new(), 0.99), None);
     }
 }

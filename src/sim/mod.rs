@@ -91,8 +91,9 @@ pub struct RunSummary {
     pub wall_time_s: f64,
     /// Time of first contact (s), if any.
     pub first_contact_s: Option<f64>,
-    /// Fraction of physics steps after first contact with no point in contact.
-    pub contact_loss_fraction: f64,
+    /// Fraction of physics steps after first contact with no point in
+    /// contact; null when the pad never touched a surface.
+    pub contact_loss_fraction: Option<f64>,
     /// Fraction of physics steps whose commanded torque was clipped to the effort limits.
     pub torque_saturation_fraction: f64,
     /// Smallest `sqrt(det(J J^T))` of the tool Jacobian over the run.
@@ -327,7 +328,8 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, SimEr
             sim_time_s: steps as f64 * dt,
             wall_time_s,
             first_contact_s: first_contact,
-            contact_loss_fraction: lost_steps as f64 / after_contact_steps.max(1) as f64,
+            contact_loss_fraction: first_contact
+                .map(|_| lost_steps as f64 / after_contact_steps.max(1) as f64),
             torque_saturation_fraction: clipped_steps as f64 / steps.max(1) as f64,
             min_manipulability: min_manip,
             impedance: controller.impedance_stats(),
