@@ -399,12 +399,29 @@ fn geometry(model: &Arm) -> Result<Geometry, IkError> {
     })
 }
 
-/// `R * R_axis(angle)` for a coordinate axis (0 = x, 1 = y, 2 = z): only two
-/// columns of `R` change.
-fn rotate_columns(r: &Mat3, axis: usize, angle: f64) -> Mat3 {
-    let (s, c) = angle.sin_cos();
+/// Sine and cosine of an angle, `(sin, cos)`.
+type SinCos = (f64, f64);
+
+/// `(sin, cos)` of each joint angle.
+fn joint_sin_cos(q: &JointVec<6>) -> [SinCos; 6] {
+    std::array::from_fn(|i| q[i].sin_cos())
+}
+
+/// `(sin, cos)` of `a + b` from those of `a` and `b`.
+fn sum_sin_cos((sa, ca): SinCos, (sb, cb): SinCos) -> SinCos {
+    (sa * cb + ca * sb, ca * cb - sa * sb)
+}
+
+/// `(sin, cos)` of `a - b` from those of `a` and `b`.
+fn diff_sin_cos((sa, ca): SinCos, (sb, cb): SinCos) -> SinCos {
+    (sa * cb - ca * sb, ca * cb + sa * sb)
+}
+
+/// `R * R_axis(angle)` for a coordinate axis (0 = x, 1 = y, 2 = z), the
+/// angle given by its `(sin, cos)`: only two columns of `R` change.
+fn rotate_columns<const AXIS: usize>(r: &Mat3, (s, c): SinCos) -> Mat3 {
     // Columns (i, j) turn as (c ci + s cj, -s ci + c cj) with (i, j) cyclic after the axis.
-    let (i, j) = ((axis + 1) % 3, (axis + 2) % 3);
+    let (i, j) = ((AXIS + 1) % 3, (AXIS + 2) % 3);
     let mut out = *r;
     for k in 0..3 {
         let (a, b) = (r[(k, i)], r[(k, j)]);
@@ -412,6 +429,21 @@ fn rotate_columns(r: &Mat3, axis: usize, angle: f64) -> Mat3 {
         out[(k, j)] = c * b - s * a;
     }
     out
+}
+
+/// `R_W3 = Rz(q1) Rx(q2 + q3)` from `(sin, cos)` of q1 and of q2 + q3.
+fn arm_rotation((s1, c1): SinCos, (s23, c23): SinCos) -> Mat3 {
+    Mat3::new(
+        c1,
+        -s1 * c23,
+        s1 * s23,
+        s1,
+        c1 * c23,
+        -c1 * s23,
+        0.0,
+        s23,
+        c23,
+    )
 }
 
 /// Joint axis of each joint as a coordinate-axis index (z, x, x, z, x, y).
@@ -422,92 +454,240 @@ const AXIS_INDEX: [usize; 6] = [2, 0, 0, 2, 0, 1];
 /// [`ChainPoses`] as [`crate::kinematics::forward_kinematics`] for a fraction of its cost, each
 /// joint rotation applied to two columns. The search and DLS iterate on it.
 fn chain_poses(g: &Geometry, q: &JointVec<6>) -> ChainPoses<6> {
-    let mut bodies = [Pose::identity(); 6];
-    let mut axes_w = [Vec3::zeros(); 6];
-    let mut x = Pose::identity();
-    for i in 0..6 {
-        let p = x.transform_point(&g.d[i]);
-        let r = rotate_columns(&x.rotation, AXIS_INDEX[i], q[i]);
-        axes_w[i] = r.column(AXIS_INDEX[i]).into_owned();
-        x = Pose::new(r, p);
-        bodies[i] = x;
+    chain_poses_from(g, &joint_sin_cos(q))
+}
+
+/// [`chain_poses`] from the `(sin, cos)` of the joint angles, each joint
+/// written out so that its axis is a constant.
+fn chain_poses_from(g: &Geometry, sc: &[SinCos; 6]) -> ChainPoses<6> {
+    // Body i: joint i's translation from body i-1, then its rotation.
+    fn body<const AXIS: usize>(parent: &Pose, d: &Vec3, sc: SinCos) -> Pose {
+        Pose::new(
+            rotate_columns::<AXIS>(&parent.rotation, sc),
+            parent.transform_point(d),
+        )
     }
+    let b0 = body::<{ AXIS_INDEX[0] }>(&Pose::identity(), &g.d[0], sc[0]);
+    let b1 = body::<{ AXIS_INDEX[1] }>(&b0, &g.d[1], sc[1]);
+    let b2 = body::<{ AXIS_INDEX[2] }>(&b1, &g.d[2], sc[2]);
+    let b3 = body::<{ AXIS_INDEX[3] }>(&b2, &g.d[3], sc[3]);
+    let b4 = body::<{ AXIS_INDEX[4] }>(&b3, &g.d[4], sc[4]);
+    let b5 = body::<{ AXIS_INDEX[5] }>(&b4, &g.d[5], sc[5]);
+    let bodies = [b0, b1, b2, b3, b4, b5];
     ChainPoses {
+        axes_w: std::array::from_fn(|i| bodies[i].rotation.column(AXIS_INDEX[i]).into_owned()),
+        tool: b5.compose(&g.tool),
         bodies,
-        axes_w,
-        tool: x.compose(&g.tool),
     }
 }
 
-/// Process 1 core: the (q1, q2, q3) branches (rad, not wrapped) placing the tool at `p_wt` (m,
+/// `(sin, cos)` of `acos(x)` (`sin >= 0`), or `None` for `|x| > 1` unless
+/// `clamp`, which takes the nearest of -1, 1 and sets `clamped`.
+fn acos_sin_cos(x: f64, clamp: bool, clamped: &mut bool) -> Option<SinCos> {
+    if x.abs() > 1.0 {
+        if !clamp {
+            return None;
+        }
+        *clamped = true;
+    }
+    let c = x.clamp(-1.0, 1.0);
+    Some(((1.0 - c * c).sqrt(), c))
+}
+
+/// Process 1's problem for one target (module docs), before any branch is
+/// chosen: the shoulder angles are `phi ± alpha`, the elbow angles
+/// `beta ± gamma` with gamma per shoulder branch. Angles are kept as
+/// `(sin, cos)` so that a branch costs no trigonometry until its angles are
+/// wanted.
+struct ArmProblem {
+    /// `u = p_WT - d1` (m, world).
+    u: Vec3,
+    phi: SinCos,
+    alpha: SinCos,
+    /// Link `A = (d3.y, d3.z)` and the wrist offset `B = (w.y, w.z)` (m).
+    a: (f64, f64),
+    b: (f64, f64),
+    /// `|A|^2`, `|B|^2` (m^2).
+    la2: f64,
+    lb2: f64,
+    /// `angle(A) - angle(B)`.
+    beta: SinCos,
+    /// `(d2.y, d2.z)` (m).
+    d2: (f64, f64),
+}
+
+impl ArmProblem {
+    /// The problem for wrist offset `w` (m, frame B3) and tool point `p_wt`
+    /// (m, world); `None` when the shoulder equation has no root (never
+    /// with `clamp`) or the wrist offset has no length in the (y, z) plane.
+    fn new(g: &Geometry, w: &Vec3, p_wt: &Vec3, clamp: bool, clamped: &mut bool) -> Option<Self> {
+        let u = p_wt - g.d[0];
+        let c = g.d[1].x + g.d[2].x + w.x;
+        let r = (u.x * u.x + u.y * u.y).sqrt();
+        // On the z axis with no offset (r = c = 0) every q1 works; phi = 0
+        // then gives q1 = +-pi/2.
+        let ratio = if r > PLANAR_ZERO_M {
+            c / r
+        } else if c.abs() < PLANAR_ZERO_M {
+            0.0
+        } else {
+            c.signum() * f64::INFINITY
+        };
+        let phi = if r > 0.0 {
+            (u.y / r, u.x / r)
+        } else {
+            (0.0, 1.0)
+        };
+        let alpha = acos_sin_cos(ratio, clamp, clamped)?;
+        let a = (g.d[2].y, g.d[2].z);
+        let b = (w.y, w.z);
+        let la2 = a.0 * a.0 + a.1 * a.1;
+        let lb2 = b.0 * b.0 + b.1 * b.1;
+        if lb2.sqrt() < PLANAR_ZERO_M {
+            return None;
+        }
+        let norm = (la2 * lb2).sqrt();
+        let beta = (
+            (a.1 * b.0 - a.0 * b.1) / norm,
+            (a.0 * b.0 + a.1 * b.1) / norm,
+        );
+        Some(Self {
+            u,
+            phi,
+            alpha,
+            a,
+            b,
+            la2,
+            lb2,
+            beta,
+            d2: (g.d[1].y, g.d[1].z),
+        })
+    }
+
+    /// The shoulder branches `q1 = phi + alpha, phi - alpha` as `(sin, cos)`;
+    /// one when the root is double.
+    fn shoulders(&self) -> ([SinCos; 2], usize) {
+        let plus = sum_sin_cos(self.phi, self.alpha);
+        let minus = diff_sin_cos(self.phi, self.alpha);
+        ([plus, minus], if self.alpha.0 == 0.0 { 1 } else { 2 })
+    }
+
+    /// The target `T` (m) of the planar two-link problem in frame B1 for
+    /// shoulder `q1`, and `cos` of the elbow's law-of-cosines angle gamma
+    /// (unclamped).
+    fn planar_target(&self, (s1, c1): SinCos) -> ((f64, f64), f64) {
+        let ty = -s1 * self.u.x + c1 * self.u.y - self.d2.0;
+        let tz = self.u.z - self.d2.1;
+        let cos_gamma =
+            (ty * ty + tz * tz - self.la2 - self.lb2) / (2.0 * (self.la2 * self.lb2).sqrt());
+        ((ty, tz), cos_gamma)
+    }
+
+    /// The elbow branches `q3 = beta + gamma, beta - gamma` as `(sin, cos)`;
+    /// one when the root is double.
+    fn elbows(&self, gamma: SinCos) -> ([SinCos; 2], usize) {
+        let plus = sum_sin_cos(self.beta, gamma);
+        let minus = diff_sin_cos(self.beta, gamma);
+        ([plus, minus], if gamma.0 == 0.0 { 1 } else { 2 })
+    }
+
+    /// `(y, x)` of q2, the angle turning `E = A + Rot(q3) B` onto `T`.
+    fn shoulder_pitch(&self, (s3, c3): SinCos, (ty, tz): (f64, f64)) -> (f64, f64) {
+        let ey = self.a.0 + c3 * self.b.0 - s3 * self.b.1;
+        let ez = self.a.1 + s3 * self.b.0 + c3 * self.b.1;
+        (ey * tz - ez * ty, ey * ty + ez * tz)
+    }
+}
+
+/// Process 1 core: the (q1, q2, q3) branches (rad, in (-pi, pi]) placing the tool at `p_wt` (m,
 /// world) for the wrist offset `w` (m, frame B3). With `clamp`, an out-of-reach
 /// target gives the nearest configuration instead of no branch, and the
 /// returned flag says whether clamping happened.
 fn arm_branches(g: &Geometry, w: &Vec3, p_wt: &Vec3, clamp: bool) -> (Branches<4>, bool) {
     let mut out = Branches::new();
     let mut clamped = false;
-    let mut acos_checked = |x: f64| -> Option<f64> {
-        if x.abs() <= 1.0 {
-            Some(x.acos())
-        } else if clamp {
-            clamped = true;
-            Some(x.clamp(-1.0, 1.0).acos())
-        } else {
-            None
-        }
-    };
-    let u = p_wt - g.d[0];
-    let c = g.d[1].x + g.d[2].x + w.x;
-    let r = (u.x * u.x + u.y * u.y).sqrt();
-    let phi = u.y.atan2(u.x);
-    // On the z axis with no offset (r = c = 0) every q1 works; phi = 0 then
-    // gives q1 = +-pi/2.
-    let ratio = if r > PLANAR_ZERO_M {
-        c / r
-    } else if c.abs() < PLANAR_ZERO_M {
-        0.0
-    } else {
-        c.signum() * f64::INFINITY
-    };
-    let Some(alpha) = acos_checked(ratio) else {
+    let Some(problem) = ArmProblem::new(g, w, p_wt, clamp, &mut clamped) else {
         return (out, clamped);
     };
-    let (ay, az) = (g.d[2].y, g.d[2].z);
-    let (by, bz) = (w.y, w.z);
-    let la2 = ay * ay + az * az;
-    let lb2 = by * by + bz * bz;
-    if lb2.sqrt() < PLANAR_ZERO_M {
-        return (out, clamped);
-    }
-    let beta = az.atan2(ay) - bz.atan2(by);
-    for (k, q1) in [phi + alpha, phi - alpha].into_iter().enumerate() {
-        // A double root (alpha = 0) is one branch, not two.
-        if k == 1 && alpha == 0.0 {
-            break;
-        }
-        let (s1, c1) = q1.sin_cos();
-        // Target in frame B1 minus joint 2's origin, (y, z) components.
-        let ty = -s1 * u.x + c1 * u.y - g.d[1].y;
-        let tz = u.z - g.d[1].z;
-        let cos_elbow = (ty * ty + tz * tz - la2 - lb2) / (2.0 * (la2 * lb2).sqrt());
-        let Some(gamma) = acos_checked(cos_elbow) else {
+    let (shoulders, n_shoulders) = problem.shoulders();
+    for &shoulder in &shoulders[..n_shoulders] {
+        let (t, cos_gamma) = problem.planar_target(shoulder);
+        let Some(gamma) = acos_sin_cos(cos_gamma, clamp, &mut clamped) else {
             continue;
         };
-        for (m, sign) in [1.0, -1.0].into_iter().enumerate() {
-            if m == 1 && gamma == 0.0 {
-                break;
-            }
-            let q3 = beta + sign * gamma;
-            let (s3, c3) = q3.sin_cos();
-            // A + Rot(q3) B in the (y, z) plane.
-            let ey = ay + c3 * by - s3 * bz;
-            let ez = az + s3 * by + c3 * bz;
-            // q2 turns E = A + Rot(q3) B onto T: the angle from E to T.
-            let q2 = (ey * tz - ez * ty).atan2(ey * ty + ez * tz);
-            out.push([q1, q2, q3]);
+        let q1 = shoulder.0.atan2(shoulder.1);
+        let (elbows, n_elbows) = problem.elbows(gamma);
+        for &elbow in &elbows[..n_elbows] {
+            let (y, x) = problem.shoulder_pitch(elbow, t);
+            out.push([q1, y.atan2(x), elbow.0.atan2(elbow.1)].map(wrap_angle));
         }
     }
     (out, clamped)
+}
+
+/// Process 1's branch nearest `q` in the search (the one [`take_nearest`]
+/// would take from [`arm_branches`] with `clamp`), computing the angles of
+/// that branch only: the shoulder and elbow candidates are ranked by the
+/// cosine of their difference from the current angles (`sc`, their
+/// `(sin, cos)`), and the choice is kept only where it is provably the
+/// nearest: every other branch differs in one angle by more than the chosen
+/// branch's distance `sqrt(D)` (tested as `cos < 1 - D / 2`, which implies
+/// it). Returns the legal angles (rad), whether Process 1 clamped and the
+/// `(sin, cos)` of q1 and of q2 + q3; `None` where the full path must
+/// decide (a close second branch, a degenerate problem, or limits).
+fn nearest_arm_branch(
+    g: &Geometry,
+    w: &Vec3,
+    p_wt: &Vec3,
+    q: &JointVec<6>,
+    sc: &[SinCos; 6],
+    limits: (&JointVec<6>, &JointVec<6>),
+) -> Option<([f64; 3], bool, SinCos, SinCos)> {
+    let mut clamped = false;
+    let problem = ArmProblem::new(g, w, p_wt, true, &mut clamped)?;
+    let cos_from = |x: SinCos, now: SinCos| diff_sin_cos(x, now).1;
+    let (shoulders, n_shoulders) = problem.shoulders();
+    let mut planar = [((0.0, 0.0), 0.0); 2];
+    for k in 0..n_shoulders {
+        planar[k] = problem.planar_target(shoulders[k]);
+        clamped |= planar[k].1.abs() > 1.0;
+    }
+    // The nearer shoulder, then the nearer elbow for it (the first on ties).
+    let k = usize::from(
+        n_shoulders == 2 && cos_from(shoulders[1], sc[0]) > cos_from(shoulders[0], sc[0]),
+    );
+    let (shoulder, (t, cos_gamma)) = (shoulders[k], planar[k]);
+    let gamma = acos_sin_cos(cos_gamma, true, &mut clamped)?;
+    let (elbows, n_elbows) = problem.elbows(gamma);
+    let m = usize::from(n_elbows == 2 && cos_from(elbows[1], sc[2]) > cos_from(elbows[0], sc[2]));
+    let elbow = elbows[m];
+    let (y, x) = problem.shoulder_pitch(elbow, t);
+    let h = (y * y + x * x).sqrt();
+    if h == 0.0 {
+        return None;
+    }
+    let angles = [
+        shoulder.0.atan2(shoulder.1),
+        y.atan2(x),
+        elbow.0.atan2(elbow.1),
+    ];
+    let (lower, upper) = limits;
+    let mut legal = [0.0; 3];
+    let mut dist2 = 0.0;
+    for i in 0..3 {
+        let diff = wrap_angle(angles[i] - q[i]);
+        legal[i] = into_limits(q[i] + diff, lower[i], upper[i])?;
+        dist2 += diff * diff;
+    }
+    // Every other branch is farther: its shoulder or its elbow angle alone.
+    let bound = 1.0 - 0.5 * dist2;
+    let other_shoulder_far = n_shoulders == 1 || cos_from(shoulders[1 - k], sc[0]) < bound;
+    let other_elbow_far = n_elbows == 1 || cos_from(elbows[1 - m], sc[2]) < bound;
+    if !(other_shoulder_far && other_elbow_far) {
+        return None;
+    }
+    let pitch = (y / h, x / h);
+    Some((legal, clamped, shoulder, sum_sin_cos(pitch, elbow)))
 }
 
 /// Process 2 core: the two (q4, q5, q6) branches of `Rz(q4) Rx(q5) Ry(q6) = m`.
@@ -515,14 +695,14 @@ fn arm_branches(g: &Geometry, w: &Vec3, p_wt: &Vec3, clamp: bool) -> (Branches<4
 fn wrist_branches(m: &Mat3, q4_now: f64) -> [[f64; 3]; 2] {
     let cos_b = (m[(0, 1)] * m[(0, 1)] + m[(1, 1)] * m[(1, 1)]).sqrt();
     let b = m[(2, 1)].atan2(cos_b);
-    let a = if cos_b > WRIST_SINGULAR_COS {
-        (-m[(0, 1)]).atan2(m[(1, 1)])
+    let (a, (sa, ca)) = if cos_b > WRIST_SINGULAR_COS {
+        let (sa, ca) = (-m[(0, 1)] / cos_b, m[(1, 1)] / cos_b);
+        (sa.atan2(ca), (sa, ca))
     } else {
-        q4_now
+        (q4_now, q4_now.sin_cos())
     };
     // q6 from the first row of Rz(a)^T m = Rx(b) Ry(c), (cos c, 0, sin c):
     // consistent with a even where a is ill-conditioned (cos q5 ~ 0).
-    let (sa, ca) = a.sin_cos();
     let c = (ca * m[(0, 2)] + sa * m[(1, 2)]).atan2(ca * m[(0, 0)] + sa * m[(1, 0)]);
     [
         [wrap_angle(a), wrap_angle(b), wrap_angle(c)],
@@ -553,11 +733,7 @@ pub fn process1(model: &Arm, p_wt: &Vec3, q: &JointVec<6>) -> Result<Branches<4>
     check_finite("target translation", p_wt.as_slice())?;
     check_finite("joint angles", q.as_slice())?;
     let w = wrist_offset(&chain_poses(&g, q));
-    let mut branches = arm_branches(&g, &w, p_wt, false).0;
-    for b in &mut branches.solutions[..branches.len] {
-        *b = b.map(wrap_angle);
-    }
-    Ok(branches)
+    Ok(arm_branches(&g, &w, p_wt, false).0)
 }
 
 /// Process 2 of the paper's search (Section 2.2, Table 2): the two (q4, q5,
@@ -629,6 +805,28 @@ fn residual(tool: &Pose, target: &Pose) -> (f64, f64) {
     )
 }
 
+/// Whether both [`residual`]s are below tolerance, the orientation's
+/// logarithm taken only when the cheaper bounds leave it open: the angle
+/// `t` of `R_WT^T R_ref` is at least `sin t = |R - R^T| / (2 sqrt 2)`
+/// (Frobenius norm of the skew part, `|d| / 2` below).
+fn within_tolerance(tool: &Pose, target: &Pose, o: &IkOptions) -> bool {
+    let tol_p = o.position_tolerance_m;
+    if (target.translation - tool.translation).norm_squared() >= tol_p * tol_p {
+        return false;
+    }
+    let r = tool.rotation.transpose() * target.rotation;
+    let d = Vec3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    );
+    let tol_r = o.orientation_tolerance_rad;
+    if 0.25 * d.norm_squared() >= tol_r * tol_r {
+        return false;
+    }
+    residual(tool, target).1 < tol_r
+}
+
 /// The outcome of one method's iteration.
 struct Run {
     q: JointVec<6>,
@@ -661,7 +859,7 @@ fn iterate(
     target: &Pose,
     seed: &JointVec<6>,
     o: &IkOptions,
-    mut step: impl FnMut(&ChainPoses<6>, &JointVec<6>) -> Step,
+    mut step: impl FnMut(&ChainPoses<6>, &[SinCos; 6], &JointVec<6>) -> Step,
 ) -> Run {
     let (lower, upper) = (model.lower_limits(), model.upper_limits());
     let mut q = *seed;
@@ -669,38 +867,43 @@ fn iterate(
     // The last joint a step clamped to a limit (and the angle it wanted).
     let mut clamped_joint: Option<(usize, f64)> = None;
     loop {
-        let poses = chain_poses(g, &q);
-        let (e_p, e_r) = residual(&poses.tool, target);
-        let converged = e_p < o.position_tolerance_m && e_r < o.orientation_tolerance_rad;
-        let mut run = Run {
-            q,
-            iterations,
-            position_error_m: e_p,
-            orientation_error_rad: e_r,
-            converged,
-            clamped: false,
-            // Reported if that joint still sits on its limit.
-            limit_violation: clamped_joint
-                .filter(|&(i, _)| !converged && (q[i] == lower[i] || q[i] == upper[i])),
+        let sc = joint_sin_cos(&q);
+        let poses = chain_poses_from(g, &sc);
+        let converged = within_tolerance(&poses.tool, target, o);
+        // The run as it stands, returned when the iteration stops here.
+        let run = |iterations| {
+            let (e_p, e_r) = residual(&poses.tool, target);
+            Run {
+                q,
+                iterations,
+                position_error_m: e_p,
+                orientation_error_rad: e_r,
+                converged,
+                clamped: false,
+                // Reported if that joint still sits on its limit.
+                limit_violation: clamped_joint
+                    .filter(|&(i, _)| !converged && (q[i] == lower[i] || q[i] == upper[i])),
+            }
         };
         if converged || iterations == o.max_iterations {
-            return run;
+            return run(iterations);
         }
-        iterations += 1;
-        match step(&poses, &q) {
+        match step(&poses, &sc, &q) {
             Step::To(next) => {
                 if let Some(i) =
                     (0..6).find(|&i| into_limits(next[i], lower[i], upper[i]).is_none())
                 {
                     clamped_joint = Some((i, next[i]));
                 }
+                iterations += 1;
                 q = bring_within_limits(&next, &lower, &upper);
             }
-            Step::Stuck => return run,
+            Step::Stuck => return run(iterations),
             Step::Limit(violation) => {
-                run.iterations = iterations;
-                run.limit_violation = Some(violation);
-                return run;
+                return Run {
+                    limit_violation: Some(violation),
+                    ..run(iterations + 1)
+                };
             }
         }
     }
@@ -774,10 +977,13 @@ fn dls_step(poses: &ChainPoses<6>, target: &Pose, o: &IkOptions) -> Option<Joint
 /// One round of the paper's alternation from `q` (its chain poses given):
 /// Process 1 then Process 2 on the weighted intermediate targets, nearest
 /// branches. Returns the new joints and whether Process 1 clamped, or the
-/// first joint (and angle) no branch could bring within its limits.
+/// first joint (and angle) no branch could bring within its limits. The
+/// nearest Process 1 branch comes from [`nearest_arm_branch`] where that
+/// decides, from all branches otherwise; `sc` is `(sin, cos)` of `q`.
 fn alternation(
     g: &Geometry,
     poses: &ChainPoses<6>,
+    sc: &[SinCos; 6],
     target: &Pose,
     w_p: f64,
     q: &JointVec<6>,
@@ -788,15 +994,28 @@ fn alternation(
     // Process 1: position, q4..q6 frozen.
     let p_k = poses.tool.translation;
     let p_next = p_k + (target.translation - p_k) * w_p;
-    let (arm, clamped) = arm_branches(g, &wrist_offset(poses), &p_next, true);
-    take_nearest(arm.as_slice(), &mut q, 0, lower, upper)?;
+    let w = wrist_offset(poses);
+    let (r_w3, clamped) = match nearest_arm_branch(g, &w, &p_next, &q, sc, limits) {
+        Some((angles, clamped, shoulder, pitch)) => {
+            q.fixed_rows_mut::<3>(0).copy_from_slice(&angles);
+            (arm_rotation(shoulder, pitch), clamped)
+        }
+        None => {
+            let (arm, clamped) = arm_branches(g, &w, &p_next, true);
+            take_nearest(arm.as_slice(), &mut q, 0, lower, upper)?;
+            (
+                arm_rotation(q[0].sin_cos(), (q[1] + q[2]).sin_cos()),
+                clamped,
+            )
+        }
+    };
 
-    // Process 2: orientation, q1..q3 frozen. R_3T is unchanged by Process 1.
-    let r_3t = poses.bodies[2].rotation.transpose() * poses.tool.rotation;
-    let r_w3 = rot_z(q[0]) * rot_x(q[1] + q[2]);
+    // Process 2: orientation, q1..q3 frozen.
     let r_next = if w_p == 1.0 {
         target.rotation
     } else {
+        // R_3T is unchanged by Process 1.
+        let r_3t = poses.bodies[2].rotation.transpose() * poses.tool.rotation;
         let r_k = r_w3 * r_3t;
         r_k * exp_so3(&(log_so3(&(r_k.transpose() * target.rotation)) * w_p))
     };
@@ -829,10 +1048,11 @@ fn newton_wrist_step(j: &Jacobian<6>, f: &Vec3) -> Option<(Vec3, Mat3)> {
 fn run_search(model: &Arm, g: &Geometry, target: &Pose, seed: &JointVec<6>, o: &IkOptions) -> Run {
     let (lower, upper) = (model.lower_limits(), model.upper_limits());
     let mut clamped = false;
-    let mut run = iterate(model, g, target, seed, o, |poses, q| {
+    let mut run = iterate(model, g, target, seed, o, |poses, sc, q| {
         let dls =
             |q: &JointVec<6>| dls_step(poses, target, o).map_or(Step::Stuck, |dq| Step::To(q + dq));
-        let mut next = match alternation(g, poses, target, o.search_weight, q, (&lower, &upper)) {
+        let limits = (&lower, &upper);
+        let mut next = match alternation(g, poses, sc, target, o.search_weight, q, limits) {
             Ok((next, was_clamped)) => {
                 clamped = was_clamped;
                 if clamped && o.search_dls_steps {
@@ -866,7 +1086,7 @@ fn run_search(model: &Arm, g: &Geometry, target: &Pose, seed: &JointVec<6>, o: &
 
 /// Damped least squares (module docs).
 fn run_dls(model: &Arm, g: &Geometry, target: &Pose, seed: &JointVec<6>, o: &IkOptions) -> Run {
-    iterate(model, g, target, seed, o, |poses, q| {
+    iterate(model, g, target, seed, o, |poses, _, q| {
         dls_step(poses, target, o).map_or(Step::Stuck, |dq| Step::To(q + dq))
     })
 }
