@@ -91,7 +91,10 @@
 //! carrying the final residual and iteration count: never a best effort.
 //! Nothing here allocates. The iterations run on `chain_poses`, a forward
 //! kinematics specialised to the checked structure (unit-tested against
-//! [`crate::kinematics::forward_kinematics`]).
+//! [`crate::kinematics::forward_kinematics`]). Inside the iteration Process 1
+//! computes the angles of the nearest branch only, where a cheap bound
+//! proves it nearest (`nearest_arm_branch`; all branches otherwise), and
+//! angles are carried as `(sin, cos)` where the next step needs no angle.
 
 use std::f64::consts::{PI, TAU};
 use std::fmt;
@@ -366,14 +369,15 @@ fn geometry(model: &Arm) -> Result<Geometry, IkError> {
         (Vec3::new(0.0, 1.0, 0.0), "y"),
     ];
     for (joint, (axis, name)) in model.joints.iter().zip(AXES) {
-        if (joint.axis - axis).norm() > STRUCTURE_TOL {
+        if (joint.axis - axis).norm_squared() > STRUCTURE_TOL * STRUCTURE_TOL {
             return Err(IkError::UnsupportedModel(format!(
                 "joint '{}' has axis {:?}, the closed forms need +{name}",
                 joint.name,
                 joint.axis.as_slice()
             )));
         }
-        if (joint.origin.rotation - Mat3::identity()).norm() > STRUCTURE_TOL {
+        if (joint.origin.rotation - Mat3::identity()).norm_squared() > STRUCTURE_TOL * STRUCTURE_TOL
+        {
             return Err(IkError::UnsupportedModel(format!(
                 "joint '{}' has a rotated origin, the closed forms need a pure translation",
                 joint.name
@@ -805,14 +809,14 @@ fn residual(tool: &Pose, target: &Pose) -> (f64, f64) {
     )
 }
 
-/// Whether both [`residual`]s are below tolerance, the orientation's
-/// logarithm taken only when the cheaper bounds leave it open: the angle
-/// `t` of `R_WT^T R_ref` is at least `sin t = |R - R^T| / (2 sqrt 2)`
+/// Both [`residual`]s (m, rad) if they are below tolerance, the
+/// orientation's logarithm taken only when the cheaper bounds leave it open:
+/// the angle `t` of `R_WT^T R_ref` is at least `sin t = |R - R^T| / (2 sqrt 2)`
 /// (Frobenius norm of the skew part, `|d| / 2` below).
-fn within_tolerance(tool: &Pose, target: &Pose, o: &IkOptions) -> bool {
-    let tol_p = o.position_tolerance_m;
-    if (target.translation - tool.translation).norm_squared() >= tol_p * tol_p {
-        return false;
+fn within_tolerance(tool: &Pose, target: &Pose, o: &IkOptions) -> Option<(f64, f64)> {
+    let e_p = (target.translation - tool.translation).norm();
+    if e_p >= o.position_tolerance_m {
+        return None;
     }
     let r = tool.rotation.transpose() * target.rotation;
     let d = Vec3::new(
@@ -822,9 +826,10 @@ fn within_tolerance(tool: &Pose, target: &Pose, o: &IkOptions) -> bool {
     );
     let tol_r = o.orientation_tolerance_rad;
     if 0.25 * d.norm_squared() >= tol_r * tol_r {
-        return false;
+        return None;
     }
-    residual(tool, target).1 < tol_r
+    let e_r = log_so3(&r).norm();
+    (e_r < tol_r).then_some((e_p, e_r))
 }
 
 /// The outcome of one method's iteration.
@@ -869,10 +874,11 @@ fn iterate(
     loop {
         let sc = joint_sin_cos(&q);
         let poses = chain_poses_from(g, &sc);
-        let converged = within_tolerance(&poses.tool, target, o);
+        let within = within_tolerance(&poses.tool, target, o);
+        let converged = within.is_some();
         // The run as it stands, returned when the iteration stops here.
         let run = |iterations| {
-            let (e_p, e_r) = residual(&poses.tool, target);
+            let (e_p, e_r) = within.unwrap_or_else(|| residual(&poses.tool, target));
             Run {
                 q,
                 iterations,
@@ -980,11 +986,12 @@ fn dls_step(poses: &ChainPoses<6>, target: &Pose, o: &IkOptions) -> Option<Joint
 /// first joint (and angle) no branch could bring within its limits. The
 /// nearest Process 1 branch comes from [`nearest_arm_branch`] where that
 /// decides, from all branches otherwise; `sc` is `(sin, cos)` of `q`.
+/// `target` comes with its body-6 orientation `R_WT R_6T^T`.
 fn alternation(
     g: &Geometry,
     poses: &ChainPoses<6>,
     sc: &[SinCos; 6],
-    target: &Pose,
+    (target, r_w6_ref): (&Pose, &Mat3),
     w_p: f64,
     q: &JointVec<6>,
     limits: (&JointVec<6>, &JointVec<6>),
@@ -1010,16 +1017,18 @@ fn alternation(
         }
     };
 
-    // Process 2: orientation, q1..q3 frozen.
-    let r_next = if w_p == 1.0 {
-        target.rotation
+    // Process 2: orientation, q1..q3 frozen, on the body-6 orientation
+    // R_W6 = R_WT R_6T^T wanted.
+    let r_w6 = if w_p == 1.0 {
+        *r_w6_ref
     } else {
         // R_3T is unchanged by Process 1.
         let r_3t = poses.bodies[2].rotation.transpose() * poses.tool.rotation;
         let r_k = r_w3 * r_3t;
-        r_k * exp_so3(&(log_so3(&(r_k.transpose() * target.rotation)) * w_p))
+        let r_next = r_k * exp_so3(&(log_so3(&(r_k.transpose() * target.rotation)) * w_p));
+        r_next * g.tool.rotation.transpose()
     };
-    let m = r_w3.transpose() * r_next * g.tool.rotation.transpose();
+    let m = r_w3.transpose() * r_w6;
     take_nearest(&wrist_branches(&m, q[3]), &mut q, 3, lower, upper)?;
     Ok((q, clamped))
 }
@@ -1048,11 +1057,20 @@ fn newton_wrist_step(j: &Jacobian<6>, f: &Vec3) -> Option<(Vec3, Mat3)> {
 fn run_search(model: &Arm, g: &Geometry, target: &Pose, seed: &JointVec<6>, o: &IkOptions) -> Run {
     let (lower, upper) = (model.lower_limits(), model.upper_limits());
     let mut clamped = false;
+    let r_w6_ref = target.rotation * g.tool.rotation.transpose();
     let mut run = iterate(model, g, target, seed, o, |poses, sc, q| {
         let dls =
             |q: &JointVec<6>| dls_step(poses, target, o).map_or(Step::Stuck, |dq| Step::To(q + dq));
         let limits = (&lower, &upper);
-        let mut next = match alternation(g, poses, sc, target, o.search_weight, q, limits) {
+        let mut next = match alternation(
+            g,
+            poses,
+            sc,
+            (target, &r_w6_ref),
+            o.search_weight,
+            q,
+            limits,
+        ) {
             Ok((next, was_clamped)) => {
                 clamped = was_clamped;
                 if clamped && o.search_dls_steps {
