@@ -151,7 +151,12 @@ fn no_plots_writes_the_run_files_only() {
     names.sort();
     assert_eq!(
         names,
-        ["scenario.resolved.toml", "summary.json", "trace.csv"]
+        [
+            dynimp::report::OUTPUT_MARKER,
+            "scenario.resolved.toml",
+            "summary.json",
+            "trace.csv"
+        ]
     );
     let _ = std::fs::remove_dir_all(&out);
 }
