@@ -220,8 +220,8 @@ impl Default for IkOptions {
 pub struct IkSolution {
     /// Joint angles (rad), within the model's limits.
     pub q: JointVec<6>,
-    /// Iterations used by the method that produced `q` (a fallback DLS
-    /// counts only its own).
+    /// Iterations used in all, summed over every attempt (the first run,
+    /// the branch restarts and a DLS fallback).
     pub iterations: usize,
     /// `|p_ref - p_WT(q)|` (m).
     pub position_error_m: f64,

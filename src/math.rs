@@ -266,6 +266,8 @@ mod tests {
 
     /// Round-trip tolerance of exp/log and RPY (rad).
     const ROUND_TRIP_TOL_RAD: f64 = 1e-12;
+    /// log(exp(w)) against w, including within 1e-9 rad of pi (rad).
+    const LOG_TOL_RAD: f64 = 1e-10;
 
     #[test]
     fn exp_log_round_trip_including_near_pi() {
@@ -284,11 +286,11 @@ mod tests {
             let w2 = log_so3(&r);
             // Near pi, w and -w are the same rotation: compare rotations.
             assert!(
-                (exp_so3(&w2) - r).norm() < 1e-10,
+                (exp_so3(&w2) - r).norm() < LOG_TOL_RAD,
                 "t = {t}, w = {w:?}, w2 = {w2:?}"
             );
             if t < 3.0 {
-                assert!((w2 - w).norm() < 1e-10, "t = {t}");
+                assert!((w2 - w).norm() < LOG_TOL_RAD, "t = {t}");
             }
         }
     }
@@ -313,7 +315,10 @@ mod tests {
 
     #[test]
     fn wrap_angle_range() {
-        assert!((wrap_angle(3.0 * std::f64::consts::PI) - std::f64::consts::PI).abs() < 1e-12);
-        assert!((wrap_angle(-0.5) + 0.5).abs() < 1e-15);
+        assert!(
+            (wrap_angle(3.0 * std::f64::consts::PI) - std::f64::consts::PI).abs()
+                < ROUND_TRIP_TOL_RAD
+        );
+        assert_eq!(wrap_angle(-0.5), -0.5);
     }
 }

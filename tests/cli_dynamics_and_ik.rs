@@ -13,6 +13,10 @@ use serde_json::Value;
 /// Agreement between the CLI's printed numbers and the library (printed
 /// with round-trip precision, so exact up to the last bit).
 const PRINT_TOL: f64 = 1e-12;
+/// IK round trip through the CLI: tool position (m) and rotation (rad).
+const IK_POSITION_TOL_M: f64 = 1e-9;
+/// See `IK_POSITION_TOL_M`.
+const IK_ORIENTATION_TOL_RAD: f64 = 1e-9;
 
 fn dynimp(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_dynimp"))
@@ -132,9 +136,9 @@ fn ik_round_trips_through_the_cli() {
     assert_eq!(json["method"], "search");
     let q = JointVec::<6>::from_column_slice(&floats(&json["q"]));
     let pose = tool_pose(&arm(), &q);
-    assert!((pose.translation - Vec3::new(0.1, 0.37, 0.6)).norm() < 1e-9);
-    assert!((pose.rotation - rpy_to_rot(&Vec3::zeros())).norm() < 1e-9);
-    assert!(json["position_error"].as_f64().unwrap() < 1e-9);
+    assert!((pose.translation - Vec3::new(0.1, 0.37, 0.6)).norm() < IK_POSITION_TOL_M);
+    assert!((pose.rotation - rpy_to_rot(&Vec3::zeros())).norm() < IK_ORIENTATION_TOL_RAD);
+    assert!(json["position_error"].as_f64().unwrap() < IK_POSITION_TOL_M);
     assert!(json["iterations"].as_u64().is_some());
 }
 

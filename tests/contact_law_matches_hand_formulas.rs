@@ -26,6 +26,9 @@ fn contact(depth_m: f64, normal_w: Vec3, velocity_w: Vec3) -> SurfaceContact {
     }
 }
 
+/// Jump of the friction coefficient across v_dry +- 1e-12 m/s (dimensionless).
+const CONTINUITY_TOL: f64 = 1e-9;
+
 #[test]
 fn normal_force_is_stiffness_times_depth_plus_damping_times_rate() {
     let n = Vec3::new(0.0, -1.0, 0.0);
@@ -79,7 +82,7 @@ fn friction_curve_values() {
     assert!((friction_coefficient(&p, 1.0) - 0.5).abs() < MU_TOL);
     // Continuous through v_dry.
     let jump = friction_coefficient(&p, 0.01 + 1e-12) - friction_coefficient(&p, 0.01 - 1e-12);
-    assert!(jump.abs() < 1e-9, "jump {jump}");
+    assert!(jump.abs() < CONTINUITY_TOL, "jump {jump}");
 }
 
 #[test]

@@ -13,6 +13,8 @@ use dynimp::model::{Arm, JointVec};
 
 /// Agreement between the controller and the recomputation (N m).
 const TORQUE_TOL_NM: f64 = 1e-9;
+/// Agreement of the hand posture decomposition with the posture (rotation-matrix norm).
+const DECOMPOSITION_TOL: f64 = 1e-12;
 
 fn arm() -> Arm {
     Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap()
@@ -93,7 +95,7 @@ fn torque_matches_the_equations_over_two_updates() {
         let r_hat = r_ref * rot_x(a) * rot_z(c);
         // Check the split: the residual is a pure rotation about tool y.
         let b = e_rot[(0, 2)].atan2(e_rot[(0, 0)]);
-        assert!((rot_x(a) * rot_z(c) * rot_y(b) - e_rot).norm() < 1e-12);
+        assert!((rot_x(a) * rot_z(c) * rot_y(b) - e_rot).norm() < DECOMPOSITION_TOL);
         let q_hat = ik::solve(
             &arm,
             &Pose::new(r_hat, p_hat),

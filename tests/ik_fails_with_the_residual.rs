@@ -19,6 +19,9 @@ fn arm() -> Arm {
     Arm::from_urdf_str(&urdf()).unwrap()
 }
 
+/// Agreement of reported distances with their hand values (m).
+const LENGTH_TOL_M: f64 = 1e-12;
+
 #[test]
 fn a_pose_two_metres_away_is_unreachable_with_its_residual() {
     let model = arm();
@@ -40,8 +43,8 @@ fn a_pose_two_metres_away_is_unreachable_with_its_residual() {
         else {
             panic!("{method}: expected Unreachable, got {err}");
         };
-        assert!((distance_m - 2.0f64.hypot(0.5)).abs() < 1e-12);
-        assert!((reach_bound_m - 0.904).abs() < 1e-12);
+        assert!((distance_m - 2.0f64.hypot(0.5)).abs() < LENGTH_TOL_M);
+        assert!((reach_bound_m - 0.904).abs() < LENGTH_TOL_M);
         assert!(residual.position_error_m >= MIN_MISS_M, "{err}");
         assert!(residual.iterations > 0);
         assert_eq!(err.residual(), Some(residual));

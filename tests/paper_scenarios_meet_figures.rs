@@ -41,6 +41,12 @@ const TILTED_MZ_REACHED_NM: f64 = 1.5e-3;
 /// The z-tilted wall (the other reading of Figure 19): Mx NOT within the
 /// paper's 0.0058 N m; this project reaches 0.0127 N m; the bound is 0.02.
 const TILTED_Z_MX_REACHED_NM: f64 = 0.02;
+/// On the z-tilted wall the pad must travel at least this far in y (m): the
+/// surface moves 0.24 tan(30 deg) = 0.139 m along the path.
+const TILTED_Z_MIN_Y_TRAVEL_M: f64 = 0.1;
+/// x error at 0.8 s on the z-tilted wall (m): the paper gives no figure; this
+/// project reaches 0.44 mm.
+const TILTED_Z_X_FINAL_M: f64 = 1e-3;
 /// Paper: stiffer wall, largest Fy spike 4 %.
 const STIFFER_FY_PCT: f64 = 4.0;
 /// Paper: vibrating wall, Fy max error 3.5 %.
@@ -94,8 +100,8 @@ fn tilted_wall_about_z_tracks_the_inclined_surface() {
     assert!(fy_after_transient_pct(&s) <= TILTED_FY_PCT);
     assert!(metric(&s, "Mx").max_abs_error_after_transient.unwrap() <= TILTED_Z_MX_REACHED_NM);
     // The pad follows the wall 0.14 m in y while x tracks its reference.
-    assert!(metric(&s, "y").final_error.abs() > 0.1);
-    assert!(metric(&s, "x").final_error.abs() < 1e-3);
+    assert!(metric(&s, "y").final_error.abs() > TILTED_Z_MIN_Y_TRAVEL_M);
+    assert!(metric(&s, "x").final_error.abs() < TILTED_Z_X_FINAL_M);
 }
 
 #[test]

@@ -60,6 +60,11 @@ fn random_q(rng: &mut SplitMix64) -> JointVec<6> {
     JointVec::from_fn(|_, _| rng.range(-2.5, 2.5))
 }
 
+/// Agreement of a reported time with the step's time (s).
+const TIME_TOL_S: f64 = 1e-15;
+/// Agreement of a reported penetration with the set depth (m).
+const DEPTH_TOL_M: f64 = 1e-12;
+
 #[test]
 fn virtual_work_gravity_torque_holds_the_arm() {
     let m = model();
@@ -218,7 +223,7 @@ fn rapier_quarantine_stops_the_run_instead_of_freezing_the_arm() {
     match &e {
         PhysicsError::Quarantined { time_s, step, body } => {
             assert_eq!(*step, 1);
-            assert!((time_s - 1e-4).abs() < 1e-15);
+            assert!((time_s - 1e-4).abs() < TIME_TOL_S);
             assert!(body.contains("link6"), "{body}");
         }
         other => panic!("expected a quarantine, got {other}"),
@@ -251,7 +256,7 @@ fn deep_penetration_stops_the_run() {
             step,
             ..
         } => {
-            assert!((depth_m - 0.02).abs() < 1e-12);
+            assert!((depth_m - 0.02).abs() < DEPTH_TOL_M);
             assert_eq!(limit_m, 0.01);
             assert_eq!(step, 0);
         }

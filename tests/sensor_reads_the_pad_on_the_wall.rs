@@ -16,6 +16,11 @@ fn default_wall() -> Vec<Box<dyn Surface>> {
 /// Sum of z^2 over the grid (m^2): 5 columns x 2 x (0.02^2 + 0.04^2 + 0.06^2).
 const SUM_Z2_M2: f64 = 0.056;
 
+/// Agreement of the reported penetration with the set depth (m).
+const DEPTH_TOL_M: f64 = 1e-15;
+/// Agreement of the low-pass step response with its closed form (fraction of the step).
+const FILTER_TOL: f64 = 1e-12;
+
 #[test]
 fn pressing_reads_plus_force_along_tool_y() {
     // Wiping posture: tool axes = world axes, tool +y into the wall at y = 0.37.
@@ -38,7 +43,7 @@ fn pressing_reads_plus_force_along_tool_y() {
         c.wrench_tool
     );
     assert!(c.wrench_tool.moment.norm() < 10.0 * REL_TOL);
-    assert!((c.max_penetration_m - depth).abs() < 1e-15);
+    assert!((c.max_penetration_m - depth).abs() < DEPTH_TOL_M);
     // Each point pushes the pad out of the wall (world -y), 10/35 N.
     for f in &c.point_forces_w {
         assert!((f - Vec3::new(0.0, -10.0 / 35.0, 0.0)).norm() < REL_TOL);
@@ -140,7 +145,7 @@ fn lowpass_step_response_is_first_order() {
     for k in 1..=400 {
         let r = s.sample(&step, dt);
         let expected = 1.0 - (-std::f64::consts::TAU * fc * k as f64 * dt).exp();
-        assert!((r.force.y / 10.0 - expected).abs() < 1e-12, "k = {k}");
-        assert!((r.moment.z - expected).abs() < 1e-12);
+        assert!((r.force.y / 10.0 - expected).abs() < FILTER_TOL, "k = {k}");
+        assert!((r.moment.z - expected).abs() < FILTER_TOL);
     }
 }

@@ -320,6 +320,10 @@ mod tests {
     /// the final displacement: semi-implicit Euler is first order, and
     /// w_n dt = 5e-4 here.
     const STEP_RESPONSE_REL_TOL: f64 = 2e-3;
+    /// Settled displacement against F / K after 2 s (m).
+    const SETTLED_TOL_M: f64 = 1e-9;
+    /// K_i, C_i, M_i against their formulas (relative).
+    const COEFFICIENT_REL_TOL: f64 = 1e-14;
 
     #[test]
     fn fixed_filter_settles_at_force_over_stiffness() {
@@ -334,7 +338,7 @@ mod tests {
         for _ in 0..20000 {
             x = imp.update(&f, &[0.0; TASK_AXES], 1e-4);
         }
-        assert!((x[1] - 10.0 / 1e4).abs() < 1e-9);
+        assert!((x[1] - 10.0 / 1e4).abs() < SETTLED_TOL_M);
         assert_eq!(x[0], 0.0);
     }
 
@@ -371,9 +375,10 @@ mod tests {
             );
         }
         let (k, c, m) = imp.coefficients();
-        assert!((k[1] - kd * s).abs() < 1e-9);
-        assert!((m[1] - kd * s / (wn * wn)).abs() < 1e-12);
-        assert!((c[1] - 2.0 * zeta * kd * s / wn).abs() < 1e-9);
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+        assert!(rel(k[1], kd * s) < COEFFICIENT_REL_TOL);
+        assert!(rel(m[1], kd * s / (wn * wn)) < COEFFICIENT_REL_TOL);
+        assert!(rel(c[1], 2.0 * zeta * kd * s / wn) < COEFFICIENT_REL_TOL);
     }
 
     #[test]

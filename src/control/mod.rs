@@ -54,11 +54,13 @@
 //! Dynamic impedance needs the joint accelerations `a`: they are estimated
 //! here from the measured joint rates by a backward difference at the control
 //! period, low-passed by a first-order filter of cut-off
-//! `accel_filter_hz`. Then `s = D J_task^T a` with `D` the model's viscous
-//! joint friction (diagonal) and `J_task` the tool Jacobian in task axes. The
-//! paper writes `K_i = K (D J^T a)` without saying how the joint-indexed
-//! vector maps to task axes; this project reads it literally: component i of
-//! `D J_task^T a` drives task axis i (x, y, z, roll, pitch, yaw).
+//! `accel_filter_hz`. Then `s = D J^T a` with `D` the model's viscous joint
+//! friction (diagonal) and `J` the tool Jacobian (world axes). The paper
+//! writes `K_i = K (D J^T a)` without saying how the joint-indexed vector maps
+//! to task axes, and `J^T a` has no consistent physical unit (it multiplies
+//! joint accelerations as if they were a task-space vector); this project
+//! reads it literally: component i of `D J^T a` drives task axis i (x, y, z,
+//! roll, pitch, yaw), and `s` serves only as the paper's scalar schedule.
 
 pub mod impedance;
 pub mod posture;
@@ -393,13 +395,9 @@ impl HybridController {
         // Impedance displacement on the force- and moment-controlled axes.
         self.estimate_acceleration(&sensors.v);
         let s_raw: [f64; TASK_AXES] = if self.impedance.is_dynamic() {
-            // J_task = diag(R_ref^T, R_ref^T) J, so J_task^T a =
-            // J^T diag(R_ref, R_ref) a: rotate the 6-vector, not the 6x6.
-            let a = &self.accel;
-            let a_lin = r_ref * a.fixed_rows::<3>(0);
-            let a_ang = r_ref * a.fixed_rows::<3>(3);
-            let a_w = nalgebra::Vector6::new(a_lin.x, a_lin.y, a_lin.z, a_ang.x, a_ang.y, a_ang.z);
-            let jt_a = jacobian.tr_mul(&a_w);
+            // The paper's J^T a, read literally: the joint accelerations
+            // multiply J^T as a 6-vector (there is no frame to rotate them into).
+            let jt_a = jacobian.tr_mul(&self.accel);
             std::array::from_fn(|i| self.model.joints[i].damping * jt_a[i])
         } else {
             [0.0; TASK_AXES]

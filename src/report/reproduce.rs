@@ -1270,8 +1270,8 @@ fn readings(cases: &[Case], runs: &[RunRecord]) -> Vec<Reading> {
         out.push(Reading {
             point: "D J^T a mapped to task axes (Section 4.2)".into(),
             reading: format!(
-                "s = D J_task^T a, read literally: component i of the joint-indexed vector drives task axis i (x, y, z, roll, pitch, yaw). \
-                 D = diag({}) N m s/rad is the URDF's viscous joint damping, J_task the tool Jacobian in task axes, and a the joint \
+                "s = D J^T a, read literally: component i of the joint-indexed vector drives task axis i (x, y, z, roll, pitch, yaw). \
+                 D = diag({}) N m s/rad is the URDF's viscous joint damping, J the tool Jacobian in world axes, and a the joint \
                  accelerations estimated by a backward difference of the measured joint rates at the control period, low-passed at \
                  controller.accel_filter_hz = {} Hz (src/control/mod.rs).",
                 d.join(", "),

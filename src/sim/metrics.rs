@@ -173,6 +173,9 @@ fn percentile(mut values: Vec<f64>, q: f64) -> Option<f64> {
 mod tests {
     use super::*;
 
+    /// RMS against its closed form (N).
+    const RMS_TOL_N: f64 = 1e-15;
+
     #[test]
     fn statistics_of_a_known_signal() {
         let mut rec = ChannelRecorder::default();
@@ -199,7 +202,7 @@ mod tests {
         assert_eq!(m.final_error_pct, Some(5.0));
         let n: f64 = 81.0;
         let expected_rms = ((10.0 * 1.0 + 0.49 + 70.0 * 0.25) / n).sqrt();
-        assert!((m.rms_error - expected_rms).abs() < 1e-15);
+        assert!((m.rms_error - expected_rms).abs() < RMS_TOL_N);
     }
 
     #[test]
