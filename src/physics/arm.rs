@@ -299,16 +299,17 @@ impl ArmSim {
     /// Sets this step's user forces: joint torques `tau` (N m) and the
     /// contact wrench of the current state.
     fn apply_loads(&mut self, tau: &JointVec<6>) {
+        let torques: [GVec; DOF] =
+            std::array::from_fn(|i| to_glam(&(self.poses.axes_w[i] * tau[i])));
         let bodies = &mut self.world.bodies;
-        for h in &self.links {
-            bodies[*h].reset_forces(false);
-            bodies[*h].reset_torques(false);
-        }
         for i in 0..DOF {
-            let torque = to_glam(&(self.poses.axes_w[i] * tau[i]));
-            bodies[self.links[i]].add_torque(torque, true);
-            if i > 0 {
-                bodies[self.links[i - 1]].add_torque(-torque, true);
+            // Link i carries joint i's torque and the reaction of joint i + 1.
+            let link = &mut bodies[self.links[i]];
+            link.reset_forces(false);
+            link.reset_torques(false);
+            link.add_torque(torques[i], true);
+            if i + 1 < DOF {
+                link.add_torque(-torques[i + 1], true);
             }
         }
         // The surfaces' wrench on the pad is minus the sensor's, about the tool origin.
@@ -348,7 +349,7 @@ impl ArmSim {
         })
     }
 
-    /// Reads q and v from the multibody and checks them.
+    /// Reads q, v and the link frames from the multibody and checks q and v.
     fn read_state(&mut self) -> Result<(), PhysicsError> {
         let (mb, _) = self
             .world
@@ -362,22 +363,16 @@ impl ArmSim {
                 .ok_or_else(|| PhysicsError::Build(format!("link {i} lost")))?;
             self.q[i] = link.joint().coords()[3];
             self.v[i] = vel[self.dof_index[i]];
-        }
-        check_state(&self.q, &self.v, self.time(), self.steps)?;
-        // Rapier's link frames are the model's body frames (see the module
-        // doc): reuse them instead of recomputing forward kinematics.
-        for i in 0..DOF {
-            let x = mb
-                .link(self.link_ids[i])
-                .ok_or_else(|| PhysicsError::Build(format!("link {i} lost")))?
-                .local_to_world();
+            // Rapier's link frames are the model's body frames (see the module
+            // doc): reuse them instead of recomputing forward kinematics.
+            let x = link.local_to_world();
             let r = rapier3d_f64::math::Matrix::from_quat(x.rotation);
             let rotation = Mat3::from_fn(|row, col| r.col(col)[row]);
             self.poses.bodies[i] = Pose::new(rotation, from_glam(x.translation));
             self.poses.axes_w[i] = rotation * self.model.joints[i].axis;
         }
         self.poses.tool = self.poses.bodies[DOF - 1].compose(&self.model.tool);
-        Ok(())
+        check_state(&self.q, &self.v, self.time(), self.steps)
     }
 
     /// The contact and sensor sample of the current state; checks the penetration.
