@@ -29,16 +29,16 @@
 //! the force and moment switches `S_f`, `S_m` act in its (tool) axes, the
 //! position switch `S_p = I - S_f` in world axes, because the position
 //! references do not tilt with the wall (for the untilted wall both are the
-//! same). `R`, `p` are the measured tool
-//! posture and position (forward kinematics of the measured joints), `f`, `m`
+//! same). `R`, `p` are the measured tool posture and position (forward
+//! kinematics of the measured joints), `f`, `m`
 //! the sensor's reading (the wrench the pad exerts on the surface, about the
 //! tool origin, tool axes), and `J_v`, `J_w` the linear and angular rows of
 //! the tool Jacobian in world axes. `g(q)` is the nominal gravity torque: a
 //! project addition (the paper's Equation for tau has no gravity term), on
 //! by default and switchable.
 //!
-//! Two project choices differ from the paper's literal law, both because the
-//! literal form is unstable here:
+//! Project choices that differ from the paper's literal law (the first and
+//! the last because the literal form is unstable here):
 //! - The PID's derivative acts on the measured joint rates with the
 //!   reference's velocity fed forward, `Kd (q_f' - q')`, instead of on
 //!   `d/dt (q_hat - q)`. With the free axes following the measurement,
@@ -50,6 +50,12 @@
 //!   force axes is left undamped, as in the paper (joint damping there
 //!   would resist following a moving wall); the free rotations are damped.
 //! - Gravity compensation (above).
+//! - Anti-windup: each integral's contribution is clamped
+//!   (`force_integral_limit_n`, `moment_integral_limit_n_m`).
+//! - A guarded approach: until the sensor reads more than
+//!   `contact_force_threshold_n` along the force axes (a gap at the start,
+//!   or contact lost), the force axes are damped like the others and the
+//!   force integral is held; otherwise the free force axis runs away.
 //!
 //! Dynamic impedance needs the joint accelerations `a`: they are estimated
 //! here from the measured joint rates by a backward difference at the control
