@@ -410,7 +410,7 @@ fn cmd_run(
         let fy = s.metrics.get("Fy").expect("Fy is a channel");
         let x = s.metrics.get("x").expect("x is a channel");
         println!(
-            "{}: {} steps in {:.3} s; Fy max error after transient {:.3} N ({:.2} %), x error at end {:.2e} m -> {}",
+            "{}: {} steps in {:.3} s; Fy max error after transient {:.2e} N ({:.2e} %), x error at end {:.2e} m -> {}",
             scenario.name,
             s.steps,
             s.wall_time_s,
