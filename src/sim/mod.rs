@@ -198,7 +198,7 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, SimEr
     };
     let mut tau = JointVec::<6>::zeros();
     let mut first_contact: Option<f64> = None;
-    let (mut after_contact_steps, mut lost_steps, mut clipped_steps) = (0u64, 0u64, 0u64);
+    let (mut after_contact_steps, mut lost_steps) = (0u64, 0u64);
     let mut min_manip = f64::INFINITY;
     let progress_every = (steps / 50).max(1);
 
@@ -272,9 +272,7 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, SimEr
         if step == steps {
             break;
         }
-        if sim.step(&tau)?.clipped {
-            clipped_steps += 1;
-        }
+        sim.step(&tau)?;
         if let Some(progress) = options.progress
             && step % progress_every == 0
         {
@@ -330,7 +328,7 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, SimEr
             first_contact_s: first_contact,
             contact_loss_fraction: first_contact
                 .map(|_| lost_steps as f64 / after_contact_steps.max(1) as f64),
-            torque_saturation_fraction: clipped_steps as f64 / steps.max(1) as f64,
+            torque_saturation_fraction: sim.clipped_steps() as f64 / steps.max(1) as f64,
             min_manipulability: min_manip,
             impedance: controller.impedance_stats(),
             controller: controller_stats,
