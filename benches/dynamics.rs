@@ -1,5 +1,5 @@
 //! Criterion benchmarks of the analytic dynamics and kinematics of the 6-DOF
-//! arm (issue 2 section 7; goal: rnea and crba at most 0.5 us per call).
+//! arm (goal: rnea and crba at most 0.5 us per call).
 //! Run: `cargo bench --bench dynamics -- --warm-up-time 1 --measurement-time 3`.
 
 use std::hint::black_box;

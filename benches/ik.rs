@@ -1,4 +1,4 @@
-//! IK timing (issue 2, section 7): warm solves (target 1 mm / 1 mrad from the
+//! IK timing: warm solves (target 1 mm / 1 mrad from the
 //! seed's pose, as in one control step) and cold solves (seed = zero pose),
 //! for both methods, each averaged over a fixed set of random problems.
 //!

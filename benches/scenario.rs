@@ -1,4 +1,4 @@
-//! The whole `wipe_dynamic` run (issue 4 section 6): 0.8 s at dt = 1e-4
+//! The whole `wipe_dynamic` run: 0.8 s at dt = 1e-4
 //! (8000 physics steps) with contact, the hybrid controller with dynamic
 //! impedance and IK, and the recorder; no file output. Goal: <= 80 ms.
 //!

@@ -1,5 +1,5 @@
-//! One physics step of the arm pressing the wall with the 35-point contact
-//! (issue 3 section 6), dt = 1e-4, and the parts of that step.
+//! One physics step of the arm pressing the wall with the 35-point contact,
+//! dt = 1e-4, and the parts of that step.
 //!
 //! `cargo bench --bench step -- --warm-up-time 1 --measurement-time 3`
 
@@ -11,8 +11,9 @@ use dynimp::dynamics::gravity_torque;
 use dynimp::kinematics::{forward_kinematics, tool_jacobian_from};
 use dynimp::math::Vec3;
 use dynimp::model::{Arm, JointVec};
-use dynimp::physics::contact::{pad_contact, pad_points_tool};
-use dynimp::physics::{ArmSim, ContactParams, PhysicsParams, Surface, Wall, WallParams};
+use dynimp::physics::contact::pad_contact;
+use dynimp::physics::pad::Pad;
+use dynimp::physics::{ContactParams, PhysicsParams, Surface, Wall, WallParams, World};
 
 /// Steps per freshly built simulation (0.2 s of pressing; the arm stays pressed).
 const STEPS_PER_RUN: u64 = 2000;
@@ -53,7 +54,7 @@ fn time_steps(model: &Arm, with_wall: bool, iters: u64) -> Duration {
         } else {
             vec![]
         };
-        let mut sim = ArmSim::new(
+        let mut sim = World::new(
             model,
             &q,
             &JointVec::zeros(),
@@ -91,13 +92,13 @@ fn bench(c: &mut Criterion) {
         b.iter(|| black_box(tool_jacobian_from(black_box(&poses)) * v))
     });
     let surfaces: Vec<Box<dyn Surface>> = vec![Box::new(wall(&model, &q))];
-    let points = pad_points_tool();
+    let pad = Pad::default();
     let x_wt = forward_kinematics(&model, &q).tool;
     c.bench_function("step/part/pad_contact_35_points", |b| {
         b.iter(|| {
             black_box(pad_contact(
                 &surfaces,
-                &points,
+                &pad,
                 black_box(&x_wt),
                 &Vec3::new(1e-3, 0.0, 0.0),
                 &Vec3::new(0.0, 0.0, 1e-3),

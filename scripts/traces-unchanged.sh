@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 mode=${1:?usage: record|check DIR}
 dir=${2:?usage: record|check DIR}
 cargo build --release --quiet
-bin=target/release/dynimp
+bin=${CARGO_TARGET_DIR:-target}/release/dynimp
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 status=0

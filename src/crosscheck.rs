@@ -1,5 +1,5 @@
 //! `dynimp crosscheck`: the Rapier arm and contact against the analytic
-//! dynamics and hand formulas (issue 3 section 5, checks a-g).
+//! dynamics and hand formulas (checks a-g).
 //!
 //! Each check returns table rows `{check, measured, expected, tolerance,
 //! pass}` with `pass = |measured - expected| <= tolerance`. Where Rapier's
@@ -16,9 +16,11 @@ use crate::dynamics::{
 use crate::kinematics::{Jacobian, tool_jacobian_from};
 use crate::math::{SplitMix64, Vec3};
 use crate::model::{Arm, JointVec};
-use crate::physics::contact::{friction_coefficient, pad_points_tool};
+use crate::params::{ParamError, check_positive};
+use crate::physics::contact::friction_coefficient;
+use crate::physics::pad_points_tool;
 use crate::physics::{
-    ArmSim, ContactParams, PhysicsError, PhysicsParams, Surface, Wall, WallParams,
+    ContactParams, PhysicsError, PhysicsParams, Surface, Wall, WallParams, World,
 };
 
 /// Number of random states and torques in check (a).
@@ -151,15 +153,8 @@ pub enum CrosscheckError {
     #[error("dynamics: {0}")]
     Dynamics(#[from] DynamicsError),
     /// A bad setting.
-    #[error("{quantity} = {value} is invalid: it must be {requirement}")]
-    InvalidParameter {
-        /// Which setting.
-        quantity: &'static str,
-        /// The value given.
-        value: f64,
-        /// What it must be.
-        requirement: &'static str,
-    },
+    #[error(transparent)]
+    Param(#[from] ParamError),
     /// The tool Jacobian could not be inverted at the contact pose.
     #[error("the tool Jacobian is singular at q = {0:?} rad")]
     SingularJacobian([f64; 6]),
@@ -178,19 +173,9 @@ pub fn run(model: &Arm, params: &CrosscheckParams) -> Result<Vec<CheckRow>, Cros
 }
 
 fn check_params(params: &CrosscheckParams) -> Result<(), CrosscheckError> {
-    if !(params.dt.is_finite() && params.dt > 0.0) {
-        return Err(CrosscheckError::InvalidParameter {
-            quantity: "dt",
-            value: params.dt,
-            requirement: "finite and > 0",
-        });
-    }
+    check_positive("dt", params.dt)?;
     if !(params.duration_s.is_finite() && params.duration_s >= params.dt) {
-        return Err(CrosscheckError::InvalidParameter {
-            quantity: "duration",
-            value: params.duration_s,
-            requirement: "finite and >= dt",
-        });
+        return Err(ParamError::new("duration", params.duration_s, "finite and >= dt").into());
     }
     Ok(())
 }
@@ -213,8 +198,8 @@ fn new_sim(
     v: &JointVec<6>,
     dt: f64,
     surfaces: Vec<Box<dyn Surface>>,
-) -> Result<ArmSim, PhysicsError> {
-    ArmSim::new(
+) -> Result<World, PhysicsError> {
+    World::new(
         model,
         q,
         v,
@@ -428,7 +413,7 @@ pub fn energy(model: &Arm, params: &CrosscheckParams) -> Result<Vec<CheckRow>, C
         let dt = params.dt / (1 << level) as f64;
         let n = (params.duration_s / dt).round() as usize;
         let mut sim = new_sim(&frictionless, &q0, &JointVec::zeros(), dt, vec![])?;
-        let energy = |sim: &ArmSim| {
+        let energy = |sim: &World| {
             kinetic_energy(&frictionless, &sim.q(), &sim.v())
                 + potential_energy(&frictionless, &sim.q(), &gravity_w())
         };

@@ -1,5 +1,5 @@
 //! Analytic rigid-body dynamics of the serial arm, independent of Rapier
-//! (issue 2 section 5; the paper's equations of motion, Section 5.1):
+//! (the paper's equations of motion, Section 5.1):
 //!
 //! ```text
 //! M(q) a + C(q, v) v + g(q) + D v + N sgn(v) = tau

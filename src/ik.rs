@@ -1,6 +1,7 @@
 //! Inverse kinematics of the tool frame: the paper's iterative search
-//! (Hosoyama & Huang 2026, Section 2.2, Tables 1-2; NOTES section 2) and a
-//! damped-least-squares solver as the second method and as fallback.
+//! (Hosoyama & Huang 2026, Section 2.2, Tables 1-2; docs/paper-readings.md,
+//! 'Inverse kinematics') and a damped-least-squares solver as the second method
+//! and as fallback.
 //!
 //! # The closed forms (derived here from the model; the paper's are garbled)
 //!
@@ -39,7 +40,8 @@
 //!
 //! # The iterative search (method [`IkMethod::Search`])
 //!
-//! The paper's alternation (NOTES section 2): from `q_k` with tool pose
+//! The paper's alternation (paper Section 2.2; docs/paper-readings.md,
+//! 'Inverse kinematics'): from `q_k` with tool pose
 //! `(p_k, R_k)`, Process 1 on the intermediate target
 //! `p_{k+1} = p_k + W_p (p_ref - p_k)`, then Process 2 on
 //! `R_{k+1} = R_k exp(W_p log(R_k^T R_ref))` with `R_k` updated for the new

@@ -2,19 +2,25 @@
 //! Hosoyama & Huang (2026), "Hybrid Control of a Six-Degree-of-Freedom Robot
 //! Arm Using Dynamic Impedance", Robotics 15(4), 74.
 //!
-//! Layers (dependencies point one way): [`math`] -> [`model`] ->
-//! [`kinematics`] -> [`ik`], [`dynamics`] -> [`physics`] (the only user of
-//! Rapier) and [`control`] (never touches Rapier) -> [`scenario`] ->
-//! [`sim`] -> [`report`]; [`crosscheck`] checks [`physics`] against [`dynamics`].
+//! Layers (dependencies point one way): [`params`], [`math`], [`columns`]
+//! -> [`model`] -> [`kinematics`] -> [`ik`], [`dynamics`] -> [`task`] ->
+//! [`physics`] (the only user of Rapier) and [`control`] (never touches
+//! Rapier) -> [`metrics`] -> [`scenario`] (configuration; never imports
+//! [`sim`]) -> [`sim`] (the loop and its recorders) -> [`report`];
+//! [`crosscheck`] checks [`physics`] against [`dynamics`].
 
+pub mod columns;
 pub mod control;
 pub mod crosscheck;
 pub mod dynamics;
 pub mod ik;
 pub mod kinematics;
 pub mod math;
+pub mod metrics;
 pub mod model;
+pub mod params;
 pub mod physics;
 pub mod report;
 pub mod scenario;
 pub mod sim;
+pub mod task;

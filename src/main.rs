@@ -15,6 +15,7 @@ use dynimp::dynamics::{bias, gravity_torque, mass_matrix, rnea};
 use dynimp::ik::{self, IkMethod, IkOptions};
 use dynimp::kinematics::{forward_kinematics, tool_jacobian_from};
 use dynimp::math::{Pose, SplitMix64, Vec3, rpy_to_rot};
+use dynimp::metrics::Channel;
 use dynimp::model::{Arm, JointVec};
 use dynimp::report::reproduce::{self, ReproduceOptions};
 use dynimp::report::{self, Provenance, RunFiles, compare};
@@ -407,8 +408,8 @@ fn cmd_run(
         .map_err(Failure::run)?;
     if !quiet {
         let s = &output.summary;
-        let fy = s.metrics.get("Fy").expect("Fy is a channel");
-        let x = s.metrics.get("x").expect("x is a channel");
+        let fy = s.metrics.get(Channel::Fy).expect("Fy is a channel");
+        let x = s.metrics.get(Channel::X).expect("x is a channel");
         println!(
             "{}: {} steps in {:.3} s; Fy max error after transient {:.2e} N ({:.2e} %), x error at end {:.2e} m -> {}",
             scenario.name,

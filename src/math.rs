@@ -124,7 +124,8 @@ pub fn rot_z(angle: f64) -> Mat3 {
 /// Rodrigues' formula: the rotation `exp([w]x)` for a rotation vector `w` (rad).
 ///
 /// `exp(w) = I + sin t [u]x + (1 - cos t) [u]x^2`, `t = |w|`, `u = w / t`
-/// (NOTES section 2; the same as `(1 - cos t) u u^T + cos t I + sin t [u]x`).
+/// (paper Section 2.2; docs/paper-readings.md, 'Inverse kinematics'; the same
+/// as `(1 - cos t) u u^T + cos t I + sin t [u]x`).
 pub fn exp_so3(w: &Vec3) -> Mat3 {
     let t2 = w.norm_squared();
     if t2 < SMALL_ANGLE_RAD * SMALL_ANGLE_RAD {
@@ -146,12 +147,28 @@ pub fn rotation_about_axis(axis: &Vec3, angle: f64) -> Mat3 {
     Mat3::identity() + k * s + k * k * (1.0 - c)
 }
 
+/// A rotation whose +z axis is the unit vector `z` (world axes): the
+/// shortest rotation from +z to `z`; a half turn about x when `z` is -z.
+pub fn rotation_from_z(z: &Vec3) -> Mat3 {
+    let e_z = Vec3::z();
+    let axis = e_z.cross(z);
+    let (s, c) = (axis.norm(), e_z.dot(z));
+    if s < 1e-12 {
+        return if c > 0.0 {
+            Mat3::identity()
+        } else {
+            rot_x(std::f64::consts::PI)
+        };
+    }
+    rotation_about_axis(&(axis / s), s.atan2(c))
+}
+
 /// Rotation vector `w` (rad, |w| in [0, pi]) with `exp_so3(w) == r`.
 ///
 /// Robust over the whole range: near 0 it uses the series of `t / sin t`,
 /// near pi it recovers the axis from the symmetric part `(R + R^T) / 2`
-/// instead of the vanishing skew part (the paper's `asin` form in NOTES
-/// section 2 is only valid below pi/2).
+/// instead of the vanishing skew part (the paper's `asin` form of Section 2.2
+/// (docs/paper-readings.md, 'Inverse kinematics') is only valid below pi/2).
 pub fn log_so3(r: &Mat3) -> Vec3 {
     let d = Vec3::new(
         r[(2, 1)] - r[(1, 2)],

@@ -31,10 +31,6 @@ pub type JointVec<const N: usize> = nalgebra::SVector<f64, N>;
 /// A matrix with one row and column per joint (the mass matrix: kg m^2).
 pub type JointMat<const N: usize> = nalgebra::SMatrix<f64, N, N>;
 
-/// Typed index of a moving joint in the chain (0 = the joint nearest the root).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct JointId(pub usize);
-
 /// Mass properties of one moving body (its link plus the fixed links merged
 /// into it), in the body's own frame (the child frame of its joint).
 #[derive(Debug, Clone, Copy, PartialEq)]

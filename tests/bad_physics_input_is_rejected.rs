@@ -1,8 +1,8 @@
 //! Bad physics input gets an error naming the quantity and its value.
 
 use dynimp::model::{Arm, JointVec};
-use dynimp::physics::surface::WallMotion;
-use dynimp::physics::{ArmSim, ContactParams, PhysicsError, PhysicsParams, Wall, WallParams};
+use dynimp::physics::WallMotion;
+use dynimp::physics::{ContactParams, PhysicsError, PhysicsParams, Wall, WallParams, World};
 
 fn wall_error(params: WallParams) -> String {
     Wall::new(&params).unwrap_err().to_string()
@@ -88,21 +88,21 @@ fn non_finite_joint_state_and_torque() {
     let contact = ContactParams::default();
     let mut q0 = JointVec::<6>::zeros();
     q0[3] = f64::INFINITY;
-    let e = ArmSim::new(&model, &q0, &JointVec::zeros(), &physics, vec![], &contact)
+    let e = World::new(&model, &q0, &JointVec::zeros(), &physics, vec![], &contact)
         .err()
         .unwrap();
     assert_names(&e.to_string(), "q0[3]", "inf");
     // A finite but absurd rate is a run-away, not a state to integrate.
     let mut v0 = JointVec::<6>::zeros();
     v0[2] = 1e3;
-    let e = ArmSim::new(&model, &JointVec::zeros(), &v0, &physics, vec![], &contact)
+    let e = World::new(&model, &JointVec::zeros(), &v0, &physics, vec![], &contact)
         .err()
         .unwrap();
     assert!(matches!(e, PhysicsError::StateOutOfBounds { .. }), "{e}");
     assert_names(&e.to_string(), "v[2]", "1000");
 
     let q = JointVec::<6>::new(0.1, 0.5, -0.7, 0.3, 0.4, -0.2);
-    let mut sim = ArmSim::new(&model, &q, &JointVec::zeros(), &physics, vec![], &contact).unwrap();
+    let mut sim = World::new(&model, &q, &JointVec::zeros(), &physics, vec![], &contact).unwrap();
     let mut tau = JointVec::<6>::zeros();
     tau[4] = f64::NAN;
     assert_names(

@@ -1,4 +1,4 @@
-//! Every malformed URDF of issue 2 section 2 gives its documented
+//! Every malformed URDF gives its documented
 //! [`ModelError`] variant, and the message names the offending joint or link.
 //! urdf-rs fills silent defaults (no `<limit>` parses as [0, 0], no
 //! `<inertial>` as mass 0) and accepts `nan`; the loader must not.

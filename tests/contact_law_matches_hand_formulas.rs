@@ -1,9 +1,10 @@
-//! The per-point contact law (NOTES section 5) against hand-computed values.
+//! The per-point contact law (paper Section 5.2; docs/paper-readings.md,
+//! 'Contact model') against hand-computed values.
 
 use dynimp::math::Vec3;
 use dynimp::physics::SurfaceContact;
 use dynimp::physics::contact::{friction_coefficient, point_force};
-use dynimp::physics::surface::{FrictionParams, PointLaw};
+use dynimp::physics::{FrictionParams, PointLaw};
 
 /// Agreement of a force with its hand value (N).
 const FORCE_TOL_N: f64 = 1e-12;

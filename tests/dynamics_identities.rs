@@ -1,5 +1,5 @@
 //! The analytic dynamics of `assets/rpy6.urdf` checked against identities
-//! and independent formulas (issue 2 section 7): CRBA against RNEA, forward
+//! and independent formulas: CRBA against RNEA, forward
 //! against inverse dynamics, the mass matrix against body-by-body kinetic
 //! energy, the Coriolis terms against derivatives of M, gravity against the
 //! potential energy, and hand-computed gravity torques.

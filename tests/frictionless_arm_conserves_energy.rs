@@ -1,4 +1,4 @@
-//! RK4 integration of the analytic forward dynamics (issue 2 section 7):
+//! RK4 integration of the analytic forward dynamics:
 //! without friction or torque the arm's total energy stays constant; with the
 //! URDF's joint friction it can only decrease.
 

@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use dynimp::control::impedance::ImpedanceParams;
+use dynimp::metrics::Channel;
 use dynimp::scenario::{Scenario, ScenarioFile};
 use dynimp::sim::{RunOptions, RunSummary, run};
 
@@ -41,7 +42,7 @@ fn a_two_centimetre_gap_is_closed_and_the_force_held() {
     let s = run_file(file);
     let first = s.first_contact_s.expect("the pad reaches the wall");
     assert!(first > 0.0);
-    let fy = s.metrics.get("Fy").unwrap();
+    let fy = s.metrics.get(Channel::Fy).unwrap();
     assert!(
         fy.max_abs_error_late_pct.unwrap() < LATE_FORCE_TOL_PCT,
         "{:?}",
@@ -58,5 +59,5 @@ fn no_force_reference_in_free_space_stays_put() {
     let s = run_file(file);
     assert_eq!(s.first_contact_s, None);
     assert_eq!(s.contact_loss_fraction, None);
-    assert!(s.metrics.get("y").unwrap().max_abs_error < FREE_DRIFT_TOL_M);
+    assert!(s.metrics.get(Channel::Y).unwrap().max_abs_error < FREE_DRIFT_TOL_M);
 }

@@ -2,14 +2,13 @@
 //! equations (Sections 3.1-3.3), written out here term by term.
 
 use dynimp::control::impedance::ImpedanceParams;
-use dynimp::control::{
-    Controller, HybridAxes, HybridController, HybridParams, Sensors, TaskTarget,
-};
+use dynimp::control::{Controller, HybridAxes, HybridController, HybridParams, Sensors};
 use dynimp::dynamics::gravity_torque;
 use dynimp::ik::{self, IkOptions};
 use dynimp::kinematics::{forward_kinematics, tool_jacobian_from};
 use dynimp::math::{Mat3, Pose, Vec3, Wrench, rot_x, rot_y, rot_z};
 use dynimp::model::{Arm, JointVec};
+use dynimp::task::TaskTarget;
 
 /// Agreement between the controller and the recomputation (N m).
 const TORQUE_TOL_NM: f64 = 1e-9;
@@ -69,16 +68,18 @@ fn torque_matches_the_equations_over_two_updates() {
         let p_ref = p_refs[k];
         let target = TaskTarget {
             pose: Pose::new(r_ref, p_ref),
+            velocity_w: Vec3::zeros(),
+            angular_velocity_w: Vec3::zeros(),
             force_tool: Vec3::new(0.0, 10.0, 0.0),
             moment_tool: Vec3::zeros(),
         };
         let tau = controller.step(
             &Sensors {
-                t: k as f64 * dt,
                 q: *q,
                 v,
                 wrench_tool: wrench,
             },
+            &forward_kinematics(&arm, q),
             &target,
         );
 

@@ -28,7 +28,7 @@ const WARM_OFFSET_RAD: f64 = 0.05;
 /// Samples below this manipulability (m^3/rad^3; the arm's median is about
 /// 3e-3) are excluded as near-singular.
 const SINGULAR_MANIPULABILITY: f64 = 1e-6;
-/// Required success rates of the paper's method (issue 2, section 7).
+/// Required success rates of the paper's method.
 const SEARCH_WARM_RATE: f64 = 1.0;
 const SEARCH_COLD_RATE: f64 = 0.99;
 
@@ -140,7 +140,8 @@ fn random_poses_round_trip_warm_and_cold_for_both_methods() {
 
 #[test]
 fn the_papers_plain_alternation_is_reported_alongside() {
-    // The literal alternation of NOTES section 2 (no Newton correction, no
+    // The literal alternation of paper Section 2.2 (docs/paper-readings.md,
+    // 'Inverse kinematics'; no Newton correction, no
     // DLS steps, no restarts, no fallback): printed for the record, and any
     // solution it returns must still be exact.
     let model = arm();

@@ -1,6 +1,6 @@
 //! The eraser's 35 contact points: a 5 x 7 grid over the 4 cm x 12 cm face.
 
-use dynimp::physics::contact::{N_PAD_POINTS, pad_points_tool};
+use dynimp::physics::pad::{N_PAD_POINTS, pad_points_tool};
 
 /// Coordinate agreement (m).
 const POS_TOL_M: f64 = 1e-15;

@@ -1,8 +1,9 @@
 //! Each of the paper's scenarios runs to its end and meets the paper's own
-//! figures (NOTES section 6, issue 4 section 5) where this project reaches
-//! them. Where it does not, the bound is the figure this project reaches
-//! (with a stated margin) and the constant's doc says so: those are the
-//! honest "not met" rows, reported with numbers in the issue notes.
+//! figures (paper Section 6; docs/paper-readings.md, 'Paper results table')
+//! where this project reaches them. Where it does not, the bound is the figure
+//! this project reaches (with a stated margin) and the constant's doc says so:
+//! those are the honest "not met" rows, reported with numbers in the README's
+//! results table.
 
 use std::path::Path;
 
@@ -19,8 +20,10 @@ fn run_scenario(file: &str) -> RunSummary {
         .summary
 }
 
-fn metric<'a>(s: &'a RunSummary, channel: &str) -> &'a dynimp::sim::metrics::ChannelMetrics {
-    s.metrics.get(channel).unwrap()
+fn metric<'a>(s: &'a RunSummary, channel: &str) -> &'a dynimp::metrics::ChannelMetrics {
+    s.metrics
+        .get(dynimp::metrics::Channel::from_name(channel).unwrap())
+        .unwrap()
 }
 
 /// Paper: nominal dynamic impedance, Fy max error 2.05 % (after the transient here).

@@ -1,4 +1,4 @@
-//! The crosscheck (issue 3 section 5, checks a-g) as tests: Rapier's arm and
+//! The crosscheck (checks a-g) as tests: Rapier's arm and
 //! contact against the analytic dynamics and the hand formulas. The same
 //! rows the `dynimp crosscheck` table prints.
 

@@ -4,11 +4,11 @@
 //! checks (quarantine, penetration).
 
 use dynimp::kinematics::{forward_kinematics, tool_jacobian};
-use dynimp::math::{SplitMix64, Vec3};
+use dynimp::math::{Pose, SplitMix64, Vec3};
 use dynimp::model::{Arm, JointVec};
-use dynimp::physics::surface::{ContactMaterial, FrictionParams};
+use dynimp::physics::{ContactMaterial, FrictionParams};
 use dynimp::physics::{
-    ArmSim, ContactParams, PhysicsError, PhysicsParams, Surface, SurfaceContact, Wall, WallParams,
+    ContactParams, PhysicsError, PhysicsParams, SignedDistance, Surface, Wall, WallParams, World,
 };
 
 /// Residual joint acceleration when holding gravity, relative to the free-fall one.
@@ -37,8 +37,8 @@ fn hand_gravity_torque(model: &Arm, q: &JointVec<6>) -> JointVec<6> {
     })
 }
 
-fn sim(model: &Arm, q: &JointVec<6>, v: &JointVec<6>, surfaces: Vec<Box<dyn Surface>>) -> ArmSim {
-    ArmSim::new(
+fn sim(model: &Arm, q: &JointVec<6>, v: &JointVec<6>, surfaces: Vec<Box<dyn Surface>>) -> World {
+    World::new(
         model,
         q,
         v,
@@ -50,7 +50,7 @@ fn sim(model: &Arm, q: &JointVec<6>, v: &JointVec<6>, surfaces: Vec<Box<dyn Surf
 }
 
 /// The one-step joint acceleration (v1 - v0) / dt (rad/s^2).
-fn one_step_accel(sim: &mut ArmSim, tau: &JointVec<6>) -> JointVec<6> {
+fn one_step_accel(sim: &mut World, tau: &JointVec<6>) -> JointVec<6> {
     let v0 = sim.v();
     sim.step(tau).unwrap();
     (sim.v() - v0) / sim.params().dt
@@ -191,12 +191,21 @@ fn joint_friction_is_the_models_torque() {
 struct NanSurface(ContactMaterial);
 
 impl Surface for NanSurface {
-    fn query(&self, _p_w: &Vec3, _t: f64) -> Option<SurfaceContact> {
-        Some(SurfaceContact {
-            depth_m: 1e-4,
+    fn name(&self) -> &str {
+        "nan"
+    }
+
+    fn signed_distance(&self, p_w: &Vec3, _t: f64) -> SignedDistance {
+        SignedDistance {
+            distance_m: -1e-4,
+            closest_w: *p_w,
             normal_w: Vec3::y(),
             velocity_w: Vec3::new(f64::NAN, 0.0, 0.0),
-        })
+        }
+    }
+
+    fn pose(&self, _t: f64) -> Pose {
+        Pose::identity()
     }
 
     fn material(&self) -> &ContactMaterial {
@@ -239,7 +248,7 @@ fn rapier_quarantine_stops_the_run_instead_of_freezing_the_arm() {
 fn deep_penetration_stops_the_run() {
     let m = model();
     let q = JointVec::<6>::new(0.1, 0.5, -0.7, 0.3, 0.4, -0.2);
-    let e = ArmSim::new(
+    let e = World::new(
         &m,
         &q,
         &JointVec::zeros(),

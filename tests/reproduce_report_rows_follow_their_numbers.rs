@@ -1,13 +1,14 @@
 //! `reproduce` (on a shortened horizon, to keep the suite fast) runs every
 //! paper case in every impedance mode, writes a `report.json` that parses
-//! back to the same report and holds a row for every figure of NOTES
-//! section 6, each row's verdict follows from the two numbers beside it, and
-//! a failing run is reported as such without stopping the others.
+//! back to the same report and holds a row for every figure of the paper's
+//! results table (docs/paper-readings.md, 'Paper results table'), each row's
+//! verdict follows from the two numbers beside it, and a failing run is
+//! reported as such without stopping the others.
 
 use std::path::{Path, PathBuf};
 
 use dynimp::report::reproduce::{
-    self, Case, MODES, NOTES_ROWS, PAPER_CASES, Report, ReproduceOptions,
+    self, Case, MODES, N_PAPER_ROWS, PAPER_CASES, Report, ReproduceOptions,
 };
 use dynimp::scenario::Scenario;
 
@@ -15,8 +16,9 @@ use dynimp::scenario::Scenario;
 /// enough for the suite.
 const HORIZON_S: f64 = 0.25;
 
-/// The (case, channel) pairs of NOTES section 6's table, row by row.
-const EXPECTED: [(usize, &[&str], &[&str]); NOTES_ROWS] = [
+/// The (case, channel) pairs of the paper's results table
+/// (docs/paper-readings.md, 'Paper results table'), row by row.
+const EXPECTED: [(usize, &[&str], &[&str]); N_PAPER_ROWS] = [
     (1, &["wipe_dynamic"], &["x", "y", "z"]),
     (2, &["wipe_dynamic"], &["roll", "pitch", "yaw"]),
     (3, &["wipe_dynamic"], &["Fy"]),

@@ -2,7 +2,8 @@
 //! optional sensor model (bias, seeded noise, low-pass).
 
 use dynimp::math::{Pose, Vec3, Wrench, rot_x};
-use dynimp::physics::contact::{N_PAD_POINTS, pad_contact, pad_points_tool};
+use dynimp::physics::contact::pad_contact;
+use dynimp::physics::pad::{N_PAD_POINTS, Pad};
 use dynimp::physics::sensor::{ForceTorqueSensor, SensorParams};
 use dynimp::physics::{Surface, Wall, WallParams};
 
@@ -28,7 +29,7 @@ fn pressing_reads_plus_force_along_tool_y() {
     let x_wt = Pose::new(rot_x(0.0), Vec3::new(0.01, 0.37 + depth, 0.6));
     let c = pad_contact(
         &default_wall(),
-        &pad_points_tool(),
+        &Pad::default(),
         &x_wt,
         &Vec3::zeros(),
         &Vec3::zeros(),
@@ -60,7 +61,7 @@ fn tilted_pad_moment_is_the_point_sum() {
     let x_wt = Pose::new(rot_x(theta), Vec3::new(0.0, 0.37 + d0, 0.6));
     let c = pad_contact(
         &default_wall(),
-        &pad_points_tool(),
+        &Pad::default(),
         &x_wt,
         &Vec3::zeros(),
         &Vec3::zeros(),
@@ -78,7 +79,7 @@ fn tilted_pad_moment_is_the_point_sum() {
     assert!((t.moment - Vec3::new(m_x, 0.0, 0.0)).norm() < m_x * REL_TOL);
     let f_tool = Vec3::new(0.0, f_y * theta.cos(), -f_y * theta.sin());
     assert!((t.force - f_tool).norm() < f_y * REL_TOL);
-    // The small-angle form the issue states: K theta sum(r^2).
+    // The small-angle form: K theta sum(r^2).
     assert!((m_x / (k_point * theta * SUM_Z2_M2) - 1.0).abs() < theta * theta);
 }
 

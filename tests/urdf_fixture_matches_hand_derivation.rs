@@ -1,4 +1,4 @@
-//! An independent reading of URDF (issue 2 section 7). A small two-joint
+//! An independent reading of URDF. A small two-joint
 //! fixture with rotated joint origins, rotated inertial frames with
 //! off-diagonal inertia, a massive link fixed to the world before the first
 //! joint (it must not count), and a massive payload fixed after the last

@@ -4,7 +4,7 @@
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use dynimp::math::Vec3;
-use dynimp::physics::surface::WallMotion;
+use dynimp::physics::WallMotion;
 use dynimp::physics::{Surface, Wall, WallParams};
 
 /// Geometric agreement (m, or unit vectors).
@@ -121,7 +121,7 @@ fn zero_amplitude_is_static() {
 
 #[test]
 fn default_wall_is_a_firm_eraser_on_a_rigid_wall() {
-    use dynimp::physics::surface::PAD_LINK_MASS_KG;
+    use dynimp::physics::wall::PAD_LINK_MASS_KG;
     let model = dynimp::model::Arm::from_urdf_file("assets/rpy6.urdf").unwrap();
     assert_eq!(PAD_LINK_MASS_KG, model.joints[5].body.mass);
     let p = WallParams::default();

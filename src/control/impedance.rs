@@ -23,6 +23,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::params::{ParamError, check_nonneg, check_positive};
+
 /// Number of task axes (x, y, z, roll, pitch, yaw).
 pub const TASK_AXES: usize = 6;
 
@@ -108,19 +110,13 @@ impl ImpedanceParams {
     }
 
     /// Checks every constant: finite and non-negative; the dynamic
-    /// constants positive. Returns the offending key, its value and the
-    /// requirement it breaks.
-    pub fn validate(&self) -> Result<(), (String, f64, &'static str)> {
+    /// constants positive. Keys are dotted scenario keys (`impedance.zeta`).
+    pub fn validate(&self) -> Result<(), ParamError> {
         let check = |key: String, v: f64, positive: bool| {
-            if !v.is_finite() || v < 0.0 || (positive && v == 0.0) {
-                let requirement = if positive {
-                    "must be finite and positive"
-                } else {
-                    "must be finite and not negative"
-                };
-                Err((key, v, requirement))
+            if positive {
+                check_positive(&key, v).map(|_| ())
             } else {
-                Ok(())
+                check_nonneg(&key, v).map(|_| ())
             }
         };
         match self {

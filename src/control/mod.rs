@@ -73,20 +73,21 @@ pub mod posture;
 
 use serde::{Deserialize, Serialize};
 
+use crate::columns::ColumnGroup;
 use crate::dynamics::gravity_torque_from;
 use crate::ik::{self, IkMethod, IkOptions};
-use crate::kinematics::{ChainPoses, forward_kinematics, tool_jacobian_from};
+use crate::kinematics::{ChainPoses, tool_jacobian_from};
 use crate::math::{Mat3, Pose, Vec3, Wrench, wrap_angle};
 use crate::model::{Arm, JointVec};
+use crate::params::{ParamError, check_nonneg, check_positive};
+use crate::task::TaskTarget;
 
-use impedance::{Impedance, ImpedanceParams, ImpedanceStats, TASK_AXES};
+use impedance::{Impedance, ImpedanceParams, ImpedanceStats, TASK_AXES, TASK_AXIS_NAMES};
 use posture::{AxisMask, free_angles, free_rotation, select, select_complement};
 
 /// What the controller measures at one control instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sensors {
-    /// Time (s).
-    pub t: f64,
     /// Joint angles (rad).
     pub q: JointVec<6>,
     /// Joint rates (rad/s).
@@ -96,21 +97,77 @@ pub struct Sensors {
     pub wrench_tool: Wrench,
 }
 
-/// The task's targets at one instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TaskTarget {
-    /// `X_WT` wanted: tool position (m, world) and posture (the task frame).
-    pub pose: Pose,
-    /// Force reference (N, tool axes): the wrench the pad should exert.
-    pub force_tool: Vec3,
-    /// Moment reference about the tool origin (N m, tool axes).
-    pub moment_tool: Vec3,
+/// Joint torques a controller commands (N m), before the effort-limit clip.
+pub type JointTorques = JointVec<6>;
+
+/// Diagnostics a controller reports at the end of a run (`summary.json`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerDiagnostics {
+    /// Update and IK statistics (`controller`).
+    pub stats: ControllerStats,
+    /// Impedance statistics (`impedance`); a controller without an
+    /// impedance reports mode `none`
+    /// (`Impedance::new(ImpedanceParams::None, [false; 6]).stats()`).
+    pub impedance: ImpedanceStats,
 }
 
-/// A controller: one call per control period.
-pub trait Controller {
-    /// Joint torques (N m) for the measured `sensors` and the `target`.
-    fn step(&mut self, sensors: &Sensors, target: &TaskTarget) -> JointVec<6>;
+/// A controller: one call per control period, typed inputs and outputs.
+///
+/// The simulation loop talks to controllers only through this trait; it
+/// also asks each for the trace columns it contributes, which are recorded
+/// at every traced step after the loop's own columns.
+pub trait Controller: Send {
+    /// Joint torques for the measured `sensors`, the chain poses of the
+    /// measured joints (`forward_kinematics(model, sensors.q)`, e.g. the
+    /// simulation's own link frames of the same state) and the `target`.
+    fn step(
+        &mut self,
+        sensors: &Sensors,
+        poses: &ChainPoses<6>,
+        target: &TaskTarget,
+    ) -> JointTorques;
+
+    /// The trace columns this controller contributes (may be empty).
+    fn trace_columns(&self) -> Vec<ColumnGroup>;
+
+    /// Appends this controller's current values of [`Controller::trace_columns`].
+    fn trace_values(&self, out: &mut Vec<f64>);
+
+    /// Diagnostics so far.
+    fn diagnostics(&self) -> ControllerDiagnostics;
+}
+
+/// Which controller to build, with its validated parameters: the
+/// registration point of controllers.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ControllerSpec {
+    /// The paper's hybrid controller ([`HybridController`]).
+    Hybrid {
+        /// Its gains (`[controller]`).
+        params: HybridParams,
+        /// Its impedance (`[impedance]`).
+        impedance: ImpedanceParams,
+        /// Force- and moment-controlled axes.
+        axes: HybridAxes,
+    },
+}
+
+/// Builds the controller `spec` names for `model`, compensating `gravity_w`
+/// (m/s^2, world) where it does.
+pub fn build(model: &Arm, spec: &ControllerSpec, gravity_w: Vec3) -> Box<dyn Controller> {
+    match spec {
+        ControllerSpec::Hybrid {
+            params,
+            impedance,
+            axes,
+        } => Box::new(HybridController::new(
+            model,
+            params.clone(),
+            impedance.clone(),
+            *axes,
+            gravity_w,
+        )),
+    }
 }
 
 /// Gains of the hybrid controller: the scenario's `[controller]` table.
@@ -176,16 +233,11 @@ impl Default for HybridParams {
 
 impl HybridParams {
     /// Checks every gain is finite and non-negative and the filter cut-off
-    /// and control period positive; returns the offending key, its value and
-    /// the requirement it breaks.
-    pub fn validate(&self) -> Result<(), (String, f64, &'static str)> {
-        const NON_NEGATIVE: &str = "must be finite and not negative";
-        const POSITIVE: &str = "must be finite and positive";
+    /// and control period positive. Keys are dotted scenario keys.
+    pub fn validate(&self) -> Result<(), ParamError> {
         for (name, gains) in [("kp", &self.kp), ("ki", &self.ki), ("kd", &self.kd)] {
             for (i, &g) in gains.iter().enumerate() {
-                if !g.is_finite() || g < 0.0 {
-                    return Err((format!("controller.{name}[{i}]"), g, NON_NEGATIVE));
-                }
+                check_nonneg(&format!("controller.{name}[{i}]"), g)?;
             }
         }
         for (name, g) in [
@@ -197,17 +249,13 @@ impl HybridParams {
             ("moment_integral_limit_n_m", self.moment_integral_limit_n_m),
             ("contact_force_threshold_n", self.contact_force_threshold_n),
         ] {
-            if !g.is_finite() || g < 0.0 {
-                return Err((format!("controller.{name}"), g, NON_NEGATIVE));
-            }
+            check_nonneg(&format!("controller.{name}"), g)?;
         }
         for (name, v) in [
             ("accel_filter_hz", self.accel_filter_hz),
             ("control_dt_s", self.control_dt_s),
         ] {
-            if !v.is_finite() || v <= 0.0 {
-                return Err((format!("controller.{name}"), v, POSITIVE));
-            }
+            check_positive(&format!("controller.{name}"), v)?;
         }
         Ok(())
     }
@@ -233,17 +281,6 @@ pub struct ControllerStats {
     pub ik_mean_iterations: f64,
     /// Largest IK iteration count.
     pub ik_max_iterations: usize,
-}
-
-/// What the controller computed at its last update, for the recorder.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HybridOutput {
-    /// Impedance K_i, C_i, M_i per task axis.
-    pub stiffness: [f64; TASK_AXES],
-    /// See `stiffness`.
-    pub damping: [f64; TASK_AXES],
-    /// See `stiffness`.
-    pub inertia: [f64; TASK_AXES],
 }
 
 /// The paper's hybrid controller (see the module docs for the law).
@@ -312,31 +349,6 @@ impl HybridController {
         }
     }
 
-    /// Impedance coefficients at the last update.
-    pub fn output(&self) -> HybridOutput {
-        let (stiffness, damping, inertia) = self.impedance.coefficients();
-        HybridOutput {
-            stiffness,
-            damping,
-            inertia,
-        }
-    }
-
-    /// Diagnostics so far.
-    pub fn stats(&self) -> ControllerStats {
-        ControllerStats {
-            updates: self.updates,
-            ik_failures: self.ik_failures,
-            ik_mean_iterations: self.ik_iterations as f64 / self.updates.max(1) as f64,
-            ik_max_iterations: self.ik_max_iterations,
-        }
-    }
-
-    /// The impedance's statistics so far.
-    pub fn impedance_stats(&self) -> ImpedanceStats {
-        self.impedance.stats()
-    }
-
     /// Low-passed backward-difference estimate of the joint accelerations (rad/s^2).
     fn estimate_acceleration(&mut self, v: &JointVec<6>) {
         if let Some(prev) = self.prev_v {
@@ -365,23 +377,12 @@ fn split(v: &[f64; TASK_AXES]) -> (Vec3, Vec3) {
 }
 
 impl Controller for HybridController {
-    fn step(&mut self, sensors: &Sensors, target: &TaskTarget) -> JointVec<6> {
-        let poses = forward_kinematics(&self.model, &sensors.q);
-        self.step_with_poses(sensors, &poses, target)
-    }
-}
-
-impl HybridController {
-    /// [`Controller::step`] with the chain poses of the measured joints,
-    /// `forward_kinematics(model, sensors.q)`, already computed (e.g. the
-    /// simulation's link frames of the same state), so they are not
-    /// recomputed.
-    pub fn step_with_poses(
+    fn step(
         &mut self,
         sensors: &Sensors,
         poses: &ChainPoses<6>,
         target: &TaskTarget,
-    ) -> JointVec<6> {
+    ) -> JointTorques {
         self.updates += 1;
         let q = &sensors.q;
         let jacobian = tool_jacobian_from(poses);
@@ -501,5 +502,52 @@ impl HybridController {
             JointVec::zeros()
         };
         tau_po + tau_fm + tau_g
+    }
+
+    fn trace_columns(&self) -> Vec<ColumnGroup> {
+        let group = |prefix: &str, unit: &'static str, meaning: &str| {
+            ColumnGroup::new(
+                TASK_AXIS_NAMES.iter().map(|a| format!("{prefix}_{a}")),
+                unit,
+                "task axes",
+                meaning,
+            )
+        };
+        vec![
+            group(
+                "K",
+                "N/m or N m/rad",
+                "impedance stiffness K_i per task axis (0 where inactive)",
+            ),
+            group(
+                "C",
+                "N s/m or N m s/rad",
+                "impedance damping C_i per task axis (0 where inactive)",
+            ),
+            group(
+                "M",
+                "kg or kg m^2",
+                "impedance inertia M_i per task axis (0 where inactive)",
+            ),
+        ]
+    }
+
+    fn trace_values(&self, out: &mut Vec<f64>) {
+        let (stiffness, damping, inertia) = self.impedance.coefficients();
+        out.extend(stiffness);
+        out.extend(damping);
+        out.extend(inertia);
+    }
+
+    fn diagnostics(&self) -> ControllerDiagnostics {
+        ControllerDiagnostics {
+            stats: ControllerStats {
+                updates: self.updates,
+                ik_failures: self.ik_failures,
+                ik_mean_iterations: self.ik_iterations as f64 / self.updates.max(1) as f64,
+                ik_max_iterations: self.ik_max_iterations,
+            },
+            impedance: self.impedance.stats(),
+        }
     }
 }

@@ -1,37 +1,17 @@
 //! The eraser's 35-point contact: the paper's per-point penalty and friction
-//! law (NOTES section 5, paper Section 5.2) and its sum over the pad.
+//! law (paper Section 5.2) and its sum over the pad.
 //!
 //! Everything here is the force OF THE SURFACE ON THE PAD, applied at the pad
 //! point (one body, one sign). The law is a pure function of the point's
 //! state and the surface's answer, testable without Rapier.
 
-use super::surface::{FrictionParams, PointLaw, Surface, SurfaceContact};
+use super::material::{FrictionParams, PointLaw};
+use super::pad::{N_PAD_POINTS, Pad};
+use super::surface::{Surface, SurfaceContact};
 use crate::math::{Pose, Vec3, Wrench};
 
-/// Grid points across the pad's 4 cm side (tool x).
-pub const PAD_POINTS_X: usize = 5;
-/// Grid points along the pad's 12 cm side (tool z).
-pub const PAD_POINTS_Z: usize = 7;
-/// Number of contact points on the pad (paper Section 5.2: 35).
-pub const N_PAD_POINTS: usize = PAD_POINTS_X * PAD_POINTS_Z;
-/// Pad width along tool x (m), spanned edge to edge by the grid.
-pub const PAD_WIDTH_M: f64 = 0.04;
-/// Pad length along tool z (m), spanned edge to edge by the grid.
-pub const PAD_LENGTH_M: f64 = 0.12;
-
-/// The pad's contact points in the tool frame (m): a 5 x 7 grid over the
-/// pad face in the tool x-z plane (y = 0), corners included,
-/// x in {-2, -1, 0, 1, 2} cm, z in {-6, -4, ..., 6} cm. Index `iz * 5 + ix`.
-pub fn pad_points_tool() -> [Vec3; N_PAD_POINTS] {
-    std::array::from_fn(|k| {
-        let (ix, iz) = (k % PAD_POINTS_X, k / PAD_POINTS_X);
-        let x = PAD_WIDTH_M * (ix as f64 / (PAD_POINTS_X - 1) as f64 - 0.5);
-        let z = PAD_LENGTH_M * (iz as f64 / (PAD_POINTS_Z - 1) as f64 - 0.5);
-        Vec3::new(x, 0.0, z)
-    })
-}
-
-/// The friction coefficient at sliding speed `v` (m/s, >= 0), NOTES section 5:
+/// The friction coefficient at sliding speed `v` (m/s, >= 0), the reading of
+/// paper Section 5.2 in docs/paper-readings.md:
 /// `mu(v) = min(mu1 v / v_dry, mu2 + (mu1 - mu2) exp(-decay (v - v_dry))) + mu3 v`.
 /// Continuous, 0 at rest, `mu1` at `v_dry`, tending to `mu2 + mu3 v`.
 pub fn friction_coefficient(f: &FrictionParams, v: f64) -> f64 {
@@ -55,7 +35,7 @@ fn friction_per_speed(f: &FrictionParams, s2: f64) -> f64 {
     }
 }
 
-/// The force of the surface on one pad point (N, world axes), NOTES section 5.
+/// The force of the surface on one pad point (N, world axes), paper Section 5.2.
 ///
 /// With `delta = contact.depth_m`, `n = contact.normal_w`, relative velocity
 /// `u = v_point_w - contact.velocity_w`, `delta' = -u.n`:
@@ -85,8 +65,6 @@ pub fn point_force(law: &PointLaw, contact: &SurfaceContact, v_point_w: &Vec3) -
 /// The pad's contact with every surface at one state and time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContactState {
-    /// Time of the state (s).
-    pub time_s: f64,
     /// The wrench the pad exerts on the surfaces (minus the summed point
     /// forces), moment about the tool origin, tool axes (N, N m): what an
     /// ideal F/T sensor reads; pressing reads +F along tool +y.
@@ -96,17 +74,16 @@ pub struct ContactState {
     /// Number of pad points inside at least one surface.
     pub n_contact: usize,
     /// Force of the surfaces on the pad at each point (N, world axes),
-    /// indexed as [`pad_points_tool`].
+    /// indexed as [`Pad::points_tool`].
     pub point_forces_w: [Vec3; N_PAD_POINTS],
     /// Deepest penetration over all points and surfaces (m; 0 with no contact).
     pub max_penetration_m: f64,
 }
 
 impl ContactState {
-    /// No contact at time `t` (s).
-    pub fn none(t: f64) -> Self {
+    /// No contact.
+    pub fn none() -> Self {
         Self {
-            time_s: t,
             wrench_tool: Wrench::zero(),
             wrench_world: Wrench::zero(),
             n_contact: 0,
@@ -124,24 +101,24 @@ impl ContactState {
 /// the sum of [`point_force`] over the surfaces it is inside.
 pub fn pad_contact(
     surfaces: &[Box<dyn Surface>],
-    pad_points_tool: &[Vec3; N_PAD_POINTS],
+    pad: &Pad,
     x_wt: &Pose,
     v_tool_w: &Vec3,
     w_tool_w: &Vec3,
     t: f64,
 ) -> ContactState {
-    let mut state = ContactState::none(t);
+    let mut state = ContactState::none();
     if surfaces.is_empty() {
         return state;
     }
     let p_tool = x_wt.translation;
-    let lever_w: [Vec3; N_PAD_POINTS] = std::array::from_fn(|k| x_wt.rotation * pad_points_tool[k]);
+    let lever_w: [Vec3; N_PAD_POINTS] = std::array::from_fn(|k| x_wt.rotation * pad.points_tool[k]);
     let points_w: [Vec3; N_PAD_POINTS] = std::array::from_fn(|k| p_tool + lever_w[k]);
     let mut in_contact = [false; N_PAD_POINTS];
     let mut answers = [None; N_PAD_POINTS];
     for surface in surfaces {
         surface.query_many(&points_w, t, &mut answers);
-        let law = surface.material().per_point();
+        let law = pad.point_law(surface.material());
         for (k, answer) in answers.iter().enumerate() {
             let Some(contact) = answer else { continue };
             in_contact[k] = true;

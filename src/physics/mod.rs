@@ -1,26 +1,36 @@
 //! The simulated world: the arm as a Rapier multibody, the surfaces it can
-//! touch, the eraser's 35-point contact and the F/T sensor (issue 3).
+//! touch, the eraser's 35-point contact and the F/T sensor.
 //!
 //! This module is the only user of rapier3d-f64 / parry3d-f64 and their glam
 //! types; everything crossing its boundary is the project's nalgebra types.
-//! The simulation loop calls it as sense ([`ArmSim::sensor_reading`],
-//! [`ArmSim::q`], [`ArmSim::v`]) -> control (elsewhere) -> actuate and
-//! integrate ([`ArmSim::step`]). Physics never calls control.
+//! The simulation loop calls it as sense ([`World::sensor_reading`],
+//! [`World::q`], [`World::v`]) -> control (elsewhere) -> actuate and
+//! integrate ([`World::step`]). Physics never calls control.
+//!
+//! Dependencies inside: `material` <- `pad`, `surface` <- `wall`,
+//! `contact` <- `world`; no cycle.
 
-mod arm;
 pub mod contact;
+pub mod material;
+pub mod pad;
 pub mod sensor;
 pub mod surface;
+pub mod wall;
+mod world;
 
-pub use arm::{ArmSim, StepReport};
-pub use contact::{ContactState, N_PAD_POINTS, pad_points_tool};
+pub use contact::ContactState;
+pub use material::{ContactMaterial, FrictionParams, PointLaw};
+pub use pad::{N_PAD_POINTS, Pad, pad_points_tool};
 pub use sensor::SensorParams;
-pub use surface::{Surface, SurfaceContact, Wall, WallParams};
+pub use surface::{SignedDistance, Surface, SurfaceContact};
+pub use wall::{Wall, WallMotion, WallParams};
+pub use world::{StepReport, World};
 
 use rapier3d_f64::math::Vector as GVec;
 use serde::{Deserialize, Serialize};
 
 use crate::math::Vec3;
+use crate::params::{ParamError, check_nonneg, check_positive};
 
 /// Default physics time step (s).
 pub const DEFAULT_DT_S: f64 = 1e-4;
@@ -45,7 +55,8 @@ pub struct PhysicsParams {
     /// Rapier's `num_solver_iterations` (its substeps), default 1. With no
     /// Rapier contacts and no joint limits there is no constraint to iterate
     /// on: 1 is exact for this arm (one-step accelerations match M^-1 (tau - h)
-    /// to 2e-14 at rest, 5.5e-7 with Rapier's default 4; RAPIER_NOTES).
+    /// to 2e-14 at rest, 5.5e-7 with Rapier's default 4; docs/rapier-facts.md,
+    /// "Joint torques and external forces").
     pub solver_iterations: usize,
 }
 
@@ -61,21 +72,11 @@ impl Default for PhysicsParams {
 
 impl PhysicsParams {
     /// Checks `dt > 0`, gravity finite and non-negative, iterations >= 1.
-    pub fn validate(&self) -> Result<(), PhysicsError> {
-        if !(self.dt.is_finite() && self.dt > 0.0) {
-            return Err(PhysicsError::InvalidScalar {
-                quantity: "physics.dt".into(),
-                value: self.dt,
-                requirement: "finite and > 0",
-            });
-        }
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_positive("physics.dt", self.dt)?;
         check_nonneg("physics.gravity", self.gravity)?;
         if self.solver_iterations == 0 {
-            return Err(PhysicsError::InvalidScalar {
-                quantity: "physics.solver_iterations".into(),
-                value: 0.0,
-                requirement: ">= 1",
-            });
+            return Err(ParamError::new("physics.solver_iterations", 0, ">= 1"));
         }
         Ok(())
     }
@@ -93,7 +94,7 @@ pub struct ContactParams {
 
 impl ContactParams {
     /// Checks the penetration bound and the sensor model (names the key and value).
-    pub fn validate(&self) -> Result<(), PhysicsError> {
+    pub fn validate(&self) -> Result<(), ParamError> {
         check_nonneg("contact.max_penetration_m", self.max_penetration_m)?;
         sensor::ForceTorqueSensor::new(&self.sensor).map(|_| ())
     }
@@ -111,26 +112,9 @@ impl Default for ContactParams {
 /// Why the physics could not be built or stepped.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PhysicsError {
-    /// A scalar input outside its domain.
-    #[error("{quantity} = {value} is invalid: it must be {requirement}")]
-    InvalidScalar {
-        /// Which input (e.g. `wall.stiffness_n_per_m`, `tau_cmd[2]`).
-        quantity: String,
-        /// The value given.
-        value: f64,
-        /// What it must be.
-        requirement: &'static str,
-    },
-    /// A vector input outside its domain (a zero normal, a NaN point).
-    #[error("{quantity} = {value:?} is invalid: it must be {requirement}")]
-    InvalidVector {
-        /// Which input.
-        quantity: String,
-        /// The value given.
-        value: [f64; 3],
-        /// What it must be.
-        requirement: &'static str,
-    },
+    /// A parameter or input outside its domain.
+    #[error(transparent)]
+    Param(#[from] ParamError),
     /// Rapier found a non-finite state and quarantined (disabled) a body.
     #[error(
         "Rapier quarantined body '{body}' (its state became non-finite) at t = {time_s} s, step {step}"
@@ -187,9 +171,6 @@ pub enum PhysicsError {
     Build(String),
 }
 
-/// Norm below which a direction (a normal, an axis) counts as zero.
-const MIN_DIRECTION_NORM: f64 = 1e-12;
-
 /// nalgebra -> glam.
 pub(crate) fn to_glam(v: &Vec3) -> GVec {
     GVec::new(v.x, v.y, v.z)
@@ -198,54 +179,4 @@ pub(crate) fn to_glam(v: &Vec3) -> GVec {
 /// glam -> nalgebra.
 pub(crate) fn from_glam(v: GVec) -> Vec3 {
     Vec3::new(v.x, v.y, v.z)
-}
-
-/// Checks a scalar is finite and returns it.
-pub(crate) fn check_finite(quantity: &str, value: f64) -> Result<f64, PhysicsError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(PhysicsError::InvalidScalar {
-            quantity: quantity.to_string(),
-            value,
-            requirement: "finite",
-        })
-    }
-}
-
-/// Checks a scalar is finite and >= 0 (stiffness, damping, frequency, ...).
-pub(crate) fn check_nonneg(quantity: &str, value: f64) -> Result<f64, PhysicsError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(PhysicsError::InvalidScalar {
-            quantity: quantity.to_string(),
-            value,
-            requirement: "finite and >= 0",
-        })
-    }
-}
-
-/// Checks a vector is finite (and, if `direction`, not zero) and returns it.
-pub(crate) fn check_vector(
-    quantity: &str,
-    value: [f64; 3],
-    direction: bool,
-) -> Result<Vec3, PhysicsError> {
-    let v = Vec3::from(value);
-    let requirement = if direction {
-        "finite and non-zero"
-    } else {
-        "finite"
-    };
-    let ok = v.iter().all(|c| c.is_finite()) && (!direction || v.norm() > MIN_DIRECTION_NORM);
-    if ok {
-        Ok(v)
-    } else {
-        Err(PhysicsError::InvalidVector {
-            quantity: quantity.to_string(),
-            value,
-            requirement,
-        })
-    }
 }

@@ -1,6 +1,6 @@
 //! The 6-axis force/torque sensor between link 6 and the eraser.
 //!
-//! It reads the wrench the pad exerts on the surfaces (issue 3 section 4),
+//! It reads the wrench the pad exerts on the surfaces,
 //! moments about the tool origin, tool axes: pressing reads +F along tool +y.
 //! An optional model of a real sensor adds, in this order, a constant bias,
 //! seeded Gaussian noise and a first-order low-pass filter:
@@ -13,8 +13,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{PhysicsError, check_nonneg, check_vector};
 use crate::math::{SplitMix64, Vec3, Wrench};
+use crate::params::{ParamError, check_nonneg, check_vector};
 
 /// The sensor model's parameters; the default is an ideal sensor.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -45,7 +45,7 @@ pub struct ForceTorqueSensor {
 
 impl ForceTorqueSensor {
     /// A sensor with validated `params` and no reading yet.
-    pub fn new(params: &SensorParams) -> Result<Self, PhysicsError> {
+    pub fn new(params: &SensorParams) -> Result<Self, ParamError> {
         check_nonneg("contact.sensor.noise_force_std_n", params.noise_force_std_n)?;
         check_nonneg(
             "contact.sensor.noise_moment_std_n_m",

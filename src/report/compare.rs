@@ -13,8 +13,9 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::control::impedance::TASK_AXIS_NAMES;
+use crate::physics::PhysicsError;
 use crate::scenario::Scenario;
-use crate::sim::{self, RunOptions, RunOutput, RunSummary, SimError};
+use crate::sim::{self, RunOptions, RunOutput, RunSummary};
 
 use super::figures::{self, PlotRun};
 use super::{Provenance, fmt_number};
@@ -81,7 +82,7 @@ fn numbers(summary: &RunSummary) -> Vec<(String, String, String, String, Option<
                 };
                 out.push((
                     "metrics".into(),
-                    channel.clone(),
+                    channel.name().to_string(),
                     key,
                     u.to_string(),
                     v.as_f64(),
@@ -315,7 +316,7 @@ pub struct CompareError {
     /// The failed scenario's name.
     pub scenario: String,
     /// Why it failed.
-    pub error: SimError,
+    pub error: PhysicsError,
 }
 
 /// Writes `compare.md`, `compare.json` and the overlaid figures into `dir`,

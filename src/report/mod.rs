@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::scenario::Scenario;
-use crate::sim::{RunOutput, RunSummary, trace_columns};
+use crate::sim::{RunOutput, RunSummary};
 
 /// Provenance of a run, added to `summary.json`.
 #[derive(Debug, Clone, Serialize)]
@@ -79,7 +79,7 @@ pub struct Summary<'a> {
 /// Writes the trace as CSV (header row, then one row per kept step).
 pub fn write_trace_csv(output: &RunOutput, path: &Path) -> std::io::Result<()> {
     let mut w = BufWriter::new(fs::File::create(path)?);
-    writeln!(w, "{}", trace_columns().join(","))?;
+    writeln!(w, "{}", output.trace.names().join(","))?;
     for row in output.trace.rows() {
         let mut first = true;
         for v in row {

@@ -1,7 +1,7 @@
 //! `dynimp reproduce`: every paper case with every impedance mode, and a
 //! report a researcher can cite.
 //!
-//! The cases are the scenario files of the controller issue other than
+//! The cases are the paper's scenario files other than
 //! `wipe_fixed.toml` (which is `wipe_dynamic.toml` in fixed mode): the
 //! nominal wipe, the wall tilted 30 degrees about x and about z, the stiffer
 //! wall and the two vibration phases. Each runs with the impedance mode
@@ -16,8 +16,9 @@
 //! recorded with its error and the others carry on.
 //!
 //! The report ([`Report`], written as `report.md` and `report.json`) holds,
-//! for every row of the paper's results table (NOTES section 6), the paper's
-//! figure, ours and a verdict computed from the two numbers: **met** when
+//! for every row of the paper's results table (paper Section 6;
+//! docs/paper-readings.md, 'Paper results table'), the paper's figure, ours and
+//! a verdict computed from the two numbers: **met** when
 //! |ours| <= |paper's|. Where the paper's figure is a maximum error we use
 //! the maximum after the transient window (`metrics.transient_s` after first
 //! contact), where it says "excluding spikes" the 99th percentile after the
@@ -34,8 +35,10 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::control::impedance::{ImpedanceParams, TASK_AXIS_NAMES};
+use crate::metrics::Channel;
 use crate::scenario::{Scenario, ScenarioError, ScenarioFile};
 use crate::sim::{self, RunOptions, RunOutput, RunSummary};
+use crate::task::Reference;
 
 use super::figures::{self, FigureKind, PlotRun};
 use super::{Provenance, fmt_number, summary_json};
@@ -225,7 +228,8 @@ const NOMINAL: &[&str] = &["wipe_dynamic"];
 const TILTS: &[&str] = &["tilted_wall_30", "tilted_wall_30_about_z"];
 const VIBRATIONS: &[&str] = &["vibrating_wall", "vibrating_wall_cos"];
 
-/// The table of NOTES section 6, one entry per number.
+/// The paper's results table (docs/paper-readings.md, 'Paper results table'),
+/// one entry per number.
 const ROWS: [RowSpec; 16] = [
     RowSpec {
         notes_row: 1,
@@ -405,8 +409,9 @@ const ROWS: [RowSpec; 16] = [
     },
 ];
 
-/// Number of rows in NOTES section 6's table.
-pub const NOTES_ROWS: usize = 9;
+/// Number of rows in the paper's results table (docs/paper-readings.md,
+/// 'Paper results table').
+pub const N_PAPER_ROWS: usize = 9;
 
 /// A case with its validated scenario.
 #[derive(Debug, Clone)]
@@ -586,7 +591,8 @@ pub fn reproduce(
 /// One number of the paper's results table against ours.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Row {
-    /// Row of NOTES section 6's table (1-based).
+    /// Row of the paper's results table (docs/paper-readings.md,
+    /// 'Paper results table'; 1-based).
     pub notes_row: usize,
     /// The case (scenario file stem).
     pub case: String,
@@ -739,7 +745,7 @@ pub struct CaseDifference {
 /// The reading the project adopted for an ambiguous point of the paper.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Reading {
-    /// The point (NOTES names it).
+    /// The point (see docs/paper-readings.md).
     pub point: String,
     /// The reading, with the values used.
     pub reading: String,
@@ -782,6 +788,7 @@ pub struct Report {
 
 /// A statistic of a channel, read from the summary's JSON form.
 fn stat(summary: &RunSummary, channel: &str, statistic: &str) -> Option<f64> {
+    let channel = Channel::from_name(channel)?;
     summary.metrics.get(channel).and_then(|m| {
         serde_json::to_value(m)
             .ok()?
@@ -888,7 +895,12 @@ fn measure_row(spec: &RowSpec, record: &RunRecord) -> Row {
                     s.sim_time_s
                 ))
             } else {
-                let reference = record.scenario.target(s.sim_time_s).pose.translation;
+                let reference = record
+                    .scenario
+                    .reference()
+                    .at(s.sim_time_s)
+                    .pose
+                    .translation;
                 let idx = ["x", "y", "z"]
                     .iter()
                     .position(|c| *c == spec.channel)
@@ -1073,7 +1085,7 @@ fn convergence(runs: &[RunRecord]) -> Convergence {
                 "%".to_string()
             } else {
                 sa.or(sb)
-                    .and_then(|s| s.metrics.get(c))
+                    .and_then(|s| s.metrics.get(Channel::from_name(c)?))
                     .map(|m| m.unit.clone())
                     .unwrap_or_default()
             };
@@ -1514,7 +1526,7 @@ impl Report {
     pub fn rows_markdown(&self) -> String {
         let o = |v: Option<f64>| fmt_number(v);
         let mut s = String::new();
-        s += "| NOTES row | case | mode | quantity | channel | paper | ours | unit | at t (s) | whole-run max | verdict |\n";
+        s += "| paper row | case | mode | quantity | channel | paper | ours | unit | at t (s) | whole-run max | verdict |\n";
         s += "| ---: | --- | --- | --- | --- | ---: | ---: | --- | ---: | ---: | --- |\n";
         for r in &self.rows {
             let verdict = match &r.reason {

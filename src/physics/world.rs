@@ -23,7 +23,8 @@ use rapier3d_f64::prelude::{
     RigidBodyBuilder, RigidBodyHandle,
 };
 
-use super::contact::{ContactState, N_PAD_POINTS, pad_contact, pad_points_tool};
+use super::contact::{ContactState, pad_contact};
+use super::pad::Pad;
 use super::sensor::ForceTorqueSensor;
 use super::surface::Surface;
 use super::{
@@ -32,6 +33,7 @@ use super::{
 use crate::kinematics::{ChainPoses, forward_kinematics, tool_jacobian_from};
 use crate::math::{Mat3, Pose, Vec3, Wrench};
 use crate::model::{Arm, JointVec};
+use crate::params::check_all_finite;
 
 /// Number of joints of the arm.
 const DOF: usize = 6;
@@ -48,8 +50,8 @@ pub struct StepReport {
     pub friction: JointVec<6>,
 }
 
-/// The simulated arm, its surfaces, contact and sensor.
-pub struct ArmSim {
+/// The simulated world: the arm, the surfaces, the pad and its F/T sensor.
+pub struct World {
     model: Arm,
     params: PhysicsParams,
     world: PhysicsWorld,
@@ -61,7 +63,7 @@ pub struct ArmSim {
     /// Each joint's index in Rapier's generalized coordinates.
     dof_index: [usize; DOF],
     surfaces: Vec<Box<dyn Surface>>,
-    pad_points_tool: [Vec3; N_PAD_POINTS],
+    pad: Pad,
     max_penetration_m: f64,
     sensor: ForceTorqueSensor,
     steps: u64,
@@ -73,7 +75,7 @@ pub struct ArmSim {
     halted: Option<String>,
 }
 
-impl ArmSim {
+impl World {
     /// Builds the arm at joint angles `q0` (rad) and rates `v0` (rad/s), at
     /// t = 0, among `surfaces`.
     pub fn new(
@@ -86,8 +88,8 @@ impl ArmSim {
     ) -> Result<Self, PhysicsError> {
         params.validate()?;
         contact.validate()?;
-        check_joint_vec("q0", q0)?;
-        check_joint_vec("v0", v0)?;
+        check_all_finite("q0", q0.as_slice())?;
+        check_all_finite("v0", v0.as_slice())?;
         check_state(q0, v0, 0.0, 0)?;
         let sensor = ForceTorqueSensor::new(&contact.sensor)?;
 
@@ -183,7 +185,7 @@ impl ArmSim {
             link_ids,
             dof_index,
             surfaces,
-            pad_points_tool: pad_points_tool(),
+            pad: Pad::default(),
             max_penetration_m: contact.max_penetration_m,
             sensor,
             steps: 0,
@@ -191,7 +193,7 @@ impl ArmSim {
             q: *q0,
             v: *v0,
             poses: forward_kinematics(model, q0),
-            contact: ContactState::none(0.0),
+            contact: ContactState::none(),
             halted: None,
         };
         sim.read_state()?;
@@ -234,6 +236,29 @@ impl ArmSim {
         &self.params
     }
 
+    /// The surfaces the pad can touch.
+    pub fn surfaces(&self) -> &[Box<dyn Surface>] {
+        &self.surfaces
+    }
+
+    /// The pad and its contact points.
+    pub fn pad(&self) -> &Pad {
+        &self.pad
+    }
+
+    /// `tau_cmd` (N m) clipped to the URDF effort limits, as a step applies it.
+    pub fn clip_torque(&self, tau_cmd: &JointVec<6>) -> JointVec<6> {
+        JointVec::<6>::from_fn(|i, _| {
+            let limit = self.model.joints[i].effort_limit;
+            tau_cmd[i].clamp(-limit, limit)
+        })
+    }
+
+    /// The joint friction torque (N m) at the current rates, opposing motion.
+    pub fn friction_torque(&self) -> JointVec<6> {
+        self.model.friction_torque(&self.v)
+    }
+
     /// Every frame of the chain at the current state (world).
     pub fn poses(&self) -> &ChainPoses<6> {
         &self.poses
@@ -269,13 +294,10 @@ impl ArmSim {
                 reason: reason.clone(),
             });
         }
-        check_joint_vec("tau_cmd", tau_cmd)?;
-        let tau_clipped = JointVec::<6>::from_fn(|i, _| {
-            let limit = self.model.joints[i].effort_limit;
-            tau_cmd[i].clamp(-limit, limit)
-        });
+        check_all_finite("tau_cmd", tau_cmd.as_slice())?;
+        let tau_clipped = self.clip_torque(tau_cmd);
         let clipped = tau_clipped != *tau_cmd;
-        let friction = self.model.friction_torque(&self.v);
+        let friction = self.friction_torque();
         self.apply_loads(&(tau_clipped - friction));
         self.world.step();
         self.steps += 1;
@@ -382,7 +404,7 @@ impl ArmSim {
         let w_tool = Vec3::new(twist[3], twist[4], twist[5]);
         self.contact = pad_contact(
             &self.surfaces,
-            &self.pad_points_tool,
+            &self.pad,
             &self.poses.tool,
             &v_tool,
             &w_tool,
@@ -423,18 +445,6 @@ fn check_state(
             step,
             quantity: format!("{name}[{i}]"),
             value,
-        }),
-        None => Ok(()),
-    }
-}
-
-/// Checks every entry of a joint vector is finite.
-fn check_joint_vec(name: &str, x: &JointVec<6>) -> Result<(), PhysicsError> {
-    match x.iter().position(|c| !c.is_finite()) {
-        Some(i) => Err(PhysicsError::InvalidScalar {
-            quantity: format!("{name}[{i}]"),
-            value: x[i],
-            requirement: "finite",
         }),
         None => Ok(()),
     }

@@ -3,15 +3,102 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Names of the twelve metric channels, in order.
-pub const CHANNELS: [&str; 12] = [
-    "x", "y", "z", "roll", "pitch", "yaw", "Fx", "Fy", "Fz", "Mx", "My", "Mz",
-];
+/// The twelve metric channels: the tool's position and posture and the
+/// pad's force and moment, each measured against its reference.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Channel {
+    /// Tool position x (m, world).
+    X,
+    /// Tool position y (m, world).
+    Y,
+    /// Tool position z (m, world).
+    Z,
+    /// Posture error about tool x (deg).
+    Roll,
+    /// Posture error about tool y (deg).
+    Pitch,
+    /// Posture error about tool z (deg).
+    Yaw,
+    /// Force along tool x (N).
+    Fx,
+    /// Force along tool y (N).
+    Fy,
+    /// Force along tool z (N).
+    Fz,
+    /// Moment about tool x (N m).
+    Mx,
+    /// Moment about tool y (N m).
+    My,
+    /// Moment about tool z (N m).
+    Mz,
+}
 
-/// Units of the channels' errors, in order.
-pub const CHANNEL_UNITS: [&str; 12] = [
-    "m", "m", "m", "deg", "deg", "deg", "N", "N", "N", "N m", "N m", "N m",
-];
+impl Channel {
+    /// Every channel, in the order of `summary.json` and the trace.
+    pub const ALL: [Channel; 12] = [
+        Channel::X,
+        Channel::Y,
+        Channel::Z,
+        Channel::Roll,
+        Channel::Pitch,
+        Channel::Yaw,
+        Channel::Fx,
+        Channel::Fy,
+        Channel::Fz,
+        Channel::Mx,
+        Channel::My,
+        Channel::Mz,
+    ];
+
+    /// Its name in `summary.json` and `trace.csv` (`Fy`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Channel::X => "x",
+            Channel::Y => "y",
+            Channel::Z => "z",
+            Channel::Roll => "roll",
+            Channel::Pitch => "pitch",
+            Channel::Yaw => "yaw",
+            Channel::Fx => "Fx",
+            Channel::Fy => "Fy",
+            Channel::Fz => "Fz",
+            Channel::Mx => "Mx",
+            Channel::My => "My",
+            Channel::Mz => "Mz",
+        }
+    }
+
+    /// The unit of its errors.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Channel::X | Channel::Y | Channel::Z => "m",
+            Channel::Roll | Channel::Pitch | Channel::Yaw => "deg",
+            Channel::Fx | Channel::Fy | Channel::Fz => "N",
+            Channel::Mx | Channel::My | Channel::Mz => "N m",
+        }
+    }
+
+    /// Its index in [`Channel::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Whether it is a force or moment (its errors also get percentages).
+    pub fn is_wrench(self) -> bool {
+        self.index() >= 6
+    }
+
+    /// The channel named `name`, if any.
+    pub fn from_name(name: &str) -> Option<Channel> {
+        Channel::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+impl std::fmt::Display for Channel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
 
 /// Metric windows: the scenario's `[metrics]` table.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

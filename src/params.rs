@@ -1,0 +1,154 @@
+//! The one error for a bad parameter, and the checks that produce it.
+//!
+//! Every layer validates its own parameters once, when it is built, and
+//! reports a [`ParamError`] naming the dotted scenario key (for example
+//! `wall.stiffness_n_per_m`), the value given and what it must be. The
+//! scenario layer adds the file name; nothing else rewraps it.
+
+use std::fmt;
+
+use crate::math::Vec3;
+
+/// Longest value text (characters) an error echoes; longer values are cut,
+/// so that a huge value cannot make a huge error line.
+pub const MAX_VALUE_CHARS: usize = 80;
+
+/// Norm below which a direction (a normal, an axis) counts as zero.
+pub const MIN_DIRECTION_NORM: f64 = 1e-12;
+
+/// A parameter outside its domain.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ParamError {
+    /// The dotted scenario key (`physics.dt`, `controller.kp[2]`).
+    pub key: String,
+    /// The value given, as text (cut to [`MAX_VALUE_CHARS`]).
+    pub value: String,
+    /// What it must be ("finite and > 0").
+    pub requirement: String,
+}
+
+impl ParamError {
+    /// A bad value of `key`; `value` is cut to [`MAX_VALUE_CHARS`] characters.
+    pub fn new(
+        key: impl Into<String>,
+        value: impl fmt::Display,
+        requirement: impl Into<String>,
+    ) -> Self {
+        Self {
+            key: key.into(),
+            value: clip_value(&value.to_string()),
+            requirement: requirement.into(),
+        }
+    }
+
+    /// The same error under `prefix.` (a table's checks report their own
+    /// keys; the caller knows the table's name).
+    pub fn under(mut self, prefix: &str) -> Self {
+        if !prefix.is_empty() {
+            self.key = format!("{prefix}.{}", self.key);
+        }
+        self
+    }
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} = {} is invalid: it must be {}",
+            self.key, self.value, self.requirement
+        )
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// `text` cut to [`MAX_VALUE_CHARS`] characters, with an ellipsis when cut.
+pub fn clip_value(text: &str) -> String {
+    if text.chars().count() <= MAX_VALUE_CHARS {
+        text.to_string()
+    } else {
+        let head: String = text.chars().take(MAX_VALUE_CHARS).collect();
+        format!("{head}...")
+    }
+}
+
+/// Checks a scalar is finite and returns it.
+pub fn check_finite(key: &str, value: f64) -> Result<f64, ParamError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(ParamError::new(key, value, "finite"))
+    }
+}
+
+/// Checks a scalar is finite and >= 0 (stiffness, damping, frequency, ...).
+pub fn check_nonneg(key: &str, value: f64) -> Result<f64, ParamError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(ParamError::new(key, value, "finite and >= 0"))
+    }
+}
+
+/// Checks a scalar is finite and > 0 (a time step, a frequency cut-off, ...).
+pub fn check_positive(key: &str, value: f64) -> Result<f64, ParamError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ParamError::new(key, value, "finite and positive (> 0)"))
+    }
+}
+
+/// Checks every entry of a slice is finite; the error names `key[i]`.
+pub fn check_all_finite(key: &str, values: &[f64]) -> Result<(), ParamError> {
+    match values.iter().position(|c| !c.is_finite()) {
+        Some(i) => Err(ParamError::new(format!("{key}[{i}]"), values[i], "finite")),
+        None => Ok(()),
+    }
+}
+
+/// Checks a 3-vector is finite (and, if `direction`, not zero) and returns it.
+pub fn check_vector(key: &str, value: [f64; 3], direction: bool) -> Result<Vec3, ParamError> {
+    let v = Vec3::from(value);
+    let ok = v.iter().all(|c| c.is_finite()) && (!direction || v.norm() > MIN_DIRECTION_NORM);
+    if ok {
+        Ok(v)
+    } else {
+        let requirement = if direction {
+            "finite and non-zero"
+        } else {
+            "finite"
+        };
+        Err(ParamError::new(key, format!("{value:?}"), requirement))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn long_values_are_cut() {
+        let e = ParamError::new("task.force_n", "x".repeat(10_000), "short");
+        assert_eq!(e.value.chars().count(), MAX_VALUE_CHARS + 3);
+        assert!(e.to_string().len() < 200);
+    }
+
+    #[test]
+    fn prefix_is_dotted() {
+        let e = check_nonneg("mu_static", -1.0)
+            .unwrap_err()
+            .under("wall.friction");
+        assert_eq!(e.key, "wall.friction.mu_static");
+        assert_eq!(e.value, "-1");
+    }
+
+    #[test]
+    fn zero_direction_is_refused() {
+        assert!(check_vector("wall.normal", [0.0; 3], true).is_err());
+        assert!(check_vector("wall.point_m", [0.0; 3], false).is_ok());
+        let e = check_all_finite("kd", &[1.0, f64::NAN]).unwrap_err();
+        assert_eq!(e.key, "kd[1]");
+    }
+}

@@ -1,0 +1,120 @@
+//! The scenario file as written: raw serde types with every field
+//! documented with its unit and default, unknown keys rejected. [`super`]
+//! turns it into a validated [`super::Scenario`].
+
+use serde::{Deserialize, Serialize};
+
+use crate::control::HybridParams;
+use crate::control::impedance::ImpedanceParams;
+use crate::control::posture::AxisMask;
+use crate::metrics::MetricsParams;
+use crate::physics::{ContactParams, FrictionParams, PhysicsParams, WallMotion, WallParams};
+
+/// The task: `[task]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TaskParams {
+    /// Path start, the tool origin at t = 0 (m, world; default (0.10, 0.37, 0.6)).
+    pub start_m: [f64; 3],
+    /// Path end, reached at `duration_s` (m, world; default (-0.14, 0.37, 0.6)).
+    pub end_m: [f64; 3],
+    /// Duration of the wipe and of the run (s; default 0.8).
+    pub duration_s: f64,
+    /// Force reference: the force the pad exerts on the wall (N, tool axes; default (0, 10, 0)).
+    pub force_n: [f64; 3],
+    /// Moment reference about the tool origin (N m, tool axes; default 0).
+    pub moment_n_m: [f64; 3],
+    /// Time over which the force reference ramps linearly from 0 (s; default
+    /// 0: a step at t = 0, the paper's case).
+    pub force_ramp_s: f64,
+    /// Diagonal of S_f, force-controlled tool axes (default y).
+    pub force_axes: AxisMask,
+    /// Diagonal of S_m, moment-controlled tool rotation axes (default x, z).
+    pub moment_axes: AxisMask,
+    /// IK seed for the start configuration: picks the arm's branch (rad;
+    /// default (0, 0.2, -0.85, 0, -0.95, 0): upper arm leaning back, forearm forward, wrist bent -54 deg, away from the wrist singularity q2 + q3 = 0).
+    pub start_seed_rad: [f64; 6],
+}
+
+impl Default for TaskParams {
+    fn default() -> Self {
+        Self {
+            start_m: [0.10, 0.37, 0.6],
+            end_m: [-0.14, 0.37, 0.6],
+            duration_s: 0.8,
+            force_n: [0.0, 10.0, 0.0],
+            moment_n_m: [0.0; 3],
+            force_ramp_s: 0.0,
+            force_axes: [false, true, false],
+            moment_axes: [true, false, true],
+            start_seed_rad: [0.0, 0.2, -0.85, 0.0, -0.95, 0.0],
+        }
+    }
+}
+
+/// The wall: `[wall]`. Its surface passes through the path's start.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WallFile {
+    /// Distance (m) from the path's start to the wall's surface along the
+    /// inward normal (default 0: the pad just touches at t = 0).
+    pub offset_m: f64,
+    /// Outward normal before the tilt (world; default (0, -1, 0): facing the arm).
+    pub normal: [f64; 3],
+    /// Tilt angle (deg; default 0).
+    pub tilt_deg: f64,
+    /// Tilt axis through the path's start (world; default x, the wiping direction).
+    pub tilt_axis: [f64; 3],
+    /// Total normal stiffness of the whole pad (N/m; default 1e5).
+    pub stiffness_n_per_m: f64,
+    /// Total normal damping of the whole pad (N s/m; default 300, half critical for the pad link).
+    pub damping_n_s_per_m: f64,
+    /// Motion along the outward normal: `A (sin(2 pi f t + phi) - sin phi)`.
+    pub motion: WallMotion,
+    /// Friction curve.
+    pub friction: FrictionParams,
+}
+
+impl Default for WallFile {
+    fn default() -> Self {
+        let w = WallParams::default();
+        Self {
+            offset_m: 0.0,
+            normal: w.normal,
+            tilt_deg: 0.0,
+            tilt_axis: w.tilt_axis,
+            stiffness_n_per_m: w.stiffness_n_per_m,
+            damping_n_s_per_m: w.damping_n_s_per_m,
+            motion: w.motion,
+            friction: w.friction,
+        }
+    }
+}
+
+/// The scenario file as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct ScenarioFile {
+    /// Free text describing the case.
+    pub description: String,
+    /// URDF of the arm. A relative path is taken relative to the scenario
+    /// file's folder (then to the working directory); the default is the
+    /// project's `assets/rpy6.urdf` (in the working directory, or beside the
+    /// scenario's folder).
+    pub urdf: Option<String>,
+    /// The task.
+    pub task: TaskParams,
+    /// The wall.
+    pub wall: WallFile,
+    /// Physics integration.
+    pub physics: PhysicsParams,
+    /// Contact-wide settings: the penetration bound and the F/T sensor model
+    /// (ideal by default).
+    pub contact: ContactParams,
+    /// Controller gains and rate.
+    pub controller: HybridParams,
+    /// Impedance mode and constants.
+    pub impedance: ImpedanceParams,
+    /// Metric windows.
+    pub metrics: MetricsParams,
+}

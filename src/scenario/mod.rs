@@ -1,0 +1,357 @@
+//! Scenario files (`scenarios/*.toml`) in two stages: the raw serde file type
+//! [`ScenarioFile`] ([`file`]: every field documented with its unit and
+//! default, unknown keys rejected), then the validated [`Scenario`] the run
+//! uses, in four steps: parse -> resolve paths -> validate -> reachability
+//! check.
+//!
+//! Geometry of the paper's task (Table 4), world = task axes: the tool moves
+//! linearly from `task.start_m` to `task.end_m` over `task.duration_s`,
+//! pressing `task.force_n` (tool axes) with the pad flush on the wall. The
+//! wall's surface passes through the path's start point (moved by
+//! `wall.offset_m` along the inward normal); a tilt pivots about an axis
+//! through that start point. The posture reference is the flush orientation:
+//! the world axes rotated by the wall's tilt (tool +y along the inward
+//! normal, the 4 cm side along the path for the untilted wall). Position
+//! references do not tilt.
+
+pub mod file;
+
+use std::path::{Path, PathBuf};
+
+use crate::control::{ControllerSpec, HybridAxes};
+use crate::ik::{self, IkOptions};
+use crate::math::{Mat3, Pose, Vec3, exp_so3};
+use crate::model::{Arm, JointVec};
+use crate::params::{ParamError, check_all_finite, check_nonneg, check_positive, check_vector};
+use crate::physics::{Surface, Wall, WallParams};
+use crate::task::StraightPath;
+
+pub use file::{ScenarioFile, TaskParams, WallFile};
+
+/// Samples of the path checked with IK before a run.
+const PATH_CHECK_SAMPLES: usize = 81;
+
+/// The URDF a scenario at `scenario_path` names (see [`ScenarioFile::urdf`]).
+fn resolve_urdf(urdf: Option<&str>, scenario_path: &Path) -> String {
+    let folder = scenario_path.parent().unwrap_or(Path::new("."));
+    let candidates = match urdf {
+        Some(u) => vec![folder.join(u), PathBuf::from(u)],
+        None => vec![
+            PathBuf::from(DEFAULT_URDF),
+            folder.join("..").join(DEFAULT_URDF),
+        ],
+    };
+    let found = candidates
+        .iter()
+        .find(|c| c.is_file())
+        .unwrap_or(&candidates[0]);
+    found.display().to_string()
+}
+
+/// The project's arm, relative to the repository root.
+const DEFAULT_URDF: &str = "assets/rpy6.urdf";
+
+/// A bad scenario: names the file, the key and the value.
+#[derive(Debug, thiserror::Error)]
+#[error("{file}: {key} = {value}: {message}")]
+pub struct ScenarioError {
+    /// The scenario file.
+    pub file: String,
+    /// The offending key (dotted path), `(line N)` or `(file)`.
+    pub key: String,
+    /// The offending value, as text.
+    pub value: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl ScenarioError {
+    /// A parameter error of the scenario file `file`.
+    pub fn param(file: &Path, e: ParamError) -> Self {
+        Self {
+            file: file.display().to_string(),
+            key: e.key,
+            value: e.value,
+            message: format!("it must be {}", e.requirement),
+        }
+    }
+}
+
+/// A validated scenario.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The scenario's name: its file stem.
+    pub name: String,
+    /// Where it was read from.
+    pub path: PathBuf,
+    /// The file with every default filled in.
+    pub file: ScenarioFile,
+    /// The arm.
+    pub arm: Arm,
+    /// The wall as the physics builds it.
+    pub wall: WallParams,
+    /// The task frame `R_ref`: the flush posture (tool axes in world).
+    pub task_rotation: Mat3,
+    /// Joint angles at t = 0 (rad): IK of the start pose.
+    pub q0: JointVec<6>,
+    /// Force- and moment-controlled axes.
+    pub axes: HybridAxes,
+}
+
+/// The scenario's geometry once its numbers are checked.
+struct Geometry {
+    start: Vec3,
+    end: Vec3,
+    wall: WallParams,
+    /// The wall's tilt rotation.
+    tilt: Mat3,
+    /// The untilted outward normal (unit).
+    normal: Vec3,
+    task_rotation: Mat3,
+}
+
+impl Scenario {
+    /// Reads, parses and validates a scenario file.
+    pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
+        let file_name = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+            file: file_name.clone(),
+            key: "(file)".into(),
+            value: file_name.clone(),
+            message: e.to_string(),
+        })?;
+        let file = parse(&text).map_err(|(key, value, message)| ScenarioError {
+            file: file_name.clone(),
+            key,
+            value,
+            message,
+        })?;
+        let name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "scenario".into());
+        Self::from_file(file, name, path)
+    }
+
+    /// Validates a parsed scenario read from `path` (which relative paths
+    /// are resolved against): resolve paths -> validate -> reachability.
+    pub fn from_file(
+        mut file: ScenarioFile,
+        name: String,
+        path: &Path,
+    ) -> Result<Scenario, ScenarioError> {
+        let bad = |e: ParamError| ScenarioError::param(path, e);
+        let urdf = resolve_urdf(file.urdf.as_deref(), path);
+        file.urdf = Some(urdf.clone());
+        let geometry = validate(&file).map_err(bad)?;
+        let arm = Arm::from_urdf_file(&urdf).map_err(|e| {
+            bad(ParamError::new(
+                "urdf",
+                &urdf,
+                format!("a valid arm URDF ({e})"),
+            ))
+        })?;
+        let q0 = check_reachable(&file, &arm, &geometry).map_err(bad)?;
+        let t = &file.task;
+        Ok(Scenario {
+            name,
+            path: path.to_path_buf(),
+            axes: HybridAxes {
+                force: t.force_axes,
+                moment: t.moment_axes,
+            },
+            arm,
+            wall: geometry.wall,
+            task_rotation: geometry.task_rotation,
+            q0,
+            file,
+        })
+    }
+
+    /// The task reference: the straight wipe of `[task]`.
+    pub fn reference(&self) -> StraightPath {
+        let task = &self.file.task;
+        StraightPath {
+            start_w: Vec3::from(task.start_m),
+            end_w: Vec3::from(task.end_m),
+            duration_s: task.duration_s,
+            rotation: self.task_rotation,
+            force_tool: Vec3::from(task.force_n),
+            moment_tool: Vec3::from(task.moment_n_m),
+            force_ramp_s: task.force_ramp_s,
+        }
+    }
+
+    /// The surfaces of the scenario, as the physics queries them.
+    pub fn surfaces(&self) -> Result<Vec<Box<dyn Surface>>, ParamError> {
+        Ok(vec![Box::new(Wall::new(&self.wall)?)])
+    }
+
+    /// The controller of `[controller]` and `[impedance]`.
+    pub fn controller_spec(&self) -> ControllerSpec {
+        ControllerSpec::Hybrid {
+            params: self.file.controller.clone(),
+            impedance: self.file.impedance.clone(),
+            axes: self.axes,
+        }
+    }
+
+    /// The scenario with every default filled in, as TOML.
+    pub fn resolved_toml(&self) -> String {
+        toml::to_string_pretty(&self.file).unwrap_or_else(|e| format!("# cannot serialise: {e}\n"))
+    }
+}
+
+/// Parses scenario TOML; an error is (`(line N)` or `(file)`, the offending
+/// text, the message).
+fn parse(text: &str) -> Result<ScenarioFile, (String, String, String)> {
+    toml::from_str(text).map_err(|e: toml::de::Error| {
+        let line = e.span().map(|s| text[..s.start].matches('\n').count() + 1);
+        let key = line.map_or("(file)".to_string(), |l| format!("(line {l})"));
+        // The offending text, first line only, at most 60 characters.
+        let snippet: String = e
+            .span()
+            .and_then(|s| text[s].trim().lines().next().map(str::to_string))
+            .unwrap_or_default()
+            .chars()
+            .take(60)
+            .collect();
+        (key, snippet, e.message().replace('\n', " "))
+    })
+}
+
+/// Checks every number of `file` and places the wall and the task frame.
+fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
+    let t = &file.task;
+    check_positive("task.duration_s", t.duration_s)?;
+    check_nonneg("task.force_ramp_s", t.force_ramp_s)?;
+    let start = check_vector("task.start_m", t.start_m, false)?;
+    let end = check_vector("task.end_m", t.end_m, false)?;
+    check_vector("task.force_n", t.force_n, false)?;
+    check_vector("task.moment_n_m", t.moment_n_m, false)?;
+    check_all_finite("task.start_seed_rad", &t.start_seed_rad)?;
+    check_positive("physics.dt", file.physics.dt)?;
+    check_positive("controller.control_dt_s", file.controller.control_dt_s)?;
+    let ratio = file.controller.control_dt_s / file.physics.dt;
+    if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-6 {
+        return Err(ParamError::new(
+            "controller.control_dt_s",
+            file.controller.control_dt_s,
+            "a whole multiple of physics.dt",
+        ));
+    }
+    check_nonneg("metrics.transient_s", file.metrics.transient_s)?;
+    for (i, &w) in file.metrics.late_window_s.iter().enumerate() {
+        check_nonneg(&format!("metrics.late_window_s[{i}]"), w)?;
+    }
+    if file.metrics.late_window_s[0] > file.metrics.late_window_s[1] {
+        return Err(ParamError::new(
+            "metrics.late_window_s",
+            format!("{:?}", file.metrics.late_window_s),
+            "a window whose start is not after its end",
+        ));
+    }
+    file.controller.validate()?;
+    file.impedance.validate()?;
+    file.physics.validate()?;
+    file.contact.validate()?;
+
+    // The wall through the path's start, tilted about an axis through it.
+    let w = &file.wall;
+    check_nonneg("wall.offset_m", w.offset_m)?;
+    let normal = check_vector("wall.normal", w.normal, true)?.normalize();
+    let tilt_axis = check_vector("wall.tilt_axis", w.tilt_axis, false)?;
+    check_nonneg("wall.tilt_deg", w.tilt_deg.abs())?;
+    if w.tilt_deg != 0.0 && tilt_axis.norm() < 1e-9 {
+        return Err(ParamError::new(
+            "wall.tilt_axis",
+            format!("{:?}", w.tilt_axis),
+            "non-zero when the wall is tilted",
+        ));
+    }
+    let tilt_rad = w.tilt_deg.to_radians();
+    let tilt = if tilt_rad == 0.0 {
+        Mat3::identity()
+    } else {
+        exp_so3(&(tilt_axis.normalize() * tilt_rad))
+    };
+    let surface_point = start - normal * w.offset_m;
+    let wall = WallParams {
+        point_m: surface_point.into(),
+        normal: normal.into(),
+        tilt_rad,
+        tilt_axis: w.tilt_axis,
+        tilt_pivot_m: Some(start.into()),
+        motion: w.motion,
+        stiffness_n_per_m: w.stiffness_n_per_m,
+        damping_n_s_per_m: w.damping_n_s_per_m,
+        friction: w.friction,
+    };
+    Wall::new(&wall)?;
+
+    // The flush posture: the untilted flush posture (tool +y = -normal,
+    // tool x = world x projected) rotated with the wall.
+    let y_t = -normal;
+    let x_t = (Vec3::x() - y_t * y_t.x)
+        .try_normalize(1e-9)
+        .unwrap_or_else(|| Vec3::z().cross(&y_t).normalize());
+    let flush = Mat3::from_columns(&[x_t, y_t, x_t.cross(&y_t)]);
+    Ok(Geometry {
+        start,
+        end,
+        wall,
+        tilt,
+        normal,
+        task_rotation: tilt * flush,
+    })
+}
+
+/// IK along the whole path, warm-started along it, and of the wall's
+/// surface from the start; returns the start configuration q0 (rad).
+fn check_reachable(
+    file: &ScenarioFile,
+    arm: &Arm,
+    g: &Geometry,
+) -> Result<JointVec<6>, ParamError> {
+    let t = &file.task;
+    let method = file.controller.ik_method;
+    let options = IkOptions::default();
+    let unreachable = |key: &str, time: f64, p: &Vec3, e: &dyn std::fmt::Display| {
+        ParamError::new(
+            key,
+            format!("{:?}", [p.x, p.y, p.z]),
+            format!("reachable: the tool pose at t = {time} s is unreachable: {e}"),
+        )
+    };
+    let seed = JointVec::<6>::from(t.start_seed_rad);
+    let start_pose = Pose::new(g.task_rotation, g.start);
+    let q0 = ik::solve(arm, &start_pose, &seed, method, &options)
+        .map_err(|e| unreachable("task.start_m", 0.0, &g.start, &e))?
+        .q;
+    let mut q = q0;
+    for k in 1..PATH_CHECK_SAMPLES {
+        let s = k as f64 / (PATH_CHECK_SAMPLES - 1) as f64;
+        let p = g.start + (g.end - g.start) * s;
+        q = ik::solve(arm, &Pose::new(g.task_rotation, p), &q, method, &options)
+            .map_err(|e| unreachable("task.end_m", s * t.duration_s, &p, &e))?
+            .q;
+    }
+    // The wall's surface must be within reach of the pad from the start.
+    let w = &file.wall;
+    let contact_point = g.start - g.tilt * g.normal * w.offset_m;
+    ik::solve(
+        arm,
+        &Pose::new(g.task_rotation, contact_point),
+        &q0,
+        method,
+        &options,
+    )
+    .map_err(|e| {
+        ParamError::new(
+            "wall.offset_m",
+            w.offset_m,
+            format!("within reach: the pad never reaches the wall: {e}"),
+        )
+    })?;
+    Ok(q0)
+}

@@ -1,0 +1,171 @@
+//! The run's summary (`summary.json` less the provenance keys): contact and
+//! saturation statistics, manipulability, the controller's diagnostics and
+//! the error metrics of every channel, gathered by [`MetricsRecorder`].
+
+use serde::Serialize;
+
+use super::{Recorder, Simulation, StepView};
+use crate::control::ControllerStats;
+use crate::control::impedance::ImpedanceStats;
+use crate::kinematics::{manipulability, tool_jacobian_from};
+use crate::metrics::{Channel, ChannelMetrics, ChannelRecorder};
+use crate::scenario::Scenario;
+
+/// What a run reports besides its trace (`summary.json` without the
+/// provenance keys the CLI adds).
+#[derive(Debug, Clone, Serialize)]
+pub struct RunSummary {
+    /// Physics steps.
+    pub steps: u64,
+    /// Physics step (s).
+    pub dt: f64,
+    /// Control period (s).
+    pub control_dt: f64,
+    /// Simulated time (s).
+    pub sim_time_s: f64,
+    /// Wall-clock time of the simulation loop alone (s).
+    pub wall_time_s: f64,
+    /// Time of first contact (s), if any.
+    pub first_contact_s: Option<f64>,
+    /// Fraction of physics steps after first contact with no point in
+    /// contact; null when the pad never touched a surface.
+    pub contact_loss_fraction: Option<f64>,
+    /// Fraction of physics steps whose commanded torque was clipped to the effort limits.
+    pub torque_saturation_fraction: f64,
+    /// Smallest `sqrt(det(J J^T))` of the tool Jacobian over the run.
+    pub min_manipulability: f64,
+    /// Impedance statistics (mode, K/C/M ranges, regulariser activity).
+    pub impedance: ImpedanceStats,
+    /// Controller diagnostics (IK).
+    pub controller: ControllerStats,
+    /// Error metrics per channel, in the order of [`Channel::ALL`].
+    pub metrics: ChannelTable,
+}
+
+/// The metrics of every channel, serialised as a JSON object keyed by
+/// channel name in the order of [`Channel::ALL`].
+#[derive(Debug, Clone)]
+pub struct ChannelTable(pub Vec<(Channel, ChannelMetrics)>);
+
+impl ChannelTable {
+    /// The metrics of one channel.
+    pub fn get(&self, channel: Channel) -> Option<&ChannelMetrics> {
+        self.0.iter().find(|(c, _)| *c == channel).map(|(_, m)| m)
+    }
+}
+
+impl Serialize for ChannelTable {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (channel, m) in &self.0 {
+            map.serialize_entry(channel.name(), m)?;
+        }
+        map.end()
+    }
+}
+
+/// Gathers the summary's statistics at every physics step.
+pub struct MetricsRecorder {
+    channels: Vec<ChannelRecorder>,
+    first_contact: Option<f64>,
+    after_contact_steps: u64,
+    lost_steps: u64,
+    min_manipulability: f64,
+}
+
+impl MetricsRecorder {
+    /// A recorder for a run of `steps` physics steps.
+    pub fn new(steps: u64) -> Self {
+        Self {
+            channels: Channel::ALL
+                .iter()
+                .map(|_| ChannelRecorder::with_capacity(steps as usize + 1))
+                .collect(),
+            first_contact: None,
+            after_contact_steps: 0,
+            lost_steps: 0,
+            min_manipulability: f64::INFINITY,
+        }
+    }
+
+    /// Time of first contact (s), if any so far.
+    pub fn first_contact_s(&self) -> Option<f64> {
+        self.first_contact
+    }
+
+    /// The summary of the finished `sim` of `scenario`; `wall_time_s` is the
+    /// loop's wall-clock time (s).
+    pub fn finish(&self, sim: &Simulation, scenario: &Scenario, wall_time_s: f64) -> RunSummary {
+        let file = &scenario.file;
+        let dt = file.physics.dt;
+        let steps = sim.world().step_count();
+        let m = &file.metrics;
+        let transient_end = self.first_contact.unwrap_or(0.0) + m.transient_s;
+        let axes = scenario.axes;
+        let controlled = |c: Channel| {
+            let i = c.index();
+            match i {
+                0..3 => !axes.force[i],
+                3..6 => !axes.moment[i - 3],
+                6..9 => axes.force[i - 6],
+                _ => axes.moment[i - 9],
+            }
+        };
+        let metrics = ChannelTable(
+            Channel::ALL
+                .iter()
+                .zip(&self.channels)
+                .map(|(&c, rec)| {
+                    let stats = rec.finish(
+                        controlled(c),
+                        c.unit(),
+                        transient_end,
+                        m.late_window_s,
+                        c.is_wrench(),
+                    );
+                    (c, stats)
+                })
+                .collect(),
+        );
+        let diagnostics = sim.controller().diagnostics();
+        RunSummary {
+            steps,
+            dt,
+            control_dt: file.controller.control_dt_s,
+            sim_time_s: steps as f64 * dt,
+            wall_time_s,
+            first_contact_s: self.first_contact,
+            contact_loss_fraction: self
+                .first_contact
+                .map(|_| self.lost_steps as f64 / self.after_contact_steps.max(1) as f64),
+            torque_saturation_fraction: sim.world().clipped_steps() as f64 / steps.max(1) as f64,
+            min_manipulability: self.min_manipulability,
+            impedance: diagnostics.impedance,
+            controller: diagnostics.stats,
+            metrics,
+        }
+    }
+}
+
+impl Recorder for MetricsRecorder {
+    fn record(&mut self, view: &StepView) {
+        let n_contact = view.world.contact().n_contact;
+        if n_contact > 0 && self.first_contact.is_none() {
+            self.first_contact = Some(view.t);
+        }
+        if self.first_contact.is_some() {
+            self.after_contact_steps += 1;
+            if n_contact == 0 {
+                self.lost_steps += 1;
+            }
+        }
+        self.min_manipulability = self
+            .min_manipulability
+            .min(manipulability(&tool_jacobian_from(view.world.poses())));
+        let o = view.observation;
+        for (i, rec) in self.channels.iter_mut().enumerate() {
+            rec.push(view.t, o.error[i], o.reference[i]);
+        }
+    }
+}

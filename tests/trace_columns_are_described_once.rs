@@ -1,0 +1,52 @@
+//! The trace's columns are described once: the CSV header, the rows and the
+//! README's table all come from the same column table.
+
+use std::path::Path;
+
+use dynimp::columns::markdown_table;
+use dynimp::scenario::{Scenario, ScenarioFile};
+use dynimp::sim::{self, RunOptions, trace};
+
+fn nominal(duration_s: f64) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wipe_dynamic.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut file: ScenarioFile = toml::from_str(&text).unwrap();
+    file.task.duration_s = duration_s;
+    Scenario::from_file(file, "short".into(), &path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn the_readme_lists_exactly_the_trace_columns() {
+    let scenario = nominal(0.8);
+    let sim = sim::build(&scenario).unwrap();
+    let table = markdown_table(&trace::column_groups(sim.controller()));
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    assert!(
+        readme.contains(&table),
+        "README.md must contain the trace table exactly as the code describes it:\n{table}"
+    );
+}
+
+#[test]
+fn every_row_has_one_value_per_named_column() {
+    let scenario = nominal(0.01);
+    let out = sim::run(&scenario, &RunOptions::default()).unwrap();
+    let n = out.trace.columns.len();
+    let groups = trace::column_groups(sim::build(&scenario).unwrap().controller());
+    assert_eq!(n, groups.iter().map(|g| g.names.len()).sum::<usize>());
+    assert_eq!(out.trace.values.len() % n, 0);
+    assert_eq!(out.trace.rows().count() as u64, out.summary.steps + 1);
+    // The time column is the step's time: the fill order matches the names.
+    let t = out.trace.column("t").unwrap();
+    let dt = scenario.file.physics.dt;
+    for (k, tk) in t.iter().enumerate() {
+        assert_eq!(*tk, k as f64 * dt);
+    }
+    let n_contact = out.trace.column("n_contact").unwrap();
+    assert!(
+        n_contact
+            .iter()
+            .all(|&c| (0.0..=35.0).contains(&c) && c.fract() == 0.0)
+    );
+}
