@@ -6,7 +6,10 @@
 //! [`kinematics`] -> [`ik`], [`dynamics`] -> [`physics`] (the only user of
 //! Rapier) and [`control`] (never touches Rapier) -> [`scenario`] ->
 //! [`sim`] -> [`report`]; [`crosscheck`] checks [`physics`] against [`dynamics`].
+//! [`builtins`] embeds the arm and the shipped scenarios; [`provenance`] is
+//! the build's git commit ([`PROVENANCE`]).
 
+pub mod builtins;
 pub mod control;
 pub mod crosscheck;
 pub mod dynamics;
@@ -15,6 +18,9 @@ pub mod kinematics;
 pub mod math;
 pub mod model;
 pub mod physics;
+pub mod provenance;
 pub mod report;
 pub mod scenario;
 pub mod sim;
+
+pub use provenance::PROVENANCE;

@@ -7,27 +7,24 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, anyhow};
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand, ValueEnum};
 use serde_json::{Value, json};
 
+use dynimp::builtins::{self, ScenarioSource};
 use dynimp::crosscheck::{self, CrosscheckParams};
 use dynimp::dynamics::{bias, gravity_torque, mass_matrix, rnea};
 use dynimp::ik::{self, IkMethod, IkOptions};
 use dynimp::kinematics::{forward_kinematics, tool_jacobian_from};
 use dynimp::math::{Pose, SplitMix64, Vec3, rpy_to_rot};
 use dynimp::model::{Arm, JointVec};
-use dynimp::report::reproduce::{self, ReproduceOptions};
+use dynimp::report::reproduce::{self, Case, PAPER_CASES, ReproduceOptions};
 use dynimp::report::{self, Provenance, RunFiles, compare};
-use dynimp::scenario::Scenario;
 use dynimp::sim::{self, RunOptions};
-
-/// Default URDF of the paper's arm.
-const DEFAULT_URDF: &str = "assets/rpy6.urdf";
 
 #[derive(Parser)]
 #[command(
     name = "dynimp",
-    version,
+    version = dynimp::provenance::VERSION,
     about = "Force-controlled contact simulation of a 6-DOF arm (Hosoyama & Huang 2026)"
 )]
 struct Cli {
@@ -39,8 +36,9 @@ struct Cli {
 enum Command {
     /// Simulate a scenario and write its trace, summary and resolved scenario.
     Run {
-        /// The scenario file (TOML).
-        scenario: PathBuf,
+        /// The scenario: a TOML file, or a built-in's name (`dynimp scenarios`);
+        /// a file of that name wins.
+        scenario: String,
         /// Output folder; default `runs/<scenario file stem>/`.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -56,10 +54,10 @@ enum Command {
     },
     /// Run two scenarios and compare them: overlaid figures, a metric table (A, B, B/A).
     Compare {
-        /// Scenario A (TOML), e.g. the "before".
-        a: PathBuf,
-        /// Scenario B (TOML), e.g. the "after".
-        b: PathBuf,
+        /// Scenario A (a TOML file or a built-in's name), e.g. the "before".
+        a: String,
+        /// Scenario B (a TOML file or a built-in's name), e.g. the "after".
+        b: String,
         /// Output folder; default `runs/<A stem>_vs_<B stem>/`.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -75,15 +73,33 @@ enum Command {
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
-        /// Folder of the paper's scenario files.
-        #[arg(long, default_value = "scenarios")]
-        scenarios: PathBuf,
+        /// Folder of the paper's scenario files (`<case>.toml`); default the built-ins.
+        #[arg(long)]
+        scenarios: Option<PathBuf>,
+    },
+    /// List the built-in scenarios with their descriptions, or print one.
+    Scenarios {
+        #[command(subcommand)]
+        action: Option<ScenariosAction>,
+    },
+    /// Write a commented scenario file to start from (never overwrites).
+    Init {
+        /// The file to write, e.g. `my.toml`.
+        file: PathBuf,
+        /// The built-in scenario to start from.
+        #[arg(long, default_value = "wipe_dynamic")]
+        from: String,
+    },
+    /// Print a shell completion script, or the man page (`man`), to stdout.
+    Completions {
+        /// bash, zsh, fish, elvish, powershell, or man (a roff man page).
+        shell: CompletionTarget,
     },
     /// Check Rapier against the analytic dynamics and the contact formulas.
     Crosscheck {
-        /// URDF of the arm.
-        #[arg(long, default_value = DEFAULT_URDF)]
-        urdf: PathBuf,
+        /// URDF of the arm; default the built-in arm.
+        #[arg(long)]
+        urdf: Option<PathBuf>,
         /// Physics step (s).
         #[arg(long, default_value_t = 1e-4)]
         dt: f64,
@@ -93,9 +109,9 @@ enum Command {
     },
     /// Analytic dynamics and kinematics at one state, as JSON.
     Dynamics {
-        /// URDF of the arm.
-        #[arg(long, default_value = DEFAULT_URDF)]
-        urdf: PathBuf,
+        /// URDF of the arm; default the built-in arm.
+        #[arg(long)]
+        urdf: Option<PathBuf>,
         /// Joint angles q1..q6 (rad), comma-separated.
         #[arg(long, allow_hyphen_values = true)]
         q: Option<String>,
@@ -117,9 +133,9 @@ enum Command {
     },
     /// Inverse kinematics of one tool pose, as JSON.
     Ik {
-        /// URDF of the arm.
-        #[arg(long, default_value = DEFAULT_URDF)]
-        urdf: PathBuf,
+        /// URDF of the arm; default the built-in arm.
+        #[arg(long)]
+        urdf: Option<PathBuf>,
         /// Tool position x,y,z (m, world).
         #[arg(long, allow_hyphen_values = true)]
         position: String,
@@ -133,6 +149,33 @@ enum Command {
         #[arg(long, default_value = "search")]
         method: String,
     },
+}
+
+/// What `dynimp scenarios` does besides listing.
+#[derive(Subcommand)]
+enum ScenariosAction {
+    /// Print a built-in scenario's TOML.
+    Show {
+        /// The built-in's name, e.g. `wipe_dynamic`.
+        name: String,
+    },
+}
+
+/// What `dynimp completions` prints.
+#[derive(Clone, Copy, ValueEnum)]
+enum CompletionTarget {
+    /// Bash completions.
+    Bash,
+    /// Zsh completions.
+    Zsh,
+    /// Fish completions.
+    Fish,
+    /// Elvish completions.
+    Elvish,
+    /// PowerShell completions.
+    Powershell,
+    /// The man page (roff), e.g. `dynimp completions man > dynimp.1`.
+    Man,
 }
 
 /// A failure with its exit code.
@@ -166,8 +209,13 @@ fn main() -> ExitCode {
             out,
             quiet,
             scenarios,
-        } => cmd_reproduce(&scenarios, out, quiet),
-        Command::Crosscheck { urdf, dt, duration } => cmd_crosscheck(&urdf, dt, duration),
+        } => cmd_reproduce(scenarios, out, quiet),
+        Command::Scenarios { action } => cmd_scenarios(action),
+        Command::Init { file, from } => cmd_init(&file, &from),
+        Command::Completions { shell } => cmd_completions(shell),
+        Command::Crosscheck { urdf, dt, duration } => {
+            cmd_crosscheck(urdf.as_deref(), dt, duration)
+        }
         Command::Dynamics {
             urdf,
             q,
@@ -177,7 +225,7 @@ fn main() -> ExitCode {
             random,
             seed,
         } => cmd_dynamics(
-            &urdf,
+            urdf.as_deref(),
             q.as_deref(),
             v.as_deref(),
             a.as_deref(),
@@ -191,7 +239,7 @@ fn main() -> ExitCode {
             rpy,
             seed,
             method,
-        } => cmd_ik(&urdf, &position, &rpy, seed.as_deref(), &method),
+        } => cmd_ik(urdf.as_deref(), &position, &rpy, seed.as_deref(), &method),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -235,10 +283,16 @@ fn parse_joints(name: &str, text: Option<&str>) -> Result<JointVec<6>, Failure> 
     }
 }
 
-fn load_arm(path: &Path) -> Result<Arm, Failure> {
-    Arm::from_urdf_file(path)
-        .with_context(|| format!("--urdf {}", path.display()))
-        .map_err(Failure::input)
+/// The arm of `--urdf`, or the built-in arm.
+fn load_arm(path: Option<&Path>) -> Result<Arm, Failure> {
+    match path {
+        Some(path) => Arm::from_urdf_file(path)
+            .with_context(|| format!("--urdf {}", path.display()))
+            .map_err(Failure::input),
+        None => builtins::arm()
+            .context("the built-in arm")
+            .map_err(Failure::run),
+    }
 }
 
 fn rows<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>) -> Value {
@@ -280,7 +334,7 @@ fn dynamics_json(
 }
 
 fn cmd_dynamics(
-    urdf: &Path,
+    urdf: Option<&Path>,
     q: Option<&str>,
     v: Option<&str>,
     a: Option<&str>,
@@ -321,7 +375,7 @@ fn cmd_dynamics(
 }
 
 fn cmd_ik(
-    urdf: &Path,
+    urdf: Option<&Path>,
     position: &str,
     rpy: &str,
     seed: Option<&str>,
@@ -374,7 +428,7 @@ fn progress_bar(quiet: bool, label: &str) -> Option<impl Fn(f64) + '_> {
 }
 
 fn cmd_run(
-    path: &Path,
+    scenario: &str,
     out: Option<PathBuf>,
     quiet: bool,
     trace_every: usize,
@@ -383,7 +437,7 @@ fn cmd_run(
     if trace_every == 0 {
         return Err(Failure::input(anyhow!("--trace-every: must be at least 1")));
     }
-    let scenario = Scenario::load(path).map_err(|e| Failure::input(e.into()))?;
+    let scenario = builtins::resolve(scenario).map_err(|e| Failure::input(e.into()))?;
     let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&scenario.name));
     report::check_output_dir(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
     let bar = progress_bar(quiet, &scenario.name);
@@ -423,9 +477,9 @@ fn cmd_run(
     Ok(())
 }
 
-fn cmd_compare(a: &Path, b: &Path, out: Option<PathBuf>, quiet: bool) -> Result<(), Failure> {
-    let sa = Scenario::load(a).map_err(|e| Failure::input(e.into()))?;
-    let sb = Scenario::load(b).map_err(|e| Failure::input(e.into()))?;
+fn cmd_compare(a: &str, b: &str, out: Option<PathBuf>, quiet: bool) -> Result<(), Failure> {
+    let sa = builtins::resolve(a).map_err(|e| Failure::input(e.into()))?;
+    let sb = builtins::resolve(b).map_err(|e| Failure::input(e.into()))?;
     let dir =
         out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{}_vs_{}", sa.name, sb.name)));
     report::check_output_dir(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
@@ -440,9 +494,23 @@ fn cmd_compare(a: &Path, b: &Path, out: Option<PathBuf>, quiet: bool) -> Result<
     Ok(())
 }
 
-fn cmd_reproduce(scenarios: &Path, out: Option<PathBuf>, quiet: bool) -> Result<(), Failure> {
+fn cmd_reproduce(
+    scenarios: Option<PathBuf>,
+    out: Option<PathBuf>,
+    quiet: bool,
+) -> Result<(), Failure> {
     let started = std::time::Instant::now();
-    let cases = reproduce::load_cases(scenarios).map_err(|e| Failure::input(e.into()))?;
+    let source = scenarios.map_or(ScenarioSource::BuiltIn, ScenarioSource::Dir);
+    let cases = PAPER_CASES
+        .iter()
+        .map(|spec| {
+            Ok(Case {
+                spec: *spec,
+                scenario: source.load(spec.stem)?,
+            })
+        })
+        .collect::<Result<Vec<_>, dynimp::scenario::ScenarioError>>()
+        .map_err(|e| Failure::input(e.into()))?;
     let dir = out.unwrap_or_else(|| PathBuf::from("runs").join("reproduce"));
     report::check_output_dir(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
     let bar = progress_bar(quiet, "reproduce");
@@ -487,7 +555,7 @@ fn cmd_reproduce(scenarios: &Path, out: Option<PathBuf>, quiet: bool) -> Result<
     Ok(())
 }
 
-fn cmd_crosscheck(urdf: &Path, dt: f64, duration: f64) -> Result<(), Failure> {
+fn cmd_crosscheck(urdf: Option<&Path>, dt: f64, duration: f64) -> Result<(), Failure> {
     for (name, v) in [("dt", dt), ("duration", duration)] {
         if !v.is_finite() || v <= 0.0 {
             return Err(Failure::input(anyhow!(
@@ -512,4 +580,73 @@ fn cmd_crosscheck(urdf: &Path, dt: f64, duration: f64) -> Result<(), Failure> {
             rows.len()
         )))
     }
+}
+
+fn cmd_scenarios(action: Option<ScenariosAction>) -> Result<(), Failure> {
+    match action {
+        None => {
+            let width = builtins::names().map(str::len).max().unwrap_or(0);
+            for (name, text) in builtins::SCENARIOS {
+                println!("{name:width$}  {}", builtins::description(text));
+            }
+        }
+        Some(ScenariosAction::Show { name }) => {
+            let text = builtins::scenario_text(&name).ok_or_else(|| {
+                Failure::input(anyhow!(
+                    "no built-in scenario named '{name}' (built-ins: {})",
+                    builtins::names().collect::<Vec<_>>().join(", ")
+                ))
+            })?;
+            print!("{text}");
+        }
+    }
+    Ok(())
+}
+
+fn cmd_init(file: &Path, from: &str) -> Result<(), Failure> {
+    use std::io::Write;
+    let text = builtins::init_text(&file.display().to_string(), from)
+        .map_err(|e| Failure::input(anyhow!("--from {from}: {e}")))?;
+    let mut f = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(file)
+        .map_err(|e| {
+            let why = if e.kind() == std::io::ErrorKind::AlreadyExists {
+                "exists; refusing to overwrite it".to_string()
+            } else {
+                e.to_string()
+            };
+            Failure::input(anyhow!("{}: {why}", file.display()))
+        })?;
+    f.write_all(text.as_bytes())
+        .with_context(|| format!("writing {}", file.display()))
+        .map_err(Failure::run)?;
+    println!(
+        "{}: from the built-in '{from}'; run it with `dynimp run {}`",
+        file.display(),
+        file.display()
+    );
+    Ok(())
+}
+
+fn cmd_completions(target: CompletionTarget) -> Result<(), Failure> {
+    use clap_complete::Shell;
+    let mut command = Cli::command();
+    let mut out = std::io::stdout();
+    let shell = match target {
+        CompletionTarget::Bash => Shell::Bash,
+        CompletionTarget::Zsh => Shell::Zsh,
+        CompletionTarget::Fish => Shell::Fish,
+        CompletionTarget::Elvish => Shell::Elvish,
+        CompletionTarget::Powershell => Shell::PowerShell,
+        CompletionTarget::Man => {
+            return clap_mangen::Man::new(command)
+                .render(&mut out)
+                .context("writing the man page")
+                .map_err(Failure::run);
+        }
+    };
+    clap_complete::generate(shell, &mut command, "dynimp", &mut out);
+    Ok(())
 }

@@ -117,9 +117,8 @@ pub struct ScenarioFile {
     /// Free text describing the case.
     pub description: String,
     /// URDF of the arm. A relative path is taken relative to the scenario
-    /// file's folder (then to the working directory); the default is the
-    /// project's `assets/rpy6.urdf` (in the working directory, or beside the
-    /// scenario's folder).
+    /// file's folder (then to the working directory); omitted, the built-in
+    /// arm (`assets/rpy6.urdf` embedded in the binary, [`crate::builtins::arm`]).
     pub urdf: Option<String>,
     /// The task.
     pub task: TaskParams,
@@ -138,25 +137,18 @@ pub struct ScenarioFile {
     pub metrics: MetricsParams,
 }
 
-/// The URDF a scenario at `scenario_path` names (see [`ScenarioFile::urdf`]).
-fn resolve_urdf(urdf: Option<&str>, scenario_path: &Path) -> String {
+/// The URDF file a scenario at `scenario_path` names (see
+/// [`ScenarioFile::urdf`]); `None` for the built-in arm.
+fn resolve_urdf(urdf: Option<&str>, scenario_path: &Path) -> Option<String> {
+    let u = urdf?;
     let folder = scenario_path.parent().unwrap_or(Path::new("."));
-    let candidates = match urdf {
-        Some(u) => vec![folder.join(u), PathBuf::from(u)],
-        None => vec![
-            PathBuf::from(DEFAULT_URDF),
-            folder.join("..").join(DEFAULT_URDF),
-        ],
-    };
+    let candidates = [folder.join(u), PathBuf::from(u)];
     let found = candidates
         .iter()
         .find(|c| c.is_file())
         .unwrap_or(&candidates[0]);
-    found.display().to_string()
+    Some(found.display().to_string())
 }
-
-/// The project's arm, relative to the repository root.
-const DEFAULT_URDF: &str = "assets/rpy6.urdf";
 
 /// A bad scenario: names the file, the key and the value (a message that
 /// already names them, e.g. from the physics' own validation, leaves `key`
@@ -318,10 +310,14 @@ impl Scenario {
             .validate()
             .map_err(|e| err("", String::new(), &e.to_string()))?;
 
-        let urdf = resolve_urdf(file.urdf.as_deref(), path);
-        file.urdf = Some(urdf.clone());
-        let arm =
-            Arm::from_urdf_file(&urdf).map_err(|e| err("urdf", urdf.clone(), &e.to_string()))?;
+        let arm = match resolve_urdf(file.urdf.as_deref(), path) {
+            Some(urdf) => {
+                file.urdf = Some(urdf.clone());
+                Arm::from_urdf_file(&urdf).map_err(|e| err("urdf", urdf, &e.to_string()))?
+            }
+            None => crate::builtins::arm()
+                .map_err(|e| err("urdf", "(built-in)".into(), &e.to_string()))?,
+        };
 
         // The wall through the path's start, tilted about an axis through it.
         let w = &file.wall;

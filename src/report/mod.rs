@@ -28,7 +28,7 @@ pub struct Provenance {
     pub scenario: String,
     /// The dynimp version.
     pub dynimp_version: String,
-    /// The git commit of the source tree, or null.
+    /// The git commit of the build ([`git_commit`]).
     pub git_commit: Option<String>,
 }
 
@@ -43,15 +43,10 @@ impl Provenance {
     }
 }
 
-/// The git commit of the working directory's checkout, if any.
+/// The git commit this binary was built from (`<hash>`, `<hash>-dirty` or
+/// `unknown`), fixed at build time ([`crate::PROVENANCE`]); always `Some`.
 pub fn git_commit() -> Option<String> {
-    let out = std::process::Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .output()
-        .ok()?;
-    out.status
-        .success()
-        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+    Some(crate::PROVENANCE.git_commit.to_string())
 }
 
 /// A table number: four significant digits, `-` for null.

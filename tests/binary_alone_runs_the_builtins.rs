@@ -1,0 +1,218 @@
+//! The built binary, copied alone into an empty folder (what `cargo install`
+//! gives a user), lists and runs the built-in scenarios, prefers a file to a
+//! built-in of the same name, names both places when neither exists, names
+//! its commit in `--version`, and writes `init` files that run.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use dynimp::PROVENANCE;
+
+/// An empty temporary folder holding nothing but a copy of the binary.
+fn lonely_binary() -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let bin = dir.path().join(format!("dynimp{}", std::env::consts::EXE_SUFFIX));
+    std::fs::copy(env!("CARGO_BIN_EXE_dynimp"), &bin).unwrap();
+    (dir, bin)
+}
+
+/// Runs the binary in `dir` with `args`.
+fn run_in(dir: &Path, bin: &Path, args: &[&str]) -> Output {
+    Command::new(bin)
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn ok(o: Output) -> Output {
+    assert!(
+        o.status.success(),
+        "exit {:?}\nstdout: {}\nstderr: {}",
+        o.status.code(),
+        stdout(&o),
+        stderr(&o)
+    );
+    o
+}
+
+/// `wipe_dynamic` shortened to `duration_s`, with `description`.
+fn short_wipe(duration_s: f64, description: &str) -> String {
+    let text = dynimp::builtins::scenario_text("wipe_dynamic").unwrap();
+    let mut table: toml::Table = text.parse().unwrap();
+    table.insert("description".into(), description.into());
+    table["task"]
+        .as_table_mut()
+        .unwrap()
+        .insert("duration_s".into(), duration_s.into());
+    // Keep the metric windows inside the shortened run.
+    table.insert(
+        "metrics".into(),
+        toml::toml! { transient_s = 0.005
+        late_window_s = [0.01, 0.02] }
+        .into(),
+    );
+    toml::to_string(&table).unwrap()
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn scenarios_lists_and_shows_the_built_ins() {
+    let (dir, bin) = lonely_binary();
+    let list = stdout(&ok(run_in(dir.path(), &bin, &["scenarios"])));
+    let line = list
+        .lines()
+        .find(|l| l.split_whitespace().next() == Some("wipe_dynamic"))
+        .unwrap_or_else(|| panic!("no wipe_dynamic in\n{list}"));
+    assert!(line.contains("dynamic impedance"), "{line}");
+    for name in dynimp::builtins::names() {
+        assert!(list.lines().any(|l| l.starts_with(name)), "{name} not listed");
+    }
+    let shown = stdout(&ok(run_in(
+        dir.path(),
+        &bin,
+        &["scenarios", "show", "wipe_dynamic"],
+    )));
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wipe_dynamic.toml");
+    assert_eq!(shown, std::fs::read_to_string(file).unwrap());
+    let bad = run_in(dir.path(), &bin, &["scenarios", "show", "nope"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("wipe_dynamic"), "{}", stderr(&bad));
+}
+
+#[test]
+fn a_built_in_runs_with_nothing_beside_the_binary_and_matches_the_urdf_on_disk() {
+    let (dir, bin) = lonely_binary();
+    let args = ["--quiet", "--no-plots"];
+    ok(run_in(
+        dir.path(),
+        &bin,
+        &[&["run", "wipe_dynamic", "--out", "x"][..], &args].concat(),
+    ));
+    let x = dir.path().join("x");
+    let s = summary(&x);
+    assert_eq!(s["scenario"], "wipe_dynamic");
+    // The build's commit, not whatever repository the folder is in.
+    assert_eq!(s["git_commit"], PROVENANCE.git_commit);
+    let resolved = std::fs::read_to_string(x.join("scenario.resolved.toml")).unwrap();
+    assert!(!resolved.contains("urdf"), "{resolved}");
+
+    // The same scenario naming the repository's URDF file: the same trace.
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/rpy6.urdf");
+    let text = dynimp::builtins::scenario_text("wipe_dynamic").unwrap();
+    let with_urdf = format!("urdf = {:?}\n{text}", urdf.to_str().unwrap());
+    std::fs::write(dir.path().join("on_disk.toml"), with_urdf).unwrap();
+    ok(run_in(
+        dir.path(),
+        &bin,
+        &[&["run", "on_disk.toml", "--out", "y"][..], &args].concat(),
+    ));
+    let trace = |d: &str| std::fs::read(dir.path().join(d).join("trace.csv")).unwrap();
+    assert!(trace("x") == trace("y"), "traces differ");
+}
+
+#[test]
+fn a_file_beats_a_built_in_of_the_same_name() {
+    let (dir, bin) = lonely_binary();
+    std::fs::write(
+        dir.path().join("wipe_dynamic"),
+        short_wipe(0.02, "the local file"),
+    )
+    .unwrap();
+    ok(run_in(
+        dir.path(),
+        &bin,
+        &["run", "wipe_dynamic", "--out", "x", "--quiet", "--no-plots"],
+    ));
+    let resolved = std::fs::read_to_string(dir.path().join("x/scenario.resolved.toml")).unwrap();
+    assert!(resolved.contains("the local file"), "{resolved}");
+}
+
+#[test]
+fn a_missing_scenario_names_the_file_and_the_built_ins() {
+    let (dir, bin) = lonely_binary();
+    let o = run_in(dir.path(), &bin, &["run", "nope.toml", "--quiet"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    let looked = dir.path().canonicalize().unwrap().join("nope.toml");
+    let cwd_spelling = dir.path().join("nope.toml");
+    assert!(
+        e.contains(&*looked.to_string_lossy()) || e.contains(&*cwd_spelling.to_string_lossy()),
+        "{e}"
+    );
+    assert!(e.contains("built-in scenario named 'nope'"), "{e}");
+    assert!(e.contains("wipe_dynamic"), "{e}");
+}
+
+#[test]
+fn version_names_the_builds_commit() {
+    let (dir, bin) = lonely_binary();
+    let v = stdout(&ok(run_in(dir.path(), &bin, &["--version"])));
+    assert!(v.contains(env!("CARGO_PKG_VERSION")), "{v}");
+    assert!(v.contains(PROVENANCE.git_commit), "{v}");
+    match PROVENANCE.git_hash {
+        Some(h) => assert!(h.len() == 40 && h.bytes().all(|b| b.is_ascii_hexdigit())),
+        None => assert!(v.contains("unknown"), "{v}"),
+    }
+}
+
+#[test]
+fn init_writes_a_file_that_runs_and_never_overwrites() {
+    let (dir, bin) = lonely_binary();
+    ok(run_in(dir.path(), &bin, &["init", "my.toml", "--from", "wipe_fixed"]));
+    let text = std::fs::read_to_string(dir.path().join("my.toml")).unwrap();
+    assert!(text.starts_with("# my.toml: a dynimp scenario"), "{text}");
+    assert!(text.contains("mode = \"fixed\""), "{text}");
+    let again = run_in(dir.path(), &bin, &["init", "my.toml"]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(stderr(&again).contains("refusing to overwrite"));
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("my.toml")).unwrap(),
+        text
+    );
+    // A full run of the init file would repeat the built-in test; a short one
+    // shows it parses, validates and runs.
+    let short: toml::Table = text.parse().unwrap();
+    let mut short = short;
+    short["task"]
+        .as_table_mut()
+        .unwrap()
+        .insert("duration_s".into(), 0.02.into());
+    short.insert(
+        "metrics".into(),
+        toml::toml! { transient_s = 0.005
+        late_window_s = [0.01, 0.02] }
+        .into(),
+    );
+    ok(run_in(
+        dir.path(),
+        &bin,
+        &["run", "my.toml", "--out", "x", "--quiet", "--no-plots"],
+    ));
+    std::fs::write(dir.path().join("short.toml"), toml::to_string(&short).unwrap()).unwrap();
+    ok(run_in(
+        dir.path(),
+        &bin,
+        &["run", "short.toml", "--out", "y", "--quiet", "--no-plots"],
+    ));
+}
+
+#[test]
+fn completions_and_the_man_page_are_printed() {
+    let (dir, bin) = lonely_binary();
+    let bash = stdout(&ok(run_in(dir.path(), &bin, &["completions", "bash"])));
+    assert!(bash.contains("dynimp") && bash.contains("scenarios"), "{bash}");
+    let man = stdout(&ok(run_in(dir.path(), &bin, &["completions", "man"])));
+    assert!(man.contains(".TH") && man.contains("dynimp"), "{man}");
+}
