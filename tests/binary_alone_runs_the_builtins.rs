@@ -140,6 +140,36 @@ fn a_file_beats_a_built_in_of_the_same_name() {
 }
 
 #[test]
+fn a_run_inside_another_repository_records_the_builds_commit() {
+    let (dir, bin) = lonely_binary();
+    let git = |args: &[&str]| {
+        Command::new("git")
+            .args(["-c", "user.name=t", "-c", "user.email=t@example.com"])
+            .args(args)
+            .current_dir(dir.path())
+            .env_remove("GIT_DIR")
+            .env_remove("GIT_WORK_TREE")
+            .output()
+    };
+    let Ok(init) = git(&["init", "-q"]) else {
+        eprintln!("no git: skipped");
+        return;
+    };
+    assert!(init.status.success());
+    assert!(git(&["commit", "-q", "--allow-empty", "-m", "other"]).unwrap().status.success());
+    let foreign = String::from_utf8(git(&["rev-parse", "HEAD"]).unwrap().stdout).unwrap();
+    std::fs::write(dir.path().join("short.toml"), short_wipe(0.02, "short")).unwrap();
+    ok(run_in(
+        dir.path(),
+        &bin,
+        &["run", "short.toml", "--out", "x", "--quiet", "--no-plots"],
+    ));
+    let s = summary(&dir.path().join("x"));
+    assert_eq!(s["git_commit"], PROVENANCE.git_commit);
+    assert_ne!(s["git_commit"], foreign.trim());
+}
+
+#[test]
 fn a_missing_scenario_names_the_file_and_the_built_ins() {
     let (dir, bin) = lonely_binary();
     let o = run_in(dir.path(), &bin, &["run", "nope.toml", "--quiet"]);
@@ -181,31 +211,29 @@ fn init_writes_a_file_that_runs_and_never_overwrites() {
         std::fs::read_to_string(dir.path().join("my.toml")).unwrap(),
         text
     );
-    // A full run of the init file would repeat the built-in test; a short one
-    // shows it parses, validates and runs.
-    let short: toml::Table = text.parse().unwrap();
-    let mut short = short;
-    short["task"]
-        .as_table_mut()
-        .unwrap()
-        .insert("duration_s".into(), 0.02.into());
-    short.insert(
-        "metrics".into(),
-        toml::toml! { transient_s = 0.005
-        late_window_s = [0.01, 0.02] }
-        .into(),
-    );
     ok(run_in(
         dir.path(),
         &bin,
         &["run", "my.toml", "--out", "x", "--quiet", "--no-plots"],
     ));
-    std::fs::write(dir.path().join("short.toml"), toml::to_string(&short).unwrap()).unwrap();
-    ok(run_in(
+    assert_eq!(summary(&dir.path().join("x"))["scenario"], "my");
+}
+
+#[test]
+fn reproduce_runs_the_built_ins_with_nothing_beside_the_binary() {
+    let (dir, bin) = lonely_binary();
+    ok(run_in(dir.path(), &bin, &["reproduce", "--out", "r", "--quiet"]));
+    let report = std::fs::read_to_string(dir.path().join("r/report.md")).unwrap();
+    assert!(report.contains(PROVENANCE.git_commit), "no commit in the report");
+    // --scenarios DIR reads the folder instead: a folder without the cases fails.
+    std::fs::create_dir(dir.path().join("empty")).unwrap();
+    let o = run_in(
         dir.path(),
         &bin,
-        &["run", "short.toml", "--out", "y", "--quiet", "--no-plots"],
-    ));
+        &["reproduce", "--out", "s", "--quiet", "--scenarios", "empty"],
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("wipe_dynamic.toml"), "{}", stderr(&o));
 }
 
 #[test]
