@@ -74,8 +74,8 @@ fn provenance(manifest_dir: &Path, out_dir: &Path) {
         git(manifest_dir, &["rev-parse", "HEAD"])
             .filter(|h| rule::is_commit_hash(h))
             .map(|h| {
-                let dirty = git(manifest_dir, &["status", "--porcelain"])
-                    .is_none_or(|s| !s.is_empty());
+                let dirty =
+                    git(manifest_dir, &["status", "--porcelain"]).is_none_or(|s| !s.is_empty());
                 (h, dirty)
             })
     } else {
@@ -110,7 +110,10 @@ fn toml_files(root: &Path, dir: &Path, found: &mut Vec<(String, PathBuf)>) {
         if path.is_dir() {
             toml_files(root, &path, found);
         } else if path.extension().is_some_and(|e| e == "toml") {
-            let rel = path.strip_prefix(root).expect("under root").with_extension("");
+            let rel = path
+                .strip_prefix(root)
+                .expect("under root")
+                .with_extension("");
             let name = rel
                 .components()
                 .map(|c| c.as_os_str().to_string_lossy().into_owned())

@@ -21,8 +21,7 @@ use crate::scenario::{Scenario, ScenarioError, ScenarioFile};
 pub const ARM_URDF: &str = include_str!("../assets/rpy6.urdf");
 
 /// Every built-in scenario as (name, TOML text), sorted by name.
-pub const SCENARIOS: &[(&str, &str)] =
-    include!(concat!(env!("OUT_DIR"), "/builtin_scenarios.rs"));
+pub const SCENARIOS: &[(&str, &str)] = include!(concat!(env!("OUT_DIR"), "/builtin_scenarios.rs"));
 
 /// The built-in arm, parsed from [`ARM_URDF`].
 pub fn arm() -> Result<Arm, ModelError> {
@@ -157,12 +156,11 @@ pub fn resolve(arg: &str) -> Result<Scenario, ScenarioError> {
         .unwrap_or_else(|_| path.to_path_buf());
     Err(ScenarioError {
         file: arg.to_string(),
-        key: String::new(),
-        value: String::new(),
+        key: "(file)".to_string(),
+        value: looked.display().to_string(),
         message: format!(
-            "not found: no file {} and no built-in scenario named '{name}' \
+            "no such file, and no built-in scenario named '{name}' \
              (built-ins: {}; `dynimp scenarios` lists them)",
-            looked.display(),
             list_names()
         ),
     })

@@ -213,9 +213,7 @@ fn main() -> ExitCode {
         Command::Scenarios { action } => cmd_scenarios(action),
         Command::Init { file, from } => cmd_init(&file, &from),
         Command::Completions { shell } => cmd_completions(shell),
-        Command::Crosscheck { urdf, dt, duration } => {
-            cmd_crosscheck(urdf.as_deref(), dt, duration)
-        }
+        Command::Crosscheck { urdf, dt, duration } => cmd_crosscheck(urdf.as_deref(), dt, duration),
         Command::Dynamics {
             urdf,
             q,

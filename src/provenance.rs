@@ -56,7 +56,10 @@ mod tests {
         assert!(!is_own_work_tree(&crate_dir, dir.path()));
         assert!(is_own_work_tree(&crate_dir, &crate_dir));
         // The same folder spelled differently is still the same.
-        assert!(is_own_work_tree(&crate_dir, &crate_dir.join("..").join("dynimp-0.1.0")));
+        assert!(is_own_work_tree(
+            &crate_dir,
+            &crate_dir.join("..").join("dynimp-0.1.0")
+        ));
     }
 
     #[test]
@@ -72,7 +75,8 @@ mod tests {
     #[test]
     fn cargo_vcs_info_gives_the_packaged_commit() {
         let h = "0123456789abcdef0123456789abcdef01234567";
-        let clean = format!("{{\n  \"git\": {{\n    \"sha1\": \"{h}\"\n  }},\n  \"path_in_vcs\": \"\"\n}}");
+        let clean =
+            format!("{{\n  \"git\": {{\n    \"sha1\": \"{h}\"\n  }},\n  \"path_in_vcs\": \"\"\n}}");
         assert_eq!(vcs_info_commit(&clean), Some((h.to_string(), false)));
         let dirty = format!("{{\"git\": {{\"sha1\": \"{h}\", \"dirty\": true}}}}");
         assert_eq!(vcs_info_commit(&dirty), Some((h.to_string(), true)));

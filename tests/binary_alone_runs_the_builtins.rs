@@ -11,7 +11,9 @@ use dynimp::PROVENANCE;
 /// An empty temporary folder holding nothing but a copy of the binary.
 fn lonely_binary() -> (tempfile::TempDir, PathBuf) {
     let dir = tempfile::tempdir().unwrap();
-    let bin = dir.path().join(format!("dynimp{}", std::env::consts::EXE_SUFFIX));
+    let bin = dir
+        .path()
+        .join(format!("dynimp{}", std::env::consts::EXE_SUFFIX));
     std::fs::copy(env!("CARGO_BIN_EXE_dynimp"), &bin).unwrap();
     (dir, bin)
 }
@@ -77,7 +79,10 @@ fn scenarios_lists_and_shows_the_built_ins() {
         .unwrap_or_else(|| panic!("no wipe_dynamic in\n{list}"));
     assert!(line.contains("dynamic impedance"), "{line}");
     for name in dynimp::builtins::names() {
-        assert!(list.lines().any(|l| l.starts_with(name)), "{name} not listed");
+        assert!(
+            list.lines().any(|l| l.starts_with(name)),
+            "{name} not listed"
+        );
     }
     let shown = stdout(&ok(run_in(
         dir.path(),
@@ -156,7 +161,12 @@ fn a_run_inside_another_repository_records_the_builds_commit() {
         return;
     };
     assert!(init.status.success());
-    assert!(git(&["commit", "-q", "--allow-empty", "-m", "other"]).unwrap().status.success());
+    assert!(
+        git(&["commit", "-q", "--allow-empty", "-m", "other"])
+            .unwrap()
+            .status
+            .success()
+    );
     let foreign = String::from_utf8(git(&["rev-parse", "HEAD"]).unwrap().stdout).unwrap();
     std::fs::write(dir.path().join("short.toml"), short_wipe(0.02, "short")).unwrap();
     ok(run_in(
@@ -200,7 +210,11 @@ fn version_names_the_builds_commit() {
 #[test]
 fn init_writes_a_file_that_runs_and_never_overwrites() {
     let (dir, bin) = lonely_binary();
-    ok(run_in(dir.path(), &bin, &["init", "my.toml", "--from", "wipe_fixed"]));
+    ok(run_in(
+        dir.path(),
+        &bin,
+        &["init", "my.toml", "--from", "wipe_fixed"],
+    ));
     let text = std::fs::read_to_string(dir.path().join("my.toml")).unwrap();
     assert!(text.starts_with("# my.toml: a dynimp scenario"), "{text}");
     assert!(text.contains("mode = \"fixed\""), "{text}");
@@ -222,9 +236,16 @@ fn init_writes_a_file_that_runs_and_never_overwrites() {
 #[test]
 fn reproduce_runs_the_built_ins_with_nothing_beside_the_binary() {
     let (dir, bin) = lonely_binary();
-    ok(run_in(dir.path(), &bin, &["reproduce", "--out", "r", "--quiet"]));
+    ok(run_in(
+        dir.path(),
+        &bin,
+        &["reproduce", "--out", "r", "--quiet"],
+    ));
     let report = std::fs::read_to_string(dir.path().join("r/report.md")).unwrap();
-    assert!(report.contains(PROVENANCE.git_commit), "no commit in the report");
+    assert!(
+        report.contains(PROVENANCE.git_commit),
+        "no commit in the report"
+    );
     // --scenarios DIR reads the folder instead: a folder without the cases fails.
     std::fs::create_dir(dir.path().join("empty")).unwrap();
     let o = run_in(
@@ -240,7 +261,10 @@ fn reproduce_runs_the_built_ins_with_nothing_beside_the_binary() {
 fn completions_and_the_man_page_are_printed() {
     let (dir, bin) = lonely_binary();
     let bash = stdout(&ok(run_in(dir.path(), &bin, &["completions", "bash"])));
-    assert!(bash.contains("dynimp") && bash.contains("scenarios"), "{bash}");
+    assert!(
+        bash.contains("dynimp") && bash.contains("scenarios"),
+        "{bash}"
+    );
     let man = stdout(&ok(run_in(dir.path(), &bin, &["completions", "man"])));
     assert!(man.contains(".TH") && man.contains("dynimp"), "{man}");
 }
