@@ -18,13 +18,19 @@ fn lonely_binary() -> (tempfile::TempDir, PathBuf) {
     (dir, bin)
 }
 
-/// Runs the binary in `dir` with `args`.
+/// Runs the binary in `dir` with `args`. Retries while the kernel says the
+/// fresh copy is busy (ETXTBSY: another test thread forked while this copy
+/// was still open for writing).
 fn run_in(dir: &Path, bin: &Path, args: &[&str]) -> Output {
-    Command::new(bin)
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
+    for _ in 0..100 {
+        match Command::new(bin).args(args).current_dir(dir).output() {
+            Err(e) if e.raw_os_error() == Some(26) => {
+                std::thread::sleep(std::time::Duration::from_millis(20))
+            }
+            result => return result.unwrap(),
+        }
+    }
+    panic!("{} stayed busy", bin.display())
 }
 
 fn stdout(o: &Output) -> String {
@@ -46,15 +52,30 @@ fn ok(o: Output) -> Output {
     o
 }
 
-/// `wipe_dynamic` shortened to `duration_s`, with `description`.
+/// `wipe_dynamic` cut to its first `duration_s` (same start, same speed),
+/// with `description`.
 fn short_wipe(duration_s: f64, description: &str) -> String {
     let text = dynimp::builtins::scenario_text("wipe_dynamic").unwrap();
     let mut table: toml::Table = text.parse().unwrap();
     table.insert("description".into(), description.into());
-    table["task"]
-        .as_table_mut()
-        .unwrap()
-        .insert("duration_s".into(), duration_s.into());
+    let task = table["task"].as_table_mut().unwrap();
+    let point = |v: &toml::Value| -> Vec<f64> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_float().unwrap())
+            .collect()
+    };
+    let (start, end) = (point(&task["start_m"]), point(&task["end_m"]));
+    let full = task["duration_s"].as_float().unwrap();
+    let s = duration_s / full;
+    let cut: Vec<f64> = start
+        .iter()
+        .zip(&end)
+        .map(|(a, b)| a + (b - a) * s)
+        .collect();
+    task.insert("end_m".into(), cut.into());
+    task.insert("duration_s".into(), duration_s.into());
     // Keep the metric windows inside the shortened run.
     table.insert(
         "metrics".into(),
