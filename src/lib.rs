@@ -8,7 +8,10 @@
 //! Rapier) -> [`metrics`] -> [`scenario`] (configuration; never imports
 //! [`sim`]) -> [`sim`] (the loop and its recorders) -> [`report`];
 //! [`crosscheck`] checks [`physics`] against [`dynamics`].
+//! [`builtins`] embeds the arm and the shipped scenarios; [`provenance`] is
+//! the build's git commit ([`PROVENANCE`]).
 
+pub mod builtins;
 pub mod columns;
 pub mod control;
 pub mod crosscheck;
@@ -20,7 +23,10 @@ pub mod metrics;
 pub mod model;
 pub mod params;
 pub mod physics;
+pub mod provenance;
 pub mod report;
 pub mod scenario;
 pub mod sim;
 pub mod task;
+
+pub use provenance::PROVENANCE;

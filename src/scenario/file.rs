@@ -98,9 +98,8 @@ pub struct ScenarioFile {
     /// Free text describing the case.
     pub description: String,
     /// URDF of the arm. A relative path is taken relative to the scenario
-    /// file's folder (then to the working directory); the default is the
-    /// project's `assets/rpy6.urdf` (in the working directory, or beside the
-    /// scenario's folder).
+    /// file's folder (then to the working directory); omitted, the built-in
+    /// arm (`assets/rpy6.urdf` embedded in the binary, [`crate::builtins::arm`]).
     pub urdf: Option<String>,
     /// The task.
     pub task: TaskParams,

@@ -31,25 +31,18 @@ pub use file::{ScenarioFile, TaskParams, WallFile};
 /// Samples of the path checked with IK before a run.
 const PATH_CHECK_SAMPLES: usize = 81;
 
-/// The URDF a scenario at `scenario_path` names (see [`ScenarioFile::urdf`]).
-fn resolve_urdf(urdf: Option<&str>, scenario_path: &Path) -> String {
+/// The URDF file a scenario at `scenario_path` names (see
+/// [`ScenarioFile::urdf`]); `None` for the built-in arm.
+fn resolve_urdf(urdf: Option<&str>, scenario_path: &Path) -> Option<String> {
+    let u = urdf?;
     let folder = scenario_path.parent().unwrap_or(Path::new("."));
-    let candidates = match urdf {
-        Some(u) => vec![folder.join(u), PathBuf::from(u)],
-        None => vec![
-            PathBuf::from(DEFAULT_URDF),
-            folder.join("..").join(DEFAULT_URDF),
-        ],
-    };
+    let candidates = [folder.join(u), PathBuf::from(u)];
     let found = candidates
         .iter()
         .find(|c| c.is_file())
         .unwrap_or(&candidates[0]);
-    found.display().to_string()
+    Some(found.display().to_string())
 }
-
-/// The project's arm, relative to the repository root.
-const DEFAULT_URDF: &str = "assets/rpy6.urdf";
 
 /// A bad scenario: names the file, the key and the value.
 #[derive(Debug, thiserror::Error)]
@@ -142,14 +135,15 @@ impl Scenario {
     ) -> Result<Scenario, ScenarioError> {
         let bad = |e: ParamError| ScenarioError::param(path, e);
         let urdf = resolve_urdf(file.urdf.as_deref(), path);
-        file.urdf = Some(urdf.clone());
+        file.urdf.clone_from(&urdf);
         let geometry = validate(&file).map_err(bad)?;
-        let arm = Arm::from_urdf_file(&urdf).map_err(|e| {
-            bad(ParamError::new(
-                "urdf",
-                &urdf,
-                format!("a valid arm URDF ({e})"),
-            ))
+        let arm = match &urdf {
+            Some(urdf) => Arm::from_urdf_file(urdf),
+            None => crate::builtins::arm(),
+        }
+        .map_err(|e| {
+            let shown = urdf.as_deref().unwrap_or("(built-in)");
+            bad(ParamError::new("urdf", shown, format!("a valid arm URDF ({e})")))
         })?;
         let q0 = check_reachable(&file, &arm, &geometry).map_err(bad)?;
         let t = &file.task;
