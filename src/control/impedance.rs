@@ -312,6 +312,54 @@ impl Impedance {
     }
 }
 
+/// An impedance mode without its constants: the `mode` key of the
+/// scenario's `[impedance]` table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ImpedanceMode {
+    /// No impedance correction.
+    None,
+    /// Constant impedance.
+    Fixed,
+    /// Dynamic impedance (paper Sections 4.2-4.3).
+    Dynamic,
+}
+
+impl ImpedanceMode {
+    /// Every mode, in the order none, fixed, dynamic.
+    pub const ALL: [ImpedanceMode; 3] = [
+        ImpedanceMode::None,
+        ImpedanceMode::Fixed,
+        ImpedanceMode::Dynamic,
+    ];
+
+    /// The mode as the scenario file spells it (`none`, `fixed`, `dynamic`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ImpedanceMode::None => "none",
+            ImpedanceMode::Fixed => "fixed",
+            ImpedanceMode::Dynamic => "dynamic",
+        }
+    }
+}
+
+impl std::fmt::Display for ImpedanceMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl ImpedanceParams {
+    /// The mode of these parameters.
+    pub fn mode(&self) -> ImpedanceMode {
+        match self {
+            ImpedanceParams::None => ImpedanceMode::None,
+            ImpedanceParams::Fixed { .. } => ImpedanceMode::Fixed,
+            ImpedanceParams::Dynamic { .. } => ImpedanceMode::Dynamic,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
