@@ -130,8 +130,7 @@ fn in_field_order<T: Serialize>(value: &T) -> Vec<(String, Value)> {
 }
 
 /// Appends the numbers under `key` of a summary's run level: nested objects
-/// as dotted keys (the controller's copy of the impedance statistics is
-/// skipped), per-axis arrays under the axis name, `[min, max]` pairs as
+/// as dotted keys, per-axis arrays under the axis name, `[min, max]` pairs as
 /// `.min` / `.max`.
 fn flatten_run(key: &str, v: &Value, out: &mut Vec<(String, String, String, String, Option<f64>)>) {
     let unit = |k: &str| {
@@ -144,9 +143,6 @@ fn flatten_run(key: &str, v: &Value, out: &mut Vec<(String, String, String, Stri
     match v {
         Value::Object(map) => {
             for (k, v) in map {
-                if key == "controller" && k == "impedance" {
-                    continue;
-                }
                 flatten_run(&format!("{key}.{k}"), v, out);
             }
         }
