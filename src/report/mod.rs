@@ -7,6 +7,7 @@
 //! onto the output folder only when complete, so a failure never leaves a
 //! half-written output behind.
 
+pub mod batch;
 pub mod compare;
 pub mod figures;
 pub mod plot;

@@ -1,0 +1,88 @@
+//! A batch of independent scenario runs: a plan ([`RunSpec`]s), run one
+//! after another or in parallel (rayon), and the result of every run in plan
+//! order ([`Batch`]).
+//!
+//! The runs share nothing and each is deterministic, so running them in
+//! parallel gives bit for bit the results of running them one by one, and
+//! the results come back in the order of the plan whatever order the runs
+//! finish in. A run that fails (divergence, quarantine) is recorded with its
+//! error and the others carry on.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::scenario::Scenario;
+use crate::sim::{self, RunOptions, RunOutput, SimError};
+
+/// One run of a plan: a validated scenario and a name for it.
+#[derive(Debug, Clone)]
+pub struct RunSpec {
+    /// The run's name, for the caller (e.g. `case/mode`); the batch does not
+    /// interpret it.
+    pub name: String,
+    /// The scenario to run, with every override already applied.
+    pub scenario: Scenario,
+}
+
+/// Options of a batch.
+#[derive(Clone, Copy, Default)]
+pub struct BatchOptions<'a> {
+    /// Run one after another instead of in parallel.
+    pub sequential: bool,
+    /// Called with the fraction of runs done (0..1) as runs finish.
+    pub progress: Option<&'a (dyn Fn(f64) + Sync)>,
+}
+
+/// One finished run.
+#[derive(Debug)]
+pub struct RunResult {
+    /// The run as planned.
+    pub spec: RunSpec,
+    /// Its output, or why it stopped.
+    pub result: Result<RunOutput, SimError>,
+}
+
+/// Every run of a batch, in plan order.
+#[derive(Debug)]
+pub struct Batch {
+    /// The runs, in the order of the plan.
+    pub runs: Vec<RunResult>,
+    /// Wall-clock time of all the runs together (s).
+    pub wall_time_s: f64,
+    /// Threads the runs used (1 when sequential).
+    pub threads: usize,
+}
+
+/// Runs every scenario of `plan` with the default [`RunOptions`] and
+/// returns the results in plan order.
+pub fn run_batch(plan: Vec<RunSpec>, options: &BatchOptions) -> Batch {
+    let total = plan.len();
+    let done = AtomicUsize::new(0);
+    let started = Instant::now();
+    let run_one = |spec: RunSpec| {
+        let result = sim::run(&spec.scenario, &RunOptions::default());
+        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+        if let Some(progress) = options.progress {
+            progress(n as f64 / total as f64);
+        }
+        RunResult { spec, result }
+    };
+    let runs: Vec<RunResult> = if options.sequential {
+        plan.into_iter().map(run_one).collect()
+    } else {
+        plan.into_par_iter().map(run_one).collect()
+    };
+    let wall_time_s = started.elapsed().as_secs_f64();
+    let threads = if options.sequential {
+        1
+    } else {
+        rayon::current_num_threads()
+    };
+    Batch {
+        runs,
+        wall_time_s,
+        threads,
+    }
+}
