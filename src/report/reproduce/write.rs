@@ -23,6 +23,8 @@ impl Report {
     pub fn rows_markdown(&self) -> String {
         let o = |v: Option<f64>| fmt_number(v);
         let mut s = String::new();
+        // The first column is `notes_row`: the row of the paper's Section 6
+        // results table (the header is kept as the report has always had it).
         s += "| NOTES row | case | mode | quantity | channel | paper | ours | unit | at t (s) | whole-run max | verdict |\n";
         s += "| ---: | --- | --- | --- | --- | ---: | ---: | --- | ---: | ---: | --- |\n";
         for r in &self.rows {
