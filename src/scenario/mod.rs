@@ -143,7 +143,11 @@ impl Scenario {
         }
         .map_err(|e| {
             let shown = urdf.as_deref().unwrap_or("(built-in)");
-            bad(ParamError::new("urdf", shown, format!("a valid arm URDF ({e})")))
+            bad(ParamError::new(
+                "urdf",
+                shown,
+                format!("a valid arm URDF ({e})"),
+            ))
         })?;
         let q0 = check_reachable(&file, &arm, &geometry).map_err(bad)?;
         let t = &file.task;
