@@ -17,6 +17,7 @@ use dynimp::kinematics::{forward_kinematics, tool_jacobian_from};
 use dynimp::math::{Pose, SplitMix64, Vec3, rpy_to_rot};
 use dynimp::model::{Arm, JointVec};
 use dynimp::report::reproduce::{self, ReproduceOptions};
+use dynimp::report::replay::{self, ReplayError, ReplayRecorder};
 use dynimp::report::{self, Provenance, RunFiles, compare};
 use dynimp::scenario::Scenario;
 use dynimp::sim::{self, RunOptions};
@@ -53,6 +54,20 @@ enum Command {
         /// Do not write the figures (position, posture, force, moment, impedance .svg).
         #[arg(long)]
         no_plots: bool,
+        /// Do not write the 3D replay (replay.html).
+        #[arg(long)]
+        no_replay: bool,
+    },
+    /// Write the 3D replay (replay.html) of an existing run folder by re-running its scenario.resolved.toml.
+    Replay {
+        /// The run folder (holds scenario.resolved.toml).
+        run_dir: PathBuf,
+        /// Where to write the page; default RUN_DIR/replay.html.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Run two scenarios and compare them: overlaid figures, a metric table (A, B, B/A).
     Compare {
@@ -160,7 +175,13 @@ fn main() -> ExitCode {
             quiet,
             trace_every,
             no_plots,
-        } => cmd_run(&scenario, out, quiet, trace_every, no_plots),
+            no_replay,
+        } => cmd_run(&scenario, out, quiet, trace_every, no_plots, no_replay),
+        Command::Replay {
+            run_dir,
+            out,
+            quiet,
+        } => cmd_replay(&run_dir, out, quiet),
         Command::Compare { a, b, out, quiet } => cmd_compare(&a, &b, out, quiet),
         Command::Reproduce {
             out,
@@ -379,6 +400,7 @@ fn cmd_run(
     quiet: bool,
     trace_every: usize,
     no_plots: bool,
+    no_replay: bool,
 ) -> Result<(), Failure> {
     if trace_every == 0 {
         return Err(Failure::input(anyhow!("--trace-every: must be at least 1")));
@@ -391,7 +413,15 @@ fn cmd_run(
         trace_every,
         progress: bar.as_ref().map(|b| b as &dyn Fn(f64)),
     };
-    let result = sim::run(&scenario, &options);
+    let mut recorder = (!no_replay)
+        .then(|| ReplayRecorder::new(&scenario, replay::DISPLAY_RATE_HZ))
+        .transpose()
+        .map_err(|e| Failure::input(e.into()))?;
+    let result = sim::run_observed(&scenario, &options, &mut |s| {
+        if let Some(r) = recorder.as_mut() {
+            r.observe(s)
+        }
+    });
     if bar.is_some() {
         eprintln!();
     }
@@ -405,6 +435,13 @@ fn cmd_run(
     report::write_run(&dir, &scenario, &output, &provenance, files)
         .with_context(|| format!("writing {}", dir.display()))
         .map_err(Failure::run)?;
+    if let Some(r) = recorder {
+        let (scene, frames) = r.finish();
+        let page = dir.join(replay::REPLAY_FILE);
+        replay::write_html(&page, &scene, &frames)
+            .with_context(|| format!("writing {}", page.display()))
+            .map_err(Failure::run)?;
+    }
     if !quiet {
         let s = &output.summary;
         let fy = s.metrics.get("Fy").expect("Fy is a channel");
@@ -418,6 +455,24 @@ fn cmd_run(
             fy.max_abs_error_after_transient_pct.unwrap_or(f64::NAN),
             x.final_error,
             dir.display()
+        );
+    }
+    Ok(())
+}
+
+fn cmd_replay(run_dir: &Path, out: Option<PathBuf>, quiet: bool) -> Result<(), Failure> {
+    let page = out.unwrap_or_else(|| run_dir.join(replay::REPLAY_FILE));
+    let written = replay::replay_run_dir(run_dir, &page).map_err(|e| match e {
+        ReplayError::Scenario(_) => Failure::input(e.into()),
+        _ => Failure::run(e.into()),
+    })?;
+    if !quiet {
+        println!(
+            "{}: {} frames, {} bytes -> {}",
+            written.scenario,
+            written.frames,
+            written.bytes,
+            page.display()
         );
     }
     Ok(())

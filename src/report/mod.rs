@@ -10,6 +10,7 @@
 pub mod compare;
 pub mod figures;
 pub mod plot;
+pub mod replay;
 pub mod reproduce;
 
 use std::fs;

@@ -162,6 +162,16 @@ pub struct RunOutput {
 
 /// Runs a validated scenario to its end.
 pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, SimError> {
+    run_observed(scenario, options, &mut |_| {})
+}
+
+/// [`run`], showing `observe` the simulation at every physics step's state
+/// (before it is stepped): the replay's hook until the `Recorder` seam.
+pub fn run_observed(
+    scenario: &Scenario,
+    options: &RunOptions,
+    observe: &mut dyn FnMut(&ArmSim),
+) -> Result<RunOutput, SimError> {
     let file = &scenario.file;
     let arm = &scenario.arm;
     let dt = file.physics.dt;
@@ -269,6 +279,7 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, SimEr
             trace.values.extend(out.damping);
             trace.values.extend(out.inertia);
         }
+        observe(&sim);
         if step == steps {
             break;
         }

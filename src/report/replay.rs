@@ -1,0 +1,710 @@
+//! `replay.html`: a self-contained 3D replay of a run (issue 14).
+//!
+//! One HTML file that opens from disk (`file://`) offline: it embeds the
+//! vendored three.js (`assets/replay/vendor/`, wrapped so that it needs no
+//! `import`), the page's own script and the run's data as JSON. WebGL draws
+//! the data; nothing is a pre-rendered picture.
+//!
+//! The data are a [`ReplayScene`] (what does not move: link and surface
+//! geometry, the pad) and [`ReplayFrame`]s (what moves, one per display
+//! interval). A [`ReplayRecorder`] takes every physics step and keeps one
+//! frame per [`DISPLAY_RATE_HZ`] interval; [`write_html`] writes the page.
+//!
+//! Frames: every pose is `X_W*` in the world frame W (z up, the arm's base
+//! at the origin), as `[x, y, z, qx, qy, qz, qw]`: position (m) and a unit
+//! quaternion with `qw >= 0`. Positions of link, tool, reference and
+//! surface poses are rounded to [`POSE_RESOLUTION_M`], pad points to
+//! [`POINT_RESOLUTION_M`], forces to [`FORCE_RESOLUTION_N`].
+
+use std::path::Path;
+
+use nalgebra::{Rotation3, UnitQuaternion};
+use serde::{Deserialize, Serialize};
+
+use crate::kinematics::ChainPoses;
+use crate::math::{Mat3, Pose, Vec3, rpy_to_rot};
+use crate::physics::contact::{PAD_LENGTH_M, PAD_WIDTH_M};
+use crate::physics::surface::{Surface, Wall};
+use crate::physics::{ArmSim, ContactState, N_PAD_POINTS, PhysicsError, pad_points_tool};
+
+use crate::scenario::Scenario;
+
+/// Frames kept per simulated second (Hz). 100 Hz is above a screen's 60 Hz
+/// at 1x; at 0.1x the page interpolates between frames. The nominal run
+/// (0.8 s) keeps 81 frames.
+pub const DISPLAY_RATE_HZ: f64 = 100.0;
+
+/// Resolution (m) of the link, tool, reference and surface positions: fine
+/// enough that the embedded poses equal the forward kinematics of the
+/// trace's joint angles to 1e-9 m (the round-trip test).
+pub const POSE_RESOLUTION_M: f64 = 1e-10;
+
+/// Resolution of the pose quaternions' components (dimensionless): a
+/// rotation error below ~2e-10 rad.
+pub const QUATERNION_RESOLUTION: f64 = 1e-10;
+
+/// Resolution (m) of the pad points' world positions (display only).
+pub const POINT_RESOLUTION_M: f64 = 1e-6;
+
+/// Resolution (N, N m) of the pad-point forces and the wrench.
+pub const FORCE_RESOLUTION_N: f64 = 1e-4;
+
+/// Resolution (s) of the frame times.
+pub const TIME_RESOLUTION_S: f64 = 1e-6;
+
+/// Display extent (m) of a plane surface, side by side (along its local x
+/// and y): an infinite half-space is drawn as this square around its
+/// surface point.
+pub const PLANE_DISPLAY_SIZE_M: f64 = 0.6;
+
+/// Name of the data format, written as [`ReplayData::format`].
+pub const REPLAY_FORMAT: &str = "dynimp-replay/1";
+
+/// The vendored three.js: its minified module build and the orbit-controls add-on.
+const THREE_JS: &str = include_str!("../../assets/replay/vendor/three-0.170.0/three.module.min.js");
+const ORBIT_CONTROLS_JS: &str =
+    include_str!("../../assets/replay/vendor/three-0.170.0/OrbitControls.js");
+/// The page: HTML, CSS and the viewer's script, with placeholders.
+const TEMPLATE: &str = include_str!("../../assets/replay/replay.html");
+
+/// The page's file name in a run folder.
+pub const REPLAY_FILE: &str = "replay.html";
+
+/// The id of the `<script type="application/json">` that holds the data.
+pub const DATA_ELEMENT_ID: &str = "replay-data";
+
+/// Why a replay could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum ReplayError {
+    /// The URDF's visual geometry could not be read.
+    #[error("replay: cannot read the link geometry of {path}: {message}")]
+    Urdf {
+        /// The URDF file.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// A surface could not be built.
+    #[error("replay: {0}")]
+    Physics(#[from] PhysicsError),
+    /// The vendored library is not in the expected form.
+    #[error("replay: the vendored three.js cannot be embedded: {0}")]
+    Vendor(&'static str),
+    /// The run folder's scenario could not be loaded.
+    #[error("replay: {0}")]
+    Scenario(#[from] crate::scenario::ScenarioError),
+    /// The re-run failed.
+    #[error("replay: the re-run failed: {0}")]
+    Run(#[from] crate::sim::SimError),
+    /// The page could not be written.
+    #[error("replay: {0}")]
+    Io(#[from] std::io::Error),
+    /// The page holds no replay data, or data that do not parse.
+    #[error("replay: no replay data in the page: {0}")]
+    Data(String),
+}
+
+/// A shape, in its own local frame.
+///
+/// Conventions: cylinders and capsules have their axis along local z (as
+/// URDF); a plane is the half-space below local z = 0 (its outward normal is
+/// local +z), drawn as a `size_m` rectangle centred on the origin.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum ReplayShape {
+    /// A half-space, outward normal local +z, drawn `size_m` (m) along local x and y.
+    Plane {
+        /// Drawn extent (m) along local x and y.
+        size_m: [f64; 2],
+    },
+    /// A box centred on the origin.
+    Box {
+        /// Half the side lengths (m) along local x, y, z.
+        half_extents_m: [f64; 3],
+    },
+    /// A sphere centred on the origin.
+    Sphere {
+        /// Radius (m).
+        radius_m: f64,
+    },
+    /// A cylinder centred on the origin, axis local z.
+    Cylinder {
+        /// Radius (m).
+        radius_m: f64,
+        /// Length along the axis (m).
+        length_m: f64,
+    },
+    /// A capsule centred on the origin, axis local z.
+    Capsule {
+        /// Radius (m).
+        radius_m: f64,
+        /// Distance between the two cap centres (m).
+        length_m: f64,
+    },
+    /// A triangle mesh.
+    Mesh {
+        /// Vertices, flat `[x0, y0, z0, x1, ...]` (m, local frame).
+        vertices_m: Vec<f64>,
+        /// Triangles, flat vertex indices `[a0, b0, c0, a1, ...]`, counter-clockwise seen from outside.
+        triangles: Vec<u32>,
+    },
+}
+
+/// One visual of the arm: a URDF `<visual>` attached to a moving body or to the base.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReplayLink {
+    /// URDF link name.
+    pub name: String,
+    /// Index of the moving body it rides on (into [`ReplayFrame::links`];
+    /// joint i's child body), or `None` for the fixed base (world frame).
+    pub body: Option<usize>,
+    /// The geometry.
+    pub shape: ReplayShape,
+    /// The shape's frame in the body frame (or world for the base),
+    /// `[x, y, z, qx, qy, qz, qw]` (m, unit quaternion).
+    pub pose_in_body: [f64; 7],
+}
+
+/// One surface the pad can touch.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReplaySurface {
+    /// A name for the layer list (`wall`, ...).
+    pub name: String,
+    /// The geometry, in the surface's frame (posed per frame in [`ReplayFrame::surfaces`]).
+    pub shape: ReplayShape,
+}
+
+/// The eraser pad.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReplayPad {
+    /// Side along tool x (m).
+    pub width_m: f64,
+    /// Side along tool z (m).
+    pub length_m: f64,
+    /// The contact points in the tool frame (m), indexed as
+    /// [`crate::physics::pad_points_tool`].
+    pub points_tool_m: Vec<[f64; 3]>,
+}
+
+/// What does not move during a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReplayScene {
+    /// The scenario's name.
+    pub scenario: String,
+    /// The scenario's description.
+    pub description: String,
+    /// Run duration (s).
+    pub duration_s: f64,
+    /// Physics step (s).
+    pub physics_dt_s: f64,
+    /// Frames per simulated second (Hz), [`DISPLAY_RATE_HZ`].
+    pub display_rate_hz: f64,
+    /// Force reference `[Fx, Fy, Fz]` (N, tool axes) once ramped in.
+    pub force_ref_n: [f64; 3],
+    /// Names of the moving bodies, in the order of [`ReplayFrame::links`].
+    pub bodies: Vec<String>,
+    /// The arm's visuals.
+    pub links: Vec<ReplayLink>,
+    /// The surfaces, in the order of [`ReplayFrame::surfaces`].
+    pub surfaces: Vec<ReplaySurface>,
+    /// The pad.
+    pub pad: ReplayPad,
+}
+
+/// The state at one instant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReplayFrame {
+    /// Time (s).
+    pub t: f64,
+    /// `X_WBi`: each moving body's frame in world, `[x, y, z, qx, qy, qz, qw]` (m).
+    pub links: Vec<[f64; 7]>,
+    /// `X_WT`: the tool frame (centre of the pad's face) in world.
+    pub tool: [f64; 7],
+    /// The reference frame (the target tool pose) in world.
+    pub reference: [f64; 7],
+    /// Each surface's frame in world, in the order of [`ReplayScene::surfaces`].
+    pub surfaces: Vec<[f64; 7]>,
+    /// The pad points' world positions (m), indexed as [`ReplayPad::points_tool_m`].
+    pub pad_points_m: Vec<[f64; 3]>,
+    /// Each pad point's normal force magnitude (N); 0 when out of contact.
+    pub pad_forces_n: Vec<f64>,
+    /// The wrench the pad exerts on the surfaces `[Fx, Fy, Fz, Mx, My, Mz]`
+    /// (N, N m; tool axes, moment about the tool origin): the trace's columns.
+    pub wrench: [f64; 6],
+    /// Pad points in contact (of 35).
+    pub n_contact: usize,
+}
+
+/// Everything the page embeds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReplayData {
+    /// [`REPLAY_FORMAT`].
+    pub format: String,
+    /// The scene.
+    pub scene: ReplayScene,
+    /// The frames, in time order.
+    pub frames: Vec<ReplayFrame>,
+}
+
+fn round_to(v: f64, resolution: f64) -> f64 {
+    let r = (v / resolution).round() * resolution;
+    // Avoid "-0" in the JSON.
+    if r == 0.0 { 0.0 } else { r }
+}
+
+/// A pose as `[x, y, z, qx, qy, qz, qw]`, rounded to [`POSE_RESOLUTION_M`]
+/// and [`QUATERNION_RESOLUTION`], `qw >= 0`.
+pub fn pose7(x: &Pose) -> [f64; 7] {
+    let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(x.rotation));
+    let s = if q.w < 0.0 { -1.0 } else { 1.0 };
+    let p = x.translation;
+    let (rp, rq) = (POSE_RESOLUTION_M, QUATERNION_RESOLUTION);
+    [
+        round_to(p.x, rp),
+        round_to(p.y, rp),
+        round_to(p.z, rp),
+        round_to(s * q.i, rq),
+        round_to(s * q.j, rq),
+        round_to(s * q.k, rq),
+        round_to(s * q.w, rq),
+    ]
+}
+
+/// The pose of a `[x, y, z, qx, qy, qz, qw]` array (the quaternion is normalised).
+pub fn pose_from7(a: &[f64; 7]) -> Pose {
+    let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(a[6], a[3], a[4], a[5]));
+    Pose::new(
+        q.to_rotation_matrix().into_inner(),
+        Vec3::new(a[0], a[1], a[2]),
+    )
+}
+
+fn urdf_pose(p: &urdf_rs::Pose) -> Pose {
+    Pose::new(
+        rpy_to_rot(&Vec3::from(p.rpy.0)),
+        Vec3::from(p.xyz.0),
+    )
+}
+
+/// The arm's visuals from the URDF at `urdf_path`: each link's `<visual>`s,
+/// attached to the moving body (`body_links[i]` is body i's URDF link) or the
+/// root that the link hangs from through fixed joints. Mesh visuals are
+/// skipped (their files are not read).
+pub fn links_from_urdf(
+    urdf_path: &Path,
+    body_links: &[String],
+) -> Result<Vec<ReplayLink>, ReplayError> {
+    let err = |message: String| ReplayError::Urdf {
+        path: urdf_path.display().to_string(),
+        message,
+    };
+    let robot = urdf_rs::read_file(urdf_path).map_err(|e| err(e.to_string()))?;
+    // (body, X_body_link) of a link, following fixed joints up to a moving body or the root.
+    let attach = |name: &str| -> Result<(Option<usize>, Pose), ReplayError> {
+        let mut x = Pose::identity();
+        let mut link = name.to_string();
+        for _ in 0..=robot.joints.len() {
+            if let Some(i) = body_links.iter().position(|b| *b == link) {
+                return Ok((Some(i), x));
+            }
+            match robot.joints.iter().find(|j| j.child.link == link) {
+                None => return Ok((None, x)),
+                Some(j) if j.joint_type == urdf_rs::JointType::Fixed => {
+                    x = urdf_pose(&j.origin).compose(&x);
+                    link = j.parent.link.clone();
+                }
+                Some(j) => {
+                    return Err(err(format!(
+                        "link '{link}' hangs from moving joint '{}', which is not one of the model's bodies",
+                        j.name
+                    )));
+                }
+            }
+        }
+        Err(err(format!("the joints above link '{name}' form a loop")))
+    };
+    let mut links = Vec::new();
+    for link in &robot.links {
+        for visual in &link.visual {
+            let shape = match &visual.geometry {
+                urdf_rs::Geometry::Box { size } => ReplayShape::Box {
+                    half_extents_m: [size.0[0] / 2.0, size.0[1] / 2.0, size.0[2] / 2.0],
+                },
+                urdf_rs::Geometry::Cylinder { radius, length } => ReplayShape::Cylinder {
+                    radius_m: *radius,
+                    length_m: *length,
+                },
+                urdf_rs::Geometry::Capsule { radius, length } => ReplayShape::Capsule {
+                    radius_m: *radius,
+                    length_m: *length,
+                },
+                urdf_rs::Geometry::Sphere { radius } => ReplayShape::Sphere { radius_m: *radius },
+                urdf_rs::Geometry::Mesh { .. } => continue,
+            };
+            let (body, x_body_link) = attach(&link.name)?;
+            links.push(ReplayLink {
+                name: link.name.clone(),
+                body,
+                shape,
+                pose_in_body: pose7(&x_body_link.compose(&urdf_pose(&visual.origin))),
+            });
+        }
+    }
+    Ok(links)
+}
+
+/// A rotation whose z axis is the unit `normal` and whose x axis is `hint`
+/// made perpendicular to it (any perpendicular axis if `hint` is parallel).
+fn frame_from_normal(normal: &Vec3, hint: &Vec3) -> Mat3 {
+    let n = normal.normalize();
+    let mut x = hint - n * hint.dot(&n);
+    if x.norm() < 1e-9 {
+        let other = if n.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };
+        x = other - n * other.dot(&n);
+    }
+    let x = x.normalize();
+    let y = n.cross(&x);
+    Mat3::from_columns(&[x, y, n])
+}
+
+/// A surface the recorder poses and queries: its scene entry and its state.
+struct RecordedSurface {
+    wall: Wall,
+    /// The wall's frame rotation (z = outward normal, x along the task's x).
+    rotation: Mat3,
+}
+
+impl RecordedSurface {
+    fn pose(&self, t: f64) -> Pose {
+        Pose::new(self.rotation, self.wall.surface_point_w(t))
+    }
+}
+
+/// Keeps one [`ReplayFrame`] per display interval of a run.
+///
+/// Feed it every physics step with [`ReplayRecorder::observe`] (what the
+/// loop sees: the [`ArmSim`] at the step's state) or, from another loop,
+/// [`ReplayRecorder::record`]; it keeps the first step at or after each
+/// multiple of `1 / display_rate_hz`.
+pub struct ReplayRecorder<'a> {
+    scenario: &'a Scenario,
+    scene: ReplayScene,
+    surfaces: Vec<RecordedSurface>,
+    points_tool: [Vec3; N_PAD_POINTS],
+    interval_s: f64,
+    next: u64,
+    frames: Vec<ReplayFrame>,
+}
+
+impl<'a> ReplayRecorder<'a> {
+    /// A recorder for a run of `scenario` at `display_rate_hz` (Hz, > 0).
+    pub fn new(scenario: &'a Scenario, display_rate_hz: f64) -> Result<Self, ReplayError> {
+        let urdf = scenario
+            .file
+            .urdf
+            .clone()
+            .unwrap_or_else(|| "assets/rpy6.urdf".into());
+        let body_links: Vec<String> = scenario
+            .arm
+            .joints
+            .iter()
+            .map(|j| j.child_link.clone())
+            .collect();
+        let links = links_from_urdf(Path::new(&urdf), &body_links)?;
+        let wall = Wall::new(&scenario.wall)?;
+        let rotation = frame_from_normal(&wall.normal_w(), &(scenario.task_rotation * Vec3::x()));
+        let surfaces = vec![RecordedSurface { wall, rotation }];
+        let points_tool = pad_points_tool();
+        let file = &scenario.file;
+        let scene = ReplayScene {
+            scenario: scenario.name.clone(),
+            description: file.description.clone(),
+            duration_s: file.task.duration_s,
+            physics_dt_s: file.physics.dt,
+            display_rate_hz,
+            force_ref_n: file.task.force_n,
+            bodies: body_links,
+            links,
+            surfaces: vec![ReplaySurface {
+                name: "wall".into(),
+                shape: ReplayShape::Plane {
+                    size_m: [PLANE_DISPLAY_SIZE_M, PLANE_DISPLAY_SIZE_M],
+                },
+            }],
+            pad: ReplayPad {
+                width_m: PAD_WIDTH_M,
+                length_m: PAD_LENGTH_M,
+                points_tool_m: points_tool.iter().map(|p| [p.x, p.y, p.z]).collect(),
+            },
+        };
+        Ok(Self {
+            scenario,
+            scene,
+            surfaces,
+            points_tool,
+            interval_s: 1.0 / display_rate_hz,
+            next: 0,
+            frames: Vec::new(),
+        })
+    }
+
+    /// Whether a step at time `t` (s) would be kept.
+    pub fn wants(&self, t: f64) -> bool {
+        // 1e-9 s: steps at k * dt land on the display grid up to rounding.
+        t + 1e-9 >= self.next as f64 * self.interval_s
+    }
+
+    /// Takes one physics step's state: the simulation before it is stepped.
+    pub fn observe(&mut self, sim: &ArmSim) {
+        self.record(sim.time(), sim.poses(), sim.contact());
+    }
+
+    /// Takes one physics step's state at time `t` (s): the chain's frames
+    /// and the contact at that state. Keeps it if it is due.
+    pub fn record(&mut self, t: f64, poses: &ChainPoses<6>, contact: &ContactState) {
+        if !self.wants(t) {
+            return;
+        }
+        while self.wants(t) {
+            self.next += 1;
+        }
+        let tool = poses.tool;
+        let surface_poses: Vec<[f64; 7]> = self.surfaces.iter().map(|s| pose7(&s.pose(t))).collect();
+        let mut pad_points_m = Vec::with_capacity(N_PAD_POINTS);
+        let mut pad_forces_n = Vec::with_capacity(N_PAD_POINTS);
+        for (k, p_tool) in self.points_tool.iter().enumerate() {
+            let p = tool.transform_point(p_tool);
+            pad_points_m.push([
+                round_to(p.x, POINT_RESOLUTION_M),
+                round_to(p.y, POINT_RESOLUTION_M),
+                round_to(p.z, POINT_RESOLUTION_M),
+            ]);
+            // The normal part of the point's force: along each surface's
+            // normal there (friction is tangential to it).
+            let f = contact.point_forces_w[k];
+            let normal: f64 = self
+                .surfaces
+                .iter()
+                .filter_map(|s| s.wall.query(&p, t))
+                .map(|c| f.dot(&c.normal_w).max(0.0))
+                .sum();
+            pad_forces_n.push(round_to(normal, FORCE_RESOLUTION_N));
+        }
+        let w = contact.wrench_tool;
+        let r = FORCE_RESOLUTION_N;
+        self.frames.push(ReplayFrame {
+            t: round_to(t, TIME_RESOLUTION_S),
+            links: poses.bodies.iter().map(pose7).collect(),
+            tool: pose7(&tool),
+            reference: pose7(&self.scenario.target(t).pose),
+            surfaces: surface_poses,
+            pad_points_m,
+            pad_forces_n,
+            wrench: [
+                round_to(w.force.x, r),
+                round_to(w.force.y, r),
+                round_to(w.force.z, r),
+                round_to(w.moment.x, r),
+                round_to(w.moment.y, r),
+                round_to(w.moment.z, r),
+            ],
+            n_contact: contact.n_contact,
+        });
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &ReplayScene {
+        &self.scene
+    }
+
+    /// The frames kept so far.
+    pub fn frames(&self) -> &[ReplayFrame] {
+        &self.frames
+    }
+
+    /// The scene and the frames.
+    pub fn finish(self) -> (ReplayScene, Vec<ReplayFrame>) {
+        (self.scene, self.frames)
+    }
+}
+
+/// three.js's minified module build as a plain script: its closing
+/// `export{a as B,...}` becomes `const THREE=(()=>{...;return{B:a,...}})();`.
+fn three_as_script(src: &str) -> Result<String, ReplayError> {
+    let start = src
+        .rfind("export{")
+        .ok_or(ReplayError::Vendor("no closing export{...} in three.module.min.js"))?;
+    let list = src[start + "export{".len()..]
+        .trim_end()
+        .strip_suffix("};")
+        .ok_or(ReplayError::Vendor("three.module.min.js does not end in export{...};"))?;
+    let body = &src[..start];
+    if body.contains("import{") || body.contains("from\"./") {
+        return Err(ReplayError::Vendor("three.module.min.js imports other modules"));
+    }
+    let mut entries = Vec::new();
+    for item in list.split(',') {
+        let item = item.trim();
+        let (local, exported) = item.split_once(" as ").unwrap_or((item, item));
+        entries.push(format!("{}:{}", exported.trim(), local.trim()));
+    }
+    Ok(format!(
+        "const THREE=(()=>{{{body}\nreturn{{{}}};}})();",
+        entries.join(",")
+    ))
+}
+
+/// The orbit-controls add-on as a plain script: its `import {...} from 'three'`
+/// reads the names from `THREE`, its `export { OrbitControls }` is dropped.
+fn orbit_controls_as_script(src: &str) -> Result<String, ReplayError> {
+    let start = src
+        .find("import {")
+        .ok_or(ReplayError::Vendor("no import in OrbitControls.js"))?;
+    let end_marker = "} from 'three';";
+    let end = src
+        .find(end_marker)
+        .ok_or(ReplayError::Vendor("OrbitControls.js does not import from 'three'"))?;
+    let names = &src[start + "import {".len()..end];
+    let rest = &src[end + end_marker.len()..];
+    let export = "export { OrbitControls };";
+    if !rest.contains(export) {
+        return Err(ReplayError::Vendor("OrbitControls.js does not export OrbitControls"));
+    }
+    let rest = rest.replace(export, "");
+    Ok(format!(
+        "const {{ OrbitControls }} = (() => {{\nconst {{{names}}} = THREE;\n{rest}\nreturn {{ OrbitControls }};\n}})();"
+    ))
+}
+
+/// The data as JSON safe inside a `<script>` element (`</` is written `<\/`).
+fn data_json(data: &ReplayData) -> String {
+    serde_json::to_string(data)
+        .expect("replay data serialise")
+        .replace("</", "<\\/")
+}
+
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// The page for `scene` and `frames`.
+pub fn html(scene: &ReplayScene, frames: &[ReplayFrame]) -> Result<String, ReplayError> {
+    let data = ReplayData {
+        format: REPLAY_FORMAT.into(),
+        scene: scene.clone(),
+        frames: frames.to_vec(),
+    };
+    let three = three_as_script(THREE_JS)?;
+    let orbit = orbit_controls_as_script(ORBIT_CONTROLS_JS)?;
+    // Placeholders are replaced in one pass from the template's side, so
+    // nothing in the library or the data is ever taken for one.
+    let mut out = String::with_capacity(three.len() + orbit.len() + TEMPLATE.len() + (1 << 16));
+    let mut rest = TEMPLATE;
+    while let Some(i) = rest.find("@@") {
+        out.push_str(&rest[..i]);
+        let after = &rest[i + 2..];
+        let j = after
+            .find("@@")
+            .ok_or(ReplayError::Vendor("unclosed @@ placeholder in replay.html"))?;
+        match &after[..j] {
+            "TITLE" => out.push_str(&html_escape(&format!("dynimp replay: {}", scene.scenario))),
+            "THREE" => out.push_str(&three),
+            "ORBIT_CONTROLS" => out.push_str(&orbit),
+            "DATA" => out.push_str(&data_json(&data)),
+            _ => return Err(ReplayError::Vendor("unknown @@ placeholder in replay.html")),
+        }
+        rest = &after[j + 2..];
+    }
+    out.push_str(rest);
+    Ok(out)
+}
+
+/// Writes the page for `scene` and `frames` to `path`.
+pub fn write_html(path: &Path, scene: &ReplayScene, frames: &[ReplayFrame]) -> std::io::Result<()> {
+    let page = html(scene, frames).map_err(std::io::Error::other)?;
+    std::fs::write(path, page)
+}
+
+/// What [`replay_run_dir`] wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WrittenReplay {
+    /// The scenario's name (the run folder's name).
+    pub scenario: String,
+    /// Frames in the page.
+    pub frames: usize,
+    /// Size of the page (bytes).
+    pub bytes: u64,
+}
+
+/// Writes the replay of the run in `run_dir` to `page`: re-runs the
+/// folder's `scenario.resolved.toml` (runs are deterministic, so the re-run
+/// is the run) with a [`ReplayRecorder`].
+pub fn replay_run_dir(run_dir: &Path, page: &Path) -> Result<WrittenReplay, ReplayError> {
+    let mut scenario = Scenario::load(&run_dir.join("scenario.resolved.toml"))?;
+    if let Some(name) = run_dir.canonicalize()?.file_name() {
+        scenario.name = name.to_string_lossy().into_owned();
+    }
+    let mut recorder = ReplayRecorder::new(&scenario, DISPLAY_RATE_HZ)?;
+    crate::sim::run_observed(
+        &scenario,
+        &crate::sim::RunOptions::default(),
+        &mut |s| recorder.observe(s),
+    )?;
+    let (scene, frames) = recorder.finish();
+    write_html(page, &scene, &frames)?;
+    Ok(WrittenReplay {
+        scenario: scene.scenario,
+        frames: frames.len(),
+        bytes: std::fs::metadata(page)?.len(),
+    })
+}
+
+/// The data embedded in a page written by [`html`].
+pub fn read_html_data(page: &str) -> Result<ReplayData, ReplayError> {
+    let open = format!("<script type=\"application/json\" id=\"{DATA_ELEMENT_ID}\">");
+    let start = page
+        .find(&open)
+        .ok_or_else(|| ReplayError::Data(format!("no {open}")))?
+        + open.len();
+    let len = page[start..]
+        .find("</script>")
+        .ok_or_else(|| ReplayError::Data("the data element is not closed".into()))?;
+    let data: ReplayData = serde_json::from_str(&page[start..start + len])
+        .map_err(|e| ReplayError::Data(e.to_string()))?;
+    if data.format != REPLAY_FORMAT {
+        return Err(ReplayError::Data(format!(
+            "format '{}', expected '{REPLAY_FORMAT}'",
+            data.format
+        )));
+    }
+    Ok(data)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_vendored_library_becomes_plain_scripts() {
+        let three = three_as_script(THREE_JS).unwrap();
+        assert!(three.starts_with("const THREE=(()=>{"));
+        assert!(three.contains("WebGLRenderer:"));
+        let orbit = orbit_controls_as_script(ORBIT_CONTROLS_JS).unwrap();
+        assert!(!orbit.contains("from 'three'"));
+        assert!(!orbit.contains("export {"));
+    }
+
+    #[test]
+    fn poses_round_trip_through_seven_numbers() {
+        let x = Pose::new(
+            crate::math::exp_so3(&Vec3::new(0.3, -1.2, 2.9)),
+            Vec3::new(0.1, -0.2, 0.3),
+        );
+        let y = pose_from7(&pose7(&x));
+        assert!((x.translation - y.translation).norm() < 1e-9);
+        assert!((x.rotation - y.rotation).norm() < 1e-9);
+    }
+}
