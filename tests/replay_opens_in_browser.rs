@@ -46,7 +46,10 @@ fn chromium() -> Result<PathBuf, String> {
             return Ok(PathBuf::from(p));
         }
     }
-    Err("no Chromium at /usr/bin/chromium (apt-get install chromium) and DYNIMP_CHROMIUM unset".into())
+    Err(
+        "no Chromium at /usr/bin/chromium (apt-get install chromium) and DYNIMP_CHROMIUM unset"
+            .into(),
+    )
 }
 
 struct Shot {
@@ -115,7 +118,11 @@ fn screenshot(browser: &Path, page: &Path, t: f64, png: &Path) -> Shot {
     let mut reader = decoder.read_info().unwrap();
     let mut buf = vec![0; reader.output_buffer_size()];
     let info = reader.next_frame(&mut buf).unwrap();
-    assert_eq!((info.width, info.height), (WIDTH, HEIGHT), "screenshot size");
+    assert_eq!(
+        (info.width, info.height),
+        (WIDTH, HEIGHT),
+        "screenshot size"
+    );
     let pixels = match info.color_type {
         png::ColorType::Rgba => buf[..info.buffer_size()].to_vec(),
         png::ColorType::Rgb => buf[..info.buffer_size()]
@@ -186,13 +193,20 @@ fn replays_open_in_headless_chromium() {
             .collect();
         for (shot, t) in shots.iter().zip([0.1, 0.7]) {
             let drawn = non_background_fraction(shot);
-            assert!(drawn > 0.05, "{scenario} at t = {t}: blank ({drawn:.3} drawn)");
+            assert!(
+                drawn > 0.05,
+                "{scenario} at t = {t}: blank ({drawn:.3} drawn)"
+            );
             let wall = wall_fraction(shot);
             assert!(
                 wall >= WALL_FRACTION,
                 "{scenario} at t = {t}: only {wall:.2} of {WALL_REGION:?} has the wall's colour"
             );
-            assert!(shot.console.iter().any(|l| l.contains(&format!("t={t:.4}"))));
+            assert!(
+                shot.console
+                    .iter()
+                    .any(|l| l.contains(&format!("t={t:.4}")))
+            );
         }
         let changed = shots[0]
             .pixels

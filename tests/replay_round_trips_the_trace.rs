@@ -59,7 +59,13 @@ fn embedded_poses_equal_the_fk_of_the_trace() {
     let base = temp("roundtrip");
     let run = base.join("wipe_dynamic");
     dynimp(
-        &["run", "scenarios/wipe_dynamic.toml", "--quiet", "--no-plots", "--out"],
+        &[
+            "run",
+            "scenarios/wipe_dynamic.toml",
+            "--quiet",
+            "--no-plots",
+            "--out",
+        ],
         &run,
     );
     let (page, data) = read_page(&run.join("replay.html"));
@@ -85,20 +91,40 @@ fn embedded_poses_equal_the_fk_of_the_trace() {
     for frame in &data.frames {
         let step = (frame.t / dt).round() as usize;
         let row = &rows[step];
-        assert!((row[t_col] - frame.t).abs() < 1e-9, "t {} vs {}", row[t_col], frame.t);
+        assert!(
+            (row[t_col] - frame.t).abs() < 1e-9,
+            "t {} vs {}",
+            row[t_col],
+            frame.t
+        );
         let q = JointVec::<6>::from_column_slice(&row[q_col..q_col + 6]);
         let fk = forward_kinematics(&arm, &q);
-        let pairs = fk.bodies.iter().zip(&frame.links).chain([(&fk.tool, &frame.tool)]);
+        let pairs = fk
+            .bodies
+            .iter()
+            .zip(&frame.links)
+            .chain([(&fk.tool, &frame.tool)]);
         for (want, got) in pairs {
             let got = pose_from7(got);
             worst.0 = worst.0.max((want.translation - got.translation).amax());
             worst.1 = worst.1.max((want.rotation - got.rotation).amax());
         }
         // The readout's numbers are the trace's (rounded to 1e-4 N).
-        assert!((frame.wrench[1] - row[fy_col]).abs() <= 0.6e-4, "Fy at t = {}", frame.t);
-        assert_eq!(frame.n_contact as f64, row[n_col], "n_contact at t = {}", frame.t);
+        assert!(
+            (frame.wrench[1] - row[fy_col]).abs() <= 0.6e-4,
+            "Fy at t = {}",
+            frame.t
+        );
+        assert_eq!(
+            frame.n_contact as f64, row[n_col],
+            "n_contact at t = {}",
+            frame.t
+        );
         let in_contact = frame.pad_forces_n.iter().filter(|&&f| f > 0.0).count();
-        assert!(in_contact <= frame.n_contact, "forces on points out of contact");
+        assert!(
+            in_contact <= frame.n_contact,
+            "forces on points out of contact"
+        );
         assert_eq!(frame.pad_points_m.len(), 35);
         assert_eq!(frame.surfaces.len(), scene.surfaces.len());
     }
@@ -165,6 +191,9 @@ fn embedded_poses_equal_the_fk_of_the_trace() {
         &bare,
     );
     assert!(bare.join("trace.csv").is_file());
-    assert!(!bare.join("replay.html").exists(), "--no-replay wrote replay.html");
+    assert!(
+        !bare.join("replay.html").exists(),
+        "--no-replay wrote replay.html"
+    );
     let _ = std::fs::remove_dir_all(&base);
 }

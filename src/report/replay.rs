@@ -280,10 +280,7 @@ pub fn pose_from7(a: &[f64; 7]) -> Pose {
 }
 
 fn urdf_pose(p: &urdf_rs::Pose) -> Pose {
-    Pose::new(
-        rpy_to_rot(&Vec3::from(p.rpy.0)),
-        Vec3::from(p.xyz.0),
-    )
+    Pose::new(rpy_to_rot(&Vec3::from(p.rpy.0)), Vec3::from(p.xyz.0))
 }
 
 /// The arm's visuals from the URDF at `urdf_path`: each link's `<visual>`s,
@@ -359,7 +356,11 @@ fn frame_from_normal(normal: &Vec3, hint: &Vec3) -> Mat3 {
     let n = normal.normalize();
     let mut x = hint - n * hint.dot(&n);
     if x.norm() < 1e-9 {
-        let other = if n.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };
+        let other = if n.x.abs() < 0.9 {
+            Vec3::x()
+        } else {
+            Vec3::y()
+        };
         x = other - n * other.dot(&n);
     }
     let x = x.normalize();
@@ -469,7 +470,8 @@ impl<'a> ReplayRecorder<'a> {
             self.next += 1;
         }
         let tool = poses.tool;
-        let surface_poses: Vec<[f64; 7]> = self.surfaces.iter().map(|s| pose7(&s.pose(t))).collect();
+        let surface_poses: Vec<[f64; 7]> =
+            self.surfaces.iter().map(|s| pose7(&s.pose(t))).collect();
         let mut pad_points_m = Vec::with_capacity(N_PAD_POINTS);
         let mut pad_forces_n = Vec::with_capacity(N_PAD_POINTS);
         for (k, p_tool) in self.points_tool.iter().enumerate() {
@@ -531,16 +533,20 @@ impl<'a> ReplayRecorder<'a> {
 /// three.js's minified module build as a plain script: its closing
 /// `export{a as B,...}` becomes `const THREE=(()=>{...;return{B:a,...}})();`.
 fn three_as_script(src: &str) -> Result<String, ReplayError> {
-    let start = src
-        .rfind("export{")
-        .ok_or(ReplayError::Vendor("no closing export{...} in three.module.min.js"))?;
+    let start = src.rfind("export{").ok_or(ReplayError::Vendor(
+        "no closing export{...} in three.module.min.js",
+    ))?;
     let list = src[start + "export{".len()..]
         .trim_end()
         .strip_suffix("};")
-        .ok_or(ReplayError::Vendor("three.module.min.js does not end in export{...};"))?;
+        .ok_or(ReplayError::Vendor(
+            "three.module.min.js does not end in export{...};",
+        ))?;
     let body = &src[..start];
     if body.contains("import{") || body.contains("from\"./") {
-        return Err(ReplayError::Vendor("three.module.min.js imports other modules"));
+        return Err(ReplayError::Vendor(
+            "three.module.min.js imports other modules",
+        ));
     }
     let mut entries = Vec::new();
     for item in list.split(',') {
@@ -561,14 +567,16 @@ fn orbit_controls_as_script(src: &str) -> Result<String, ReplayError> {
         .find("import {")
         .ok_or(ReplayError::Vendor("no import in OrbitControls.js"))?;
     let end_marker = "} from 'three';";
-    let end = src
-        .find(end_marker)
-        .ok_or(ReplayError::Vendor("OrbitControls.js does not import from 'three'"))?;
+    let end = src.find(end_marker).ok_or(ReplayError::Vendor(
+        "OrbitControls.js does not import from 'three'",
+    ))?;
     let names = &src[start + "import {".len()..end];
     let rest = &src[end + end_marker.len()..];
     let export = "export { OrbitControls };";
     if !rest.contains(export) {
-        return Err(ReplayError::Vendor("OrbitControls.js does not export OrbitControls"));
+        return Err(ReplayError::Vendor(
+            "OrbitControls.js does not export OrbitControls",
+        ));
     }
     let rest = rest.replace(export, "");
     Ok(format!(
@@ -606,9 +614,9 @@ pub fn html(scene: &ReplayScene, frames: &[ReplayFrame]) -> Result<String, Repla
     while let Some(i) = rest.find("@@") {
         out.push_str(&rest[..i]);
         let after = &rest[i + 2..];
-        let j = after
-            .find("@@")
-            .ok_or(ReplayError::Vendor("unclosed @@ placeholder in replay.html"))?;
+        let j = after.find("@@").ok_or(ReplayError::Vendor(
+            "unclosed @@ placeholder in replay.html",
+        ))?;
         match &after[..j] {
             "TITLE" => out.push_str(&html_escape(&format!("dynimp replay: {}", scene.scenario))),
             "THREE" => out.push_str(&three),
@@ -648,11 +656,9 @@ pub fn replay_run_dir(run_dir: &Path, page: &Path) -> Result<WrittenReplay, Repl
         scenario.name = name.to_string_lossy().into_owned();
     }
     let mut recorder = ReplayRecorder::new(&scenario, DISPLAY_RATE_HZ)?;
-    crate::sim::run_observed(
-        &scenario,
-        &crate::sim::RunOptions::default(),
-        &mut |s| recorder.observe(s),
-    )?;
+    crate::sim::run_observed(&scenario, &crate::sim::RunOptions::default(), &mut |s| {
+        recorder.observe(s)
+    })?;
     let (scene, frames) = recorder.finish();
     write_html(page, &scene, &frames)?;
     Ok(WrittenReplay {
