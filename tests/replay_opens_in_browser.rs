@@ -30,8 +30,8 @@ const COLOUR_TOLERANCE: i32 = 12;
 
 /// A region (x0, y0, x1, y1 in px) of the default 3D view where the wall,
 /// and neither the arm nor a panel, is in every screenshot: right of the
-/// arm, below the layer panel.
-const WALL_REGION: (u32, u32, u32, u32) = (800, 300, 840, 340);
+/// arm, above the pad, for both the nominal and the tilted wall.
+const WALL_REGION: (u32, u32, u32, u32) = (600, 230, 640, 270);
 
 /// Fraction of the wall region's pixels that must have the wall's colour.
 const WALL_FRACTION: f64 = 0.9;

@@ -652,8 +652,19 @@ pub struct WrittenReplay {
 /// is the run) with a [`ReplayRecorder`].
 pub fn replay_run_dir(run_dir: &Path, page: &Path) -> Result<WrittenReplay, ReplayError> {
     let mut scenario = Scenario::load(&run_dir.join("scenario.resolved.toml"))?;
-    if let Some(name) = run_dir.canonicalize()?.file_name() {
-        scenario.name = name.to_string_lossy().into_owned();
+    // The run's own name (summary.json's `scenario`), else the folder's.
+    let summary = std::fs::read_to_string(run_dir.join("summary.json")).ok();
+    let named = summary
+        .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
+        .and_then(|v| v["scenario"].as_str().map(String::from));
+    if let Some(name) = named.or_else(|| {
+        run_dir
+            .canonicalize()
+            .ok()?
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+    }) {
+        scenario.name = name;
     }
     let mut recorder = ReplayRecorder::new(&scenario, DISPLAY_RATE_HZ)?;
     crate::sim::run_observed(&scenario, &crate::sim::RunOptions::default(), &mut |s| {
