@@ -13,7 +13,7 @@
 //! Without a browser the test is skipped with a message, except under
 //! `CI=true`, where it fails. `DYNIMP_UPDATE_DOCS=1` also writes
 //! `docs/replay_tilted_wall_30.png`, the tilted wall's replay at its first
-//! contact (the README's picture).
+//! frame in contact (the README's picture).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -220,10 +220,15 @@ fn replays_open_in_headless_chromium() {
         );
         if scenario == "tilted_wall_30" && std::env::var("DYNIMP_UPDATE_DOCS").as_deref() == Ok("1")
         {
-            let summary: serde_json::Value =
-                serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+            // The first frame in contact (the page shows the nearer frame's contact).
+            let data =
+                dynimp::report::replay::read_html_data(&std::fs::read_to_string(&page).unwrap())
                     .unwrap();
-            let contact = summary["first_contact_s"].as_f64().unwrap_or(0.0);
+            let contact = data
+                .frames
+                .iter()
+                .find(|f| f.n_contact > 0)
+                .map_or(0.0, |f| f.t);
             let docs = root.join("docs/replay_tilted_wall_30.png");
             screenshot(&browser, &page, contact, &docs);
             eprintln!("wrote {} (t = {contact} s)", docs.display());
