@@ -11,6 +11,7 @@ pub mod batch;
 pub mod compare;
 pub mod figures;
 pub mod plot;
+pub mod replay;
 pub mod reproduce;
 
 use std::fs;

@@ -243,6 +243,16 @@ pub fn build(scenario: &Scenario) -> Result<Simulation, PhysicsError> {
 
 /// Runs a validated scenario to its end, with the trace and metrics recorders.
 pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, PhysicsError> {
+    run_with(scenario, options, &mut [])
+}
+
+/// [`run`], with `extra` recorders watching the loop beside the trace and
+/// the metrics (a viewer's recording, for example).
+pub fn run_with(
+    scenario: &Scenario,
+    options: &RunOptions,
+    extra: &mut [&mut dyn Recorder],
+) -> Result<RunOutput, PhysicsError> {
     let mut sim = build(scenario)?;
     let dt = scenario.file.physics.dt;
     let steps = (scenario.file.task.duration_s / dt).round() as u64;
@@ -251,16 +261,19 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, Physi
     let progress_every = (steps / 50).max(1);
 
     let started = Instant::now();
+    let mut recorders: Vec<&mut dyn Recorder> = vec![&mut trace, &mut metrics];
+    recorders.extend(extra.iter_mut().map(|r| &mut **r as &mut dyn Recorder));
     for step in 0..steps {
-        sim.step(&mut [&mut trace, &mut metrics])?;
+        sim.step(&mut recorders)?;
         if let Some(progress) = options.progress
             && step % progress_every == 0
         {
             progress(step as f64 / steps as f64);
         }
     }
-    sim.observe(&mut [&mut trace, &mut metrics]);
+    sim.observe(&mut recorders);
     let wall_time_s = started.elapsed().as_secs_f64();
+    drop(recorders);
 
     let summary = metrics.finish(&sim, scenario, wall_time_s);
     Ok(RunOutput {
