@@ -113,16 +113,22 @@ impl Scenario {
             value: file_name.clone(),
             message: e.to_string(),
         })?;
-        let file = parse(&text).map_err(|(key, value, message)| ScenarioError {
-            file: file_name.clone(),
-            key,
-            value,
-            message,
-        })?;
         let name = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "scenario".into());
+        Self::from_text(&text, name, path)
+    }
+
+    /// Parses and validates scenario TOML `text` as if read from `path`
+    /// (relative paths resolve against it), named `name`.
+    pub fn from_text(text: &str, name: String, path: &Path) -> Result<Scenario, ScenarioError> {
+        let file = parse(text).map_err(|(key, value, message)| ScenarioError {
+            file: path.display().to_string(),
+            key,
+            value,
+            message,
+        })?;
         Self::from_file(file, name, path)
     }
 
