@@ -183,6 +183,7 @@ pub fn init_text(file_name: &str, from: &str) -> Result<String, ScenarioError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scenario::ScenarioFile;
 
     #[test]
     fn every_shipped_scenario_is_built_in_under_its_path() {
