@@ -13,6 +13,7 @@
 pub mod contact;
 pub mod material;
 pub mod pad;
+pub mod primitive;
 pub mod sensor;
 pub mod surface;
 pub mod wall;
@@ -21,6 +22,7 @@ mod world;
 pub use contact::ContactState;
 pub use material::{ContactMaterial, FrictionParams, PointLaw};
 pub use pad::{N_PAD_POINTS, Pad, pad_points_tool};
+pub use primitive::{PrimitiveShape, PrimitiveSurface, Side};
 pub use sensor::SensorParams;
 pub use surface::{SignedDistance, Surface, SurfaceContact};
 pub use wall::{Wall, WallMotion, WallParams};

@@ -1,0 +1,234 @@
+//! Closed primitive surfaces the pad can touch or wipe: sphere, box,
+//! cylinder and capsule, each backed by its parry shape, placed by a pose,
+//! optionally moving along a direction like the paper's vibrating wall, and
+//! touched from outside (a ball, a post) or from inside (a bowl, a pipe).
+//!
+//! The signed distance is parry's point projection: outside, the distance
+//! to the projected point along `p - proj`; inside, minus the distance to
+//! the nearest boundary point, the normal pointing from `p` to it. With
+//! `side = inside` the solid is the complement: distance and normal flip.
+
+use rapier3d_f64::parry::query::PointQuery;
+use rapier3d_f64::parry::shape::{Ball, Capsule, Cuboid, Cylinder};
+use serde::{Deserialize, Serialize};
+
+use super::material::ContactMaterial;
+use super::surface::{SignedDistance, Surface};
+use super::wall::WallMotion;
+use super::{from_glam, to_glam};
+use crate::math::{Mat3, Pose, Vec3, rot_x};
+use crate::params::{ParamError, check_finite, check_positive, check_vector};
+
+/// Distance (m) below which a point counts as on the surface, where the
+/// projection gives no direction and the normal is taken from the gradient
+/// of the distance instead.
+const ON_SURFACE_M: f64 = 1e-12;
+/// Step (m) of the central differences of that gradient.
+const GRADIENT_STEP_M: f64 = 1e-7;
+
+/// A primitive's shape in its own frame S. Cylinders and capsules run along
+/// S's z axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "shape", rename_all = "lowercase", deny_unknown_fields)]
+pub enum PrimitiveShape {
+    /// A ball of radius `radius_m` (m) about S's origin.
+    Sphere {
+        /// Radius (m).
+        radius_m: f64,
+    },
+    /// A box with half extents `half_extents_m` (m) along S's axes.
+    Box {
+        /// Half extents (m).
+        half_extents_m: [f64; 3],
+    },
+    /// A solid cylinder of radius `radius_m` and half height `half_height_m` along S's z.
+    Cylinder {
+        /// Radius (m).
+        radius_m: f64,
+        /// Half height (m).
+        half_height_m: f64,
+    },
+    /// A capsule: the segment of half length `half_height_m` along S's z, swept by `radius_m`.
+    Capsule {
+        /// Radius (m).
+        radius_m: f64,
+        /// Half length of the core segment (m).
+        half_height_m: f64,
+    },
+}
+
+/// Which side of a closed surface is the solid the pad touches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    /// The shape is solid; the pad touches it from outside (a ball, a post).
+    #[default]
+    Outside,
+    /// The shape is a cavity in a solid; the pad works inside it (a bowl, a pipe).
+    Inside,
+}
+
+/// The parry shape of a primitive, in parry's own axes (cylinders along y).
+#[derive(Debug, Clone)]
+enum ParryShape {
+    Ball(Ball),
+    Cuboid(Cuboid),
+    Cylinder(Cylinder),
+    Capsule(Capsule),
+}
+
+impl ParryShape {
+    fn project(&self, p: Vec3) -> (Vec3, bool) {
+        let pt = to_glam(&p);
+        let proj = match self {
+            ParryShape::Ball(s) => s.project_local_point(pt, false),
+            ParryShape::Cuboid(s) => s.project_local_point(pt, false),
+            ParryShape::Cylinder(s) => s.project_local_point(pt, false),
+            ParryShape::Capsule(s) => s.project_local_point(pt, false),
+        };
+        (from_glam(proj.point), proj.is_inside)
+    }
+}
+
+/// A validated primitive surface.
+#[derive(Debug, Clone)]
+pub struct PrimitiveSurface {
+    name: String,
+    shape: ParryShape,
+    /// `X_WS` at rest (t = 0).
+    pose0: Pose,
+    /// Rotation from parry's axes to S (parry's cylinder axis y to S's z).
+    r_s_parry: Mat3,
+    side: Side,
+    motion: WallMotion,
+    /// Unit direction of the motion (world axes).
+    direction_w: Vec3,
+    material: ContactMaterial,
+}
+
+impl PrimitiveSurface {
+    /// A primitive named `name` with frame `X_WS = pose0` at rest, moving by
+    /// `motion` along `direction_w` (world; normalised, must not be zero
+    /// when the motion is not static), touched from `side`. Keys in errors
+    /// are relative to the surface's table.
+    pub fn new(
+        name: &str,
+        shape: PrimitiveShape,
+        pose0: Pose,
+        side: Side,
+        motion: WallMotion,
+        direction_w: [f64; 3],
+        material: ContactMaterial,
+    ) -> Result<Self, ParamError> {
+        let (shape, r_s_parry) = match shape {
+            PrimitiveShape::Sphere { radius_m } => (
+                ParryShape::Ball(Ball::new(check_positive("radius_m", radius_m)?)),
+                Mat3::identity(),
+            ),
+            PrimitiveShape::Box { half_extents_m } => {
+                for (i, &h) in half_extents_m.iter().enumerate() {
+                    check_positive(&format!("half_extents_m[{i}]"), h)?;
+                }
+                (
+                    ParryShape::Cuboid(Cuboid::new(to_glam(&Vec3::from(half_extents_m)))),
+                    Mat3::identity(),
+                )
+            }
+            PrimitiveShape::Cylinder {
+                radius_m,
+                half_height_m,
+            } => (
+                ParryShape::Cylinder(Cylinder::new(
+                    check_positive("half_height_m", half_height_m)?,
+                    check_positive("radius_m", radius_m)?,
+                )),
+                // Parry's cylinder runs along its y: a quarter turn about x puts it on S's z.
+                rot_x(std::f64::consts::FRAC_PI_2),
+            ),
+            PrimitiveShape::Capsule {
+                radius_m,
+                half_height_m,
+            } => (
+                ParryShape::Capsule(Capsule::new_z(
+                    check_positive("half_height_m", half_height_m)?,
+                    check_positive("radius_m", radius_m)?,
+                )),
+                Mat3::identity(),
+            ),
+        };
+        check_finite("motion.amplitude_m", motion.amplitude_m)?;
+        check_finite("motion.frequency_hz", motion.frequency_hz)?;
+        check_finite("motion.phase_rad", motion.phase_rad)?;
+        let direction_w = if motion.amplitude_m == 0.0 {
+            Vec3::zeros()
+        } else {
+            check_vector("motion.direction", direction_w, true)?.normalize()
+        };
+        Ok(Self {
+            name: name.to_string(),
+            shape,
+            pose0,
+            r_s_parry,
+            side,
+            motion,
+            direction_w,
+            material,
+        })
+    }
+
+    /// Signed distance of `p_s` (m, frame S) from the shape, and the outward
+    /// unit normal (frame S), before the side is applied.
+    fn solid_distance(&self, p_s: &Vec3) -> (f64, Vec3) {
+        let p = self.r_s_parry.transpose() * p_s;
+        let (proj, inside) = self.shape.project(p);
+        let d = p - proj;
+        let dist = d.norm();
+        if dist > ON_SURFACE_M {
+            let n = if inside { -d / dist } else { d / dist };
+            return (if inside { -dist } else { dist }, self.r_s_parry * n);
+        }
+        // On the surface: the gradient of the unsigned distance off it.
+        let h = GRADIENT_STEP_M;
+        let unsigned = |q: Vec3| (q - self.shape.project(q).0).norm();
+        let grad = Vec3::from_fn(|i, _| {
+            let e = Vec3::ith(i, h);
+            unsigned(p + e) - unsigned(p - e)
+        });
+        let n = grad.try_normalize(0.0).unwrap_or_else(Vec3::z);
+        (0.0, self.r_s_parry * n)
+    }
+}
+
+impl Surface for PrimitiveSurface {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn signed_distance(&self, p_w: &Vec3, t: f64) -> SignedDistance {
+        let x_ws = self.pose(t);
+        let p_s = x_ws.rotation.transpose() * (p_w - x_ws.translation);
+        let (mut distance_m, mut n_s) = self.solid_distance(&p_s);
+        if self.side == Side::Inside {
+            distance_m = -distance_m;
+            n_s = -n_s;
+        }
+        let normal_w = x_ws.rotation * n_s;
+        SignedDistance {
+            distance_m,
+            closest_w: p_w - normal_w * distance_m,
+            normal_w,
+            velocity_w: self.direction_w * self.motion.rate_m_per_s(t),
+        }
+    }
+
+    fn pose(&self, t: f64) -> Pose {
+        Pose::new(
+            self.pose0.rotation,
+            self.pose0.translation + self.direction_w * self.motion.displacement_m(t),
+        )
+    }
+
+    fn material(&self) -> &ContactMaterial {
+        &self.material
+    }
+}
