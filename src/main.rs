@@ -20,6 +20,7 @@ use dynimp::metrics::Channel;
 use dynimp::model::{Arm, JointVec};
 use dynimp::report::reproduce::{self, Case, PAPER_CASES, ReproduceOptions};
 use dynimp::report::{self, Provenance, RunFiles, compare};
+use dynimp::scenario::{Override, Scenario};
 use dynimp::sim::{self, RunOptions};
 
 #[derive(Parser)]
@@ -52,6 +53,10 @@ enum Command {
         /// Do not write the figures (position, posture, force, moment, impedance .svg).
         #[arg(long)]
         no_plots: bool,
+        /// Override a scenario key: `KEY=VALUE`, VALUE is TOML (repeatable), e.g.
+        /// `--set wall.stiffness_n_per_m=2e5 --set 'task.force_n=[0,20,0]'`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<Override>,
     },
     /// Run two scenarios and compare them: overlaid figures, a metric table (A, B, B/A).
     Compare {
@@ -65,6 +70,10 @@ enum Command {
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
+        /// Override a key of both scenarios: `KEY=VALUE`, VALUE is TOML (repeatable), e.g.
+        /// `--set wall.stiffness_n_per_m=2e5 --set 'task.force_n=[0,20,0]'`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<Override>,
     },
     /// Run every paper case with every impedance mode and write the reproduction report.
     Reproduce {
@@ -77,6 +86,10 @@ enum Command {
         /// Folder of the paper's scenario files (`<case>.toml`); default the built-ins.
         #[arg(long)]
         scenarios: Option<PathBuf>,
+        /// Override a key of every case's scenario: `KEY=VALUE`, VALUE is TOML (repeatable), e.g.
+        /// `--set wall.stiffness_n_per_m=2e5 --set 'task.force_n=[0,20,0]'`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<Override>,
     },
     /// List the built-in scenarios with their descriptions, or print one.
     Scenarios {
@@ -204,13 +217,21 @@ fn main() -> ExitCode {
             quiet,
             trace_every,
             no_plots,
-        } => cmd_run(&scenario, out, quiet, trace_every, no_plots),
-        Command::Compare { a, b, out, quiet } => cmd_compare(&a, &b, out, quiet),
+            set,
+        } => cmd_run(&scenario, &set, out, quiet, trace_every, no_plots),
+        Command::Compare {
+            a,
+            b,
+            out,
+            quiet,
+            set,
+        } => cmd_compare(&a, &b, &set, out, quiet),
         Command::Reproduce {
             out,
             quiet,
             scenarios,
-        } => cmd_reproduce(scenarios, out, quiet),
+            set,
+        } => cmd_reproduce(scenarios, &set, out, quiet),
         Command::Scenarios { action } => cmd_scenarios(action),
         Command::Init { file, from } => cmd_init(&file, &from),
         Command::Completions { shell } => cmd_completions(shell),
@@ -407,27 +428,41 @@ fn cmd_ik(
     Ok(())
 }
 
-/// A progress bar on stderr when it is a terminal and output is not quiet.
-fn progress_bar(quiet: bool, label: &str) -> Option<impl Fn(f64) + '_> {
-    use std::io::{IsTerminal, Write};
+/// A progress bar (`indicatif`) on stderr when it is a terminal and output
+/// is not quiet.
+fn progress_bar(quiet: bool, label: &str) -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
     if quiet || !std::io::stderr().is_terminal() {
         return None;
     }
-    Some(move |f: f64| {
-        let width = 40;
-        let done = ((f * width as f64) as usize).min(width);
-        eprint!(
-            "\r{label} [{}{}] {:3.0}%",
-            "#".repeat(done),
-            " ".repeat(width - done),
-            f * 100.0
-        );
-        let _ = std::io::stderr().flush();
-    })
+    let bar = indicatif::ProgressBar::new(PROGRESS_STEPS);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{prefix} [{bar:40}] {percent:>3}%")
+            .expect("a valid progress template")
+            .progress_chars("#>-"),
+    );
+    bar.set_prefix(label.to_string());
+    Some(bar)
+}
+
+/// The resolution of the progress bar.
+const PROGRESS_STEPS: u64 = 1000;
+
+/// The fraction-done callback that moves `bar`.
+fn progress_update(bar: &indicatif::ProgressBar) -> impl Fn(f64) + Sync + '_ {
+    move |f: f64| bar.set_position((f.clamp(0.0, 1.0) * PROGRESS_STEPS as f64) as u64)
+}
+
+/// The scenario a command-line argument names, with the `--set` overrides.
+fn load_scenario(arg: &str, set: &[Override]) -> Result<Scenario, Failure> {
+    builtins::resolve(arg)
+        .and_then(|s| s.with_overrides(set))
+        .map_err(|e| Failure::input(e.into()))
 }
 
 fn cmd_run(
     scenario: &str,
+    set: &[Override],
     out: Option<PathBuf>,
     quiet: bool,
     trace_every: usize,
@@ -436,17 +471,18 @@ fn cmd_run(
     if trace_every == 0 {
         return Err(Failure::input(anyhow!("--trace-every: must be at least 1")));
     }
-    let scenario = builtins::resolve(scenario).map_err(|e| Failure::input(e.into()))?;
+    let scenario = load_scenario(scenario, set)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&scenario.name));
     report::check_output_dir(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
     let bar = progress_bar(quiet, &scenario.name);
+    let update = bar.as_ref().map(progress_update);
     let options = RunOptions {
         trace_every,
-        progress: bar.as_ref().map(|b| b as &dyn Fn(f64)),
+        progress: update.as_ref().map(|u| u as &dyn Fn(f64)),
     };
     let result = sim::run(&scenario, &options);
-    if bar.is_some() {
-        eprintln!();
+    if let Some(bar) = &bar {
+        bar.finish();
     }
     let output =
         result.map_err(|e| Failure::run(anyhow!("{}: the run failed: {e}", scenario.name)))?;
@@ -476,9 +512,15 @@ fn cmd_run(
     Ok(())
 }
 
-fn cmd_compare(a: &str, b: &str, out: Option<PathBuf>, quiet: bool) -> Result<(), Failure> {
-    let sa = builtins::resolve(a).map_err(|e| Failure::input(e.into()))?;
-    let sb = builtins::resolve(b).map_err(|e| Failure::input(e.into()))?;
+fn cmd_compare(
+    a: &str,
+    b: &str,
+    set: &[Override],
+    out: Option<PathBuf>,
+    quiet: bool,
+) -> Result<(), Failure> {
+    let sa = load_scenario(a, set)?;
+    let sb = load_scenario(b, set)?;
     let dir =
         out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{}_vs_{}", sa.name, sb.name)));
     report::check_output_dir(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
@@ -495,6 +537,7 @@ fn cmd_compare(a: &str, b: &str, out: Option<PathBuf>, quiet: bool) -> Result<()
 
 fn cmd_reproduce(
     scenarios: Option<PathBuf>,
+    set: &[Override],
     out: Option<PathBuf>,
     quiet: bool,
 ) -> Result<(), Failure> {
@@ -505,7 +548,7 @@ fn cmd_reproduce(
         .map(|spec| {
             Ok(Case {
                 spec: *spec,
-                scenario: source.load(spec.stem)?,
+                scenario: source.load(spec.stem)?.with_overrides(set)?,
             })
         })
         .collect::<Result<Vec<_>, dynimp::scenario::ScenarioError>>()
@@ -513,13 +556,14 @@ fn cmd_reproduce(
     let dir = out.unwrap_or_else(|| PathBuf::from("runs").join("reproduce"));
     report::check_output_dir(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
     let bar = progress_bar(quiet, "reproduce");
+    let update = bar.as_ref().map(progress_update);
     let options = ReproduceOptions {
-        progress: bar.as_ref().map(|b| b as &(dyn Fn(f64) + Sync)),
+        progress: update.as_ref().map(|u| u as &(dyn Fn(f64) + Sync)),
         ..ReproduceOptions::default()
     };
     let result = reproduce::reproduce(&cases, &options).map_err(|e| Failure::input(e.into()))?;
-    if bar.is_some() {
-        eprintln!();
+    if let Some(bar) = &bar {
+        bar.finish();
     }
     reproduce::write_reproduction(&dir, &result)
         .with_context(|| format!("writing {}", dir.display()))

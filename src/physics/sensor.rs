@@ -3,7 +3,9 @@
 //! It reads the wrench the pad exerts on the surfaces,
 //! moments about the tool origin, tool axes: pressing reads +F along tool +y.
 //! An optional model of a real sensor adds, in this order, a constant bias,
-//! seeded Gaussian noise and a first-order low-pass filter:
+//! seeded Gaussian noise (ChaCha8 from `rand_chacha`, seeded
+//! with `seed_from_u64`; standard normals from `rand_distr`, both pinned to
+//! exact versions so a seed gives the same noise on every build) and a first-order low-pass filter:
 //! `raw_k = true_k + bias + noise_k`, `y_k = y_{k-1} + a (raw_k - y_{k-1})`,
 //! `a = 1 - exp(-2 pi f_c dt)` (the exact discretisation of
 //! `tau y' + y = raw` with a zero-order hold, `tau = 1 / (2 pi f_c)`),
@@ -13,7 +15,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::math::{SplitMix64, Vec3, Wrench};
+use rand_chacha::ChaCha8Rng;
+use rand_chacha::rand_core::SeedableRng;
+use rand_distr::{Distribution, StandardNormal};
+
+use crate::math::{Vec3, Wrench};
 use crate::params::{ParamError, check_nonneg, check_vector};
 
 /// The sensor model's parameters; the default is an ideal sensor.
@@ -39,7 +45,7 @@ pub struct SensorParams {
 pub struct ForceTorqueSensor {
     params: SensorParams,
     bias: Wrench,
-    rng: SplitMix64,
+    rng: ChaCha8Rng,
     reading: Option<Wrench>,
 }
 
@@ -63,7 +69,7 @@ impl ForceTorqueSensor {
         Ok(Self {
             params: *params,
             bias,
-            rng: SplitMix64::new(params.seed),
+            rng: ChaCha8Rng::seed_from_u64(params.seed),
             reading: None,
         })
     }
@@ -78,8 +84,9 @@ impl ForceTorqueSensor {
         };
         if p.noise_force_std_n > 0.0 || p.noise_moment_std_n_m > 0.0 {
             let rng = &mut self.rng;
-            raw.force += Vec3::from_fn(|_, _| rng.normal()) * p.noise_force_std_n;
-            raw.moment += Vec3::from_fn(|_, _| rng.normal()) * p.noise_moment_std_n_m;
+            let mut normal = || -> f64 { StandardNormal.sample(rng) };
+            raw.force += Vec3::from_fn(|_, _| normal()) * p.noise_force_std_n;
+            raw.moment += Vec3::from_fn(|_, _| normal()) * p.noise_moment_std_n_m;
         }
         let reading = match self.reading {
             Some(prev) if p.lowpass_cutoff_hz > 0.0 => {

@@ -1,4 +1,5 @@
-//! Run outputs on disk: `scenario.resolved.toml`, `trace.csv`,
+//! Run outputs on disk: `scenario.resolved.toml` and `robot.urdf`, `trace.csv`
+//! and `trace.columns.json` ([`trace_csv`]),
 //! `summary.json` and the figures ([`figures`], drawn by [`plot`]); the
 //! before/after comparison ([`compare`]) and the paper reproduction
 //! ([`reproduce`]).
@@ -12,9 +13,9 @@ pub mod compare;
 pub mod figures;
 pub mod plot;
 pub mod reproduce;
+pub mod trace_csv;
 
 use std::fs;
-use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
@@ -72,29 +73,13 @@ pub struct Summary<'a> {
     pub run: &'a RunSummary,
 }
 
-/// Writes the trace as CSV (header row, then one row per kept step).
-pub fn write_trace_csv(output: &RunOutput, path: &Path) -> std::io::Result<()> {
-    let mut w = BufWriter::new(fs::File::create(path)?);
-    writeln!(w, "{}", output.trace.names().join(","))?;
-    for row in output.trace.rows() {
-        let mut first = true;
-        for v in row {
-            if !first {
-                w.write_all(b",")?;
-            }
-            first = false;
-            write!(w, "{v}")?;
-        }
-        w.write_all(b"\n")?;
-    }
-    w.flush()
-}
+pub use trace_csv::{write_columns_json, write_trace_csv};
 
 /// Which of a run's files [`write_run`] writes besides
 /// `scenario.resolved.toml` and `summary.json`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RunFiles {
-    /// `trace.csv`.
+    /// `trace.csv` and `trace.columns.json`.
     pub trace: bool,
     /// The figures (`position.svg`, `posture.svg`, `force.svg`,
     /// `moment.svg`, `impedance.svg`).
@@ -128,9 +113,10 @@ fn write_run_files(
     files: RunFiles,
 ) -> std::io::Result<()> {
     fs::create_dir_all(dir)?;
-    fs::write(dir.join("scenario.resolved.toml"), scenario.resolved_toml())?;
+    scenario.write_run_folder_files(dir)?;
     if files.trace {
         write_trace_csv(output, &dir.join("trace.csv"))?;
+        write_columns_json(output, &dir.join("trace.columns.json"))?;
     }
     fs::write(dir.join("summary.json"), summary_json(output, provenance))?;
     if files.plots {

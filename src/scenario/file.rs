@@ -95,11 +95,16 @@ impl Default for WallFile {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct ScenarioFile {
+    /// The scenario's name (run folder `runs/<name>/`, `scenario` in
+    /// `summary.json`); default the file stem (the built-in's name).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
     /// Free text describing the case.
     pub description: String,
     /// URDF of the arm. A relative path is taken relative to the scenario
     /// file's folder (then to the working directory); omitted, the built-in
     /// arm (`assets/rpy6.urdf` embedded in the binary, [`crate::builtins::arm`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub urdf: Option<String>,
     /// The task.
     pub task: TaskParams,

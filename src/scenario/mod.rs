@@ -15,6 +15,7 @@
 //! references do not tilt.
 
 pub mod file;
+pub mod overrides;
 
 use std::path::{Path, PathBuf};
 
@@ -27,6 +28,11 @@ use crate::physics::{Surface, Wall, WallParams};
 use crate::task::StraightPath;
 
 pub use file::{ScenarioFile, TaskParams, WallFile};
+pub use overrides::{Override, OverrideError};
+
+/// The file name of the URDF in a run folder, which its
+/// `scenario.resolved.toml` names.
+pub const RUN_URDF: &str = "robot.urdf";
 
 /// Samples of the path checked with IK before a run.
 const PATH_CHECK_SAMPLES: usize = 81;
@@ -73,7 +79,7 @@ impl ScenarioError {
 /// A validated scenario.
 #[derive(Debug, Clone)]
 pub struct Scenario {
-    /// The scenario's name: its file stem.
+    /// The scenario's name: its `name` key, default its file stem.
     pub name: String,
     /// Where it was read from.
     pub path: PathBuf,
@@ -81,6 +87,8 @@ pub struct Scenario {
     pub file: ScenarioFile,
     /// The arm.
     pub arm: Arm,
+    /// The URDF text the arm was built from (the built-in's when `urdf` is omitted).
+    pub urdf_text: String,
     /// The wall as the physics builds it.
     pub wall: WallParams,
     /// The task frame `R_ref`: the flush posture (tool axes in world).
@@ -137,11 +145,15 @@ impl Scenario {
         let urdf = resolve_urdf(file.urdf.as_deref(), path);
         file.urdf.clone_from(&urdf);
         let geometry = validate(&file).map_err(bad)?;
-        let arm = match &urdf {
-            Some(urdf) => Arm::from_urdf_file(urdf),
-            None => crate::builtins::arm(),
-        }
-        .map_err(|e| {
+        let name = file.name.clone().unwrap_or(name);
+        file.name = Some(name.clone());
+        let urdf_text = match &urdf {
+            Some(urdf) => std::fs::read_to_string(urdf).map_err(|e| {
+                bad(ParamError::new("urdf", urdf, format!("a readable file ({e})")))
+            })?,
+            None => crate::builtins::ARM_URDF.to_string(),
+        };
+        let arm = Arm::from_urdf_str(&urdf_text).map_err(|e| {
             let shown = urdf.as_deref().unwrap_or("(built-in)");
             bad(ParamError::new(
                 "urdf",
@@ -159,6 +171,7 @@ impl Scenario {
                 moment: t.moment_axes,
             },
             arm,
+            urdf_text,
             wall: geometry.wall,
             task_rotation: geometry.task_rotation,
             q0,
@@ -197,6 +210,44 @@ impl Scenario {
     /// The scenario with every default filled in, as TOML.
     pub fn resolved_toml(&self) -> String {
         toml::to_string_pretty(&self.file).unwrap_or_else(|e| format!("# cannot serialise: {e}\n"))
+    }
+
+    /// The `scenario.resolved.toml` of a run folder: [`Self::resolved_toml`]
+    /// with `urdf` naming the folder's own copy of the URDF ([`RUN_URDF`],
+    /// relative, so the folder re-runs from anywhere).
+    pub fn run_folder_toml(&self) -> String {
+        let mut file = self.file.clone();
+        file.urdf = Some(RUN_URDF.to_string());
+        toml::to_string_pretty(&file).unwrap_or_else(|e| format!("# cannot serialise: {e}\n"))
+    }
+
+    /// Writes the scenario's run-folder files into `dir`:
+    /// `scenario.resolved.toml` ([`Self::run_folder_toml`]) and the URDF it
+    /// ran with ([`RUN_URDF`]).
+    pub fn write_run_folder_files(&self, dir: &Path) -> std::io::Result<()> {
+        std::fs::write(dir.join(RUN_URDF), &self.urdf_text)?;
+        std::fs::write(dir.join("scenario.resolved.toml"), self.run_folder_toml())
+    }
+
+    /// This scenario with `overrides` (`--set KEY=VALUE`) applied to its
+    /// resolved table and validated again, like a file.
+    pub fn with_overrides(&self, overrides: &[Override]) -> Result<Scenario, ScenarioError> {
+        if overrides.is_empty() {
+            return Ok(self.clone());
+        }
+        let table = toml::Table::try_from(&self.file).map_err(|e| ScenarioError {
+            file: self.path.display().to_string(),
+            key: "(file)".into(),
+            value: String::new(),
+            message: e.to_string(),
+        })?;
+        let file = overrides::file_with_overrides(table, overrides).map_err(|e| ScenarioError {
+            file: "--set".into(),
+            key: e.key,
+            value: e.value,
+            message: e.message,
+        })?;
+        Scenario::from_file(file, self.name.clone(), &self.path)
     }
 }
 

@@ -47,7 +47,7 @@ pub fn base_groups() -> Vec<(ColumnGroup, Fill)> {
                 POSE,
                 "m, deg",
                 "world; tool axes",
-                "tool origin (centre of the pad's face); posture: rotation vector of `R_ref^T R` (tool axes x, y = pad normal, z)",
+                "tool origin (centre of the pad's face); `roll pitch yaw`: the rotation vector of `R_ref^T R` in deg (tool axes x, y = pad normal, z), not roll-pitch-yaw angles (`ik --rpy` takes RPY angles)",
             ),
             |v, out| out.extend(&v.observation.measured[..6]),
         ),
@@ -86,6 +86,28 @@ pub fn base_groups() -> Vec<(ColumnGroup, Fill)> {
                 "pad points (of 35) inside a surface",
             ),
             |v, out| out.push(v.world.contact().n_contact as f64),
+        ),
+        (
+            ColumnGroup::numbered(
+                "tau_applied",
+                6,
+                "N m",
+                "joint",
+                "joint torques the step applies: the command clipped to the effort limits, minus the joint friction",
+            ),
+            |v, out| out.extend(v.tau_applied().iter()),
+        ),
+        (
+            ColumnGroup::new(
+                WRENCH.map(|n| format!("{n}_meas")),
+                "N, N m",
+                "tool axes",
+                "the F/T sensor's reading of the wrench (bias, noise and low-pass of `[contact.sensor]`; the true wrench when ideal)",
+            ),
+            |v, out| {
+                let w = v.world.sensor_reading();
+                out.extend(w.force.iter().chain(w.moment.iter()));
+            },
         ),
     ]
 }

@@ -1,0 +1,226 @@
+//! `--set KEY=VALUE` overrides of a scenario (`run`, `compare`,
+//! `reproduce`; a future `sweep` reuses [`apply`] and
+//! [`super::Scenario::with_overrides`]).
+//!
+//! KEY is a dotted scenario key (`wall.stiffness_n_per_m`,
+//! `contact.sensor.seed`); VALUE is TOML (`2e5`, `[0, 20, 0]`, `"dls"`; a
+//! bare word that is not TOML is taken as a string). An override replaces
+//! the key's value in the scenario's table before it is deserialised and
+//! validated like the file, so a bad value gets the same error as in a
+//! file, and the resolved scenario records it.
+
+use toml::{Table, Value};
+
+use super::ScenarioFile;
+
+/// One `KEY=VALUE` override.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Override {
+    /// The dotted key.
+    pub key: String,
+    /// The TOML value.
+    pub value: Value,
+}
+
+/// A bad override: the key, the value as given, what is wrong.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("--set {key}={value}: {message}")]
+pub struct OverrideError {
+    /// The key as given.
+    pub key: String,
+    /// The value as given.
+    pub value: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+/// Top-level keys that are valid although their default is not written
+/// (optional keys).
+const OPTIONAL_KEYS: [&str; 2] = ["urdf", "name"];
+
+impl std::str::FromStr for Override {
+    type Err = OverrideError;
+
+    /// Parses `KEY=VALUE`.
+    fn from_str(arg: &str) -> Result<Self, OverrideError> {
+        let bad = |key: &str, value: &str, message: &str| OverrideError {
+            key: key.to_string(),
+            value: value.to_string(),
+            message: message.to_string(),
+        };
+        let Some((key, text)) = arg.split_once('=') else {
+            return Err(bad(arg, "", "expected KEY=VALUE"));
+        };
+        let key = key.trim();
+        if key.is_empty() || key.split('.').any(|part| part.trim().is_empty()) {
+            return Err(bad(key, text, "the key must be a dotted scenario key"));
+        }
+        let value = parse_value(text.trim());
+        Ok(Override {
+            key: key.to_string(),
+            value,
+        })
+    }
+}
+
+/// A VALUE as TOML; a bare word that is not TOML is a string.
+fn parse_value(text: &str) -> Value {
+    format!("v = {text}")
+        .parse::<Table>()
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| Value::String(text.to_string()))
+}
+
+/// The table of every scenario key with its default (the schema a key is
+/// checked against).
+fn schema() -> Table {
+    Table::try_from(ScenarioFile::default()).expect("the default scenario serialises")
+}
+
+/// Applies `overrides` in order to the scenario table `table`, creating
+/// missing tables; a key that is not a scenario key is an error naming it
+/// (with the keys its table has).
+pub fn apply(table: &mut Table, overrides: &[Override]) -> Result<(), OverrideError> {
+    let schema = schema();
+    for o in overrides {
+        check_key(&schema, o)?;
+        let parts: Vec<&str> = o.key.split('.').map(str::trim).collect();
+        let (last, parents) = parts.split_last().expect("a non-empty key");
+        let mut at = &mut *table;
+        for part in parents {
+            let entry = at
+                .entry(part.to_string())
+                .or_insert_with(|| Value::Table(Table::new()));
+            at = entry.as_table_mut().ok_or_else(|| OverrideError {
+                key: o.key.clone(),
+                value: o.value.to_string(),
+                message: format!("`{part}` is not a table in the scenario"),
+            })?;
+        }
+        at.insert(last.to_string(), o.value.clone());
+    }
+    Ok(())
+}
+
+/// Checks that `o.key` names a scenario key.
+fn check_key(schema: &Table, o: &Override) -> Result<(), OverrideError> {
+    if OPTIONAL_KEYS.contains(&o.key.as_str()) {
+        return Ok(());
+    }
+    let mut at = schema;
+    let mut path = String::new();
+    let parts: Vec<&str> = o.key.split('.').map(str::trim).collect();
+    for (i, part) in parts.iter().enumerate() {
+        let last = i + 1 == parts.len();
+        let known = |t: &Table| t.keys().cloned().collect::<Vec<_>>().join(", ");
+        let unknown = |t: &Table, path: &str| OverrideError {
+            key: o.key.clone(),
+            value: o.value.to_string(),
+            message: format!(
+                "unknown key `{}` ({} has: {})",
+                o.key,
+                if path.is_empty() {
+                    "the scenario".to_string()
+                } else {
+                    format!("[{path}]")
+                },
+                known(t)
+            ),
+        };
+        match at.get(*part) {
+            Some(Value::Table(t)) => at = t,
+            Some(_) if last => return Ok(()),
+            _ => return Err(unknown(at, &path)),
+        }
+        if !path.is_empty() {
+            path.push('.');
+        }
+        path.push_str(part);
+    }
+    Ok(())
+}
+
+/// Deserialises `table` after applying `overrides`; a value of the wrong
+/// type is reported with the override that set it.
+pub fn file_with_overrides(
+    mut table: Table,
+    overrides: &[Override],
+) -> Result<ScenarioFile, OverrideError> {
+    let original = table.clone();
+    apply(&mut table, overrides)?;
+    match ScenarioFile::deserialize_table(table) {
+        Ok(file) => Ok(file),
+        Err(message) => {
+            // Find the override that breaks it, to name its key.
+            for o in overrides {
+                let mut one = original.clone();
+                apply(&mut one, std::slice::from_ref(o))?;
+                if let Err(m) = ScenarioFile::deserialize_table(one) {
+                    return Err(OverrideError {
+                        key: o.key.clone(),
+                        value: o.value.to_string(),
+                        message: m,
+                    });
+                }
+            }
+            Err(OverrideError {
+                key: overrides
+                    .iter()
+                    .map(|o| o.key.as_str())
+                    .collect::<Vec<_>>()
+                    .join(","),
+                value: String::new(),
+                message,
+            })
+        }
+    }
+}
+
+impl ScenarioFile {
+    /// Deserialises a scenario table; the error is a one-line message.
+    pub fn deserialize_table(table: Table) -> Result<ScenarioFile, String> {
+        use serde::Deserialize;
+        ScenarioFile::deserialize(Value::Table(table)).map_err(|e| e.message().replace('\n', " "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_are_toml_and_bare_words_strings() {
+        let o: Override = "task.force_n=[0,20,0]".parse().unwrap();
+        assert_eq!(o.key, "task.force_n");
+        assert_eq!(o.value.as_array().unwrap().len(), 3);
+        let o: Override = "wall.stiffness_n_per_m=2e5".parse().unwrap();
+        assert_eq!(o.value.as_float(), Some(2e5));
+        let o: Override = "controller.ik_method=dls".parse().unwrap();
+        assert_eq!(o.value.as_str(), Some("dls"));
+        assert!("novalue".parse::<Override>().is_err());
+    }
+
+    #[test]
+    fn unknown_keys_are_named() {
+        let mut t = Table::new();
+        let o: Override = "wall.stifness=1".parse().unwrap();
+        let e = apply(&mut t, &[o]).unwrap_err();
+        assert!(e.to_string().contains("unknown key `wall.stifness`"), "{e}");
+        assert!(e.to_string().contains("stiffness_n_per_m"), "{e}");
+        let o: Override = "task.force_n.x=1".parse().unwrap();
+        assert!(apply(&mut t, &[o]).is_err());
+    }
+
+    #[test]
+    fn a_wrong_type_names_its_key() {
+        let overrides: Vec<Override> = ["task.duration_s=0.5", "wall.offset_m=[1]"]
+            .iter()
+            .map(|s| s.parse().unwrap())
+            .collect();
+        let e = file_with_overrides(Table::new(), &overrides).unwrap_err();
+        assert_eq!(e.key, "wall.offset_m");
+        let file = file_with_overrides(Table::new(), &overrides[..1]).unwrap();
+        assert_eq!(file.task.duration_s, 0.5);
+    }
+}
