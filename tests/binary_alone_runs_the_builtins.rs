@@ -132,7 +132,12 @@ fn a_built_in_runs_with_nothing_beside_the_binary_and_matches_the_urdf_on_disk()
     // The build's commit, not whatever repository the folder is in.
     assert_eq!(s["git_commit"], PROVENANCE.git_commit);
     let resolved = std::fs::read_to_string(x.join("scenario.resolved.toml")).unwrap();
-    assert!(!resolved.contains("urdf"), "{resolved}");
+    // The run folder holds the URDF it ran with and names it relatively.
+    assert!(resolved.contains("urdf = \"robot.urdf\""), "{resolved}");
+    assert_eq!(
+        std::fs::read_to_string(x.join("robot.urdf")).unwrap(),
+        dynimp::builtins::ARM_URDF
+    );
 
     // The same scenario naming the repository's URDF file: the same trace.
     let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/rpy6.urdf");

@@ -149,7 +149,11 @@ impl Scenario {
         file.name = Some(name.clone());
         let urdf_text = match &urdf {
             Some(urdf) => std::fs::read_to_string(urdf).map_err(|e| {
-                bad(ParamError::new("urdf", urdf, format!("a readable file ({e})")))
+                bad(ParamError::new(
+                    "urdf",
+                    urdf,
+                    format!("a readable file ({e})"),
+                ))
             })?,
             None => crate::builtins::ARM_URDF.to_string(),
         };
