@@ -72,7 +72,9 @@ fn the_table_holds_both_summaries_and_their_ratio() {
             assert_eq!(row.a, va.as_f64(), "{channel}.{key}: A");
             assert_eq!(row.b, vb.as_f64(), "{channel}.{key}: B");
             match (va.as_f64(), vb.as_f64()) {
-                (Some(a), Some(b)) if a != 0.0 => {
+                (Some(a), Some(b))
+                    if a != 0.0 && dynimp::report::compare::ratio_is_meaningful(key) =>
+                {
                     let r = row.b_over_a.unwrap();
                     assert!(
                         (r - b / a).abs() <= RATIO_REL_TOL * (b / a).abs(),
@@ -105,6 +107,37 @@ fn the_table_holds_both_summaries_and_their_ratio() {
             .unwrap_or_else(|| panic!("no row for {key}"));
         assert_eq!(row.a, sa[key].as_f64());
         assert_eq!(row.b, sb[key].as_f64());
+    }
+
+    // It opens with the resolved keys that differ, every row has its unit,
+    // and the meaningless ratios are left out.
+    assert!(
+        cmp.differences
+            .iter()
+            .any(|d| d.key.starts_with("impedance.")),
+        "{:?}",
+        cmp.differences
+    );
+    assert!(
+        !cmp.differences
+            .iter()
+            .any(|d| d.key == "name" || d.key == "description")
+    );
+    assert!(md.contains("Resolved keys that differ"));
+    assert!(md.find("Resolved keys that differ") < md.find("| channel | statistic |"));
+    for row in &cmp.rows {
+        assert!(
+            !row.unit.is_empty(),
+            "{} {} has no unit",
+            row.channel,
+            row.statistic
+        );
+        if row.statistic.starts_with("t_of")
+            || row.statistic.starts_with("final_error")
+            || row.statistic == "wall_time_s"
+        {
+            assert_eq!(row.b_over_a, None, "{} {}", row.channel, row.statistic);
+        }
     }
 
     // The figures overlay both runs, each labelled with its file stem.

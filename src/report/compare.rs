@@ -60,8 +60,82 @@ pub struct Comparison {
     pub dynimp_version: String,
     /// The git commit of the source tree, or null.
     pub git_commit: Option<String>,
+    /// The resolved scenario keys whose values differ between A and B.
+    #[serde(default)]
+    pub differences: Vec<KeyDifference>,
     /// The table.
     pub rows: Vec<CompareRow>,
+}
+
+/// One resolved scenario key whose value differs between A and B.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KeyDifference {
+    /// The dotted key (`impedance.mode`).
+    pub key: String,
+    /// A's value as TOML text (`-` where A has none).
+    pub a: String,
+    /// B's value as TOML text.
+    pub b: String,
+}
+
+/// The leaves of a resolved scenario table as (dotted key, TOML text).
+fn leaves(prefix: &str, table: &toml::Table, out: &mut Vec<(String, String)>) {
+    for (k, v) in table {
+        let key = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match v {
+            toml::Value::Table(t) => leaves(&key, t, out),
+            v => out.push((key, v.to_string())),
+        }
+    }
+}
+
+/// The resolved keys that differ between two scenarios (`description` and
+/// `name` left out: they name the cases, they do not change the run), in
+/// A's key order, then B's extra keys.
+pub fn resolved_differences(a: &Scenario, b: &Scenario) -> Vec<KeyDifference> {
+    let flat = |s: &Scenario| {
+        let mut out = Vec::new();
+        if let Ok(t) = toml::Table::try_from(&s.file) {
+            leaves("", &t, &mut out);
+        }
+        out.retain(|(k, _)| k != "description" && k != "name");
+        out
+    };
+    let (fa, fb) = (flat(a), flat(b));
+    let get = |f: &[(String, String)], k: &str| {
+        f.iter()
+            .find(|(key, _)| key == k)
+            .map_or("-".to_string(), |(_, v)| v.clone())
+    };
+    let mut keys: Vec<&String> = fa.iter().map(|(k, _)| k).collect();
+    keys.extend(
+        fb.iter()
+            .map(|(k, _)| k)
+            .filter(|k| !fa.iter().any(|(ka, _)| ka == *k)),
+    );
+    keys.into_iter()
+        .filter_map(|k| {
+            let (va, vb) = (get(&fa, k), get(&fb, k));
+            (va != vb).then(|| KeyDifference {
+                key: k.clone(),
+                a: va,
+                b: vb,
+            })
+        })
+        .collect()
+}
+
+/// Whether B/A of `statistic` means something: errors, peaks and
+/// fractions do; the time of a maximum, a signed final error and the wall
+/// time do not.
+pub fn ratio_is_meaningful(statistic: &str) -> bool {
+    !(statistic.starts_with("t_of")
+        || statistic.starts_with("final_error")
+        || statistic == "wall_time_s")
 }
 
 /// The numbers of a summary as `(section, channel, statistic, unit, value)`,
@@ -206,7 +280,11 @@ impl Comparison {
                     unit: unit.clone(),
                     a: *va,
                     b: vb,
-                    b_over_a: ratio(*va, vb),
+                    b_over_a: if ratio_is_meaningful(statistic) {
+                        ratio(*va, vb)
+                    } else {
+                        None
+                    },
                 }
             })
             .collect();
@@ -232,12 +310,19 @@ impl Comparison {
             (r.section != "impedance" || !(zero(r.a) && zero(r.b)))
                 && (r.a.is_some() || r.b.is_some())
         });
+        // Every row has its unit: `-` for counts and fractions.
+        for r in &mut rows {
+            if r.unit.is_empty() {
+                r.unit = "-".into();
+            }
+        }
         let provenance = Provenance::current("");
         Self {
             a,
             b,
             dynimp_version: provenance.dynimp_version,
             git_commit: provenance.git_commit,
+            differences: Vec::new(),
             rows,
         }
     }
@@ -246,17 +331,31 @@ impl Comparison {
     pub fn to_markdown(&self) -> String {
         let mut s = format!(
             "# dynimp compare: A = {} ({}), B = {} ({})\n\n\
-             dynimp {}, commit {}\n\n\
-             | channel | statistic | unit | A: {} | B: {} | B/A |\n| --- | --- | --- | ---: | ---: | ---: |\n",
+             dynimp {}, commit {}\n\n",
             self.a.label,
             self.a.file,
             self.b.label,
             self.b.file,
             self.dynimp_version,
             self.git_commit.as_deref().unwrap_or("unknown"),
-            self.a.label,
-            self.b.label
         );
+        if self.differences.is_empty() {
+            s.push_str("A and B resolve to the same scenario keys.\n\n");
+        } else {
+            s.push_str(&format!(
+                "Resolved keys that differ:\n\n| key | A: {} | B: {} |\n| --- | --- | --- |\n",
+                self.a.label, self.b.label
+            ));
+            for d in &self.differences {
+                s.push_str(&format!("| `{}` | `{}` | `{}` |\n", d.key, d.a, d.b));
+            }
+            s.push('\n');
+        }
+        s.push_str(&format!(
+            "B/A is left out (`-`) for times of maxima, signed final errors and the wall time.\n\n\
+             | channel | statistic | unit | A: {} | B: {} | B/A |\n| --- | --- | --- | ---: | ---: | ---: |\n",
+            self.a.label, self.b.label
+        ));
         for r in &self.rows {
             s.push_str(&format!(
                 "| {} | {} | {} | {} | {} | {} |\n",
@@ -297,7 +396,8 @@ pub fn compare(a: &Scenario, b: &Scenario) -> Result<CompareOutput, CompareError
         label: s.name.clone(),
         file: s.path.display().to_string(),
     };
-    let comparison = Comparison::new(side(a), &ra.summary, side(b), &rb.summary);
+    let mut comparison = Comparison::new(side(a), &ra.summary, side(b), &rb.summary);
+    comparison.differences = resolved_differences(a, b);
     Ok(CompareOutput {
         a: ra,
         b: rb,
