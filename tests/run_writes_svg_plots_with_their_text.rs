@@ -143,7 +143,7 @@ fn every_figure_is_valid_svg_with_title_labels_and_legend() {
 #[test]
 fn no_plots_writes_the_run_files_only() {
     let out = temp("no-plots");
-    run(&out, &["--no-plots", "--trace-every", "100"]);
+    run(&out, &["--no-plots", "--no-replay", "--trace-every", "100"]);
     let mut names: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -153,8 +153,10 @@ fn no_plots_writes_the_run_files_only() {
         names,
         [
             dynimp::report::OUTPUT_MARKER,
+            "robot.urdf",
             "scenario.resolved.toml",
             "summary.json",
+            "trace.columns.json",
             "trace.csv"
         ]
     );
