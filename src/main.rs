@@ -1,7 +1,8 @@
 //! The `dynimp` command line: argument parsing and output only; every
 //! computation lives in the library.
 //!
-//! Exit codes: 0 success, 2 invalid input or usage, 1 a failure during a run.
+//! Exit codes: 0 success, 2 invalid input or usage, 1 a failure during a run,
+//! 3 a completed but unhealthy run under `run --strict`.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -52,6 +53,9 @@ enum Command {
         /// Do not write the figures (position, posture, force, moment, impedance .svg).
         #[arg(long)]
         no_plots: bool,
+        /// Exit 3 when the run completes but its health verdict finds problems.
+        #[arg(long)]
+        strict: bool,
     },
     /// Run two scenarios and compare them: overlaid figures, a metric table (A, B, B/A).
     Compare {
@@ -179,6 +183,9 @@ enum CompletionTarget {
     Man,
 }
 
+/// Exit code of `run --strict` when the run completed but is unhealthy.
+const EXIT_UNHEALTHY: u8 = 3;
+
 /// A failure with its exit code.
 struct Failure {
     code: u8,
@@ -193,6 +200,13 @@ impl Failure {
     fn run(error: anyhow::Error) -> Self {
         Self { code: 1, error }
     }
+
+    fn unhealthy(error: anyhow::Error) -> Self {
+        Self {
+            code: EXIT_UNHEALTHY,
+            error,
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -204,7 +218,8 @@ fn main() -> ExitCode {
             quiet,
             trace_every,
             no_plots,
-        } => cmd_run(&scenario, out, quiet, trace_every, no_plots),
+            strict,
+        } => cmd_run(&scenario, out, quiet, trace_every, no_plots, strict),
         Command::Compare { a, b, out, quiet } => cmd_compare(&a, &b, out, quiet),
         Command::Reproduce {
             out,
@@ -432,6 +447,7 @@ fn cmd_run(
     quiet: bool,
     trace_every: usize,
     no_plots: bool,
+    strict: bool,
 ) -> Result<(), Failure> {
     if trace_every == 0 {
         return Err(Failure::input(anyhow!("--trace-every: must be at least 1")));
@@ -439,18 +455,30 @@ fn cmd_run(
     let scenario = builtins::resolve(scenario).map_err(|e| Failure::input(e.into()))?;
     let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&scenario.name));
     report::check_output_dir(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
+    report::check_writable(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
     let bar = progress_bar(quiet, &scenario.name);
     let options = RunOptions {
         trace_every,
         progress: bar.as_ref().map(|b| b as &dyn Fn(f64)),
     };
-    let result = sim::run(&scenario, &options);
+    let result = sim::run_attempt(&scenario, &options);
     if bar.is_some() {
         eprintln!();
     }
-    let output =
+    let attempt =
         result.map_err(|e| Failure::run(anyhow!("{}: the run failed: {e}", scenario.name)))?;
     let provenance = Provenance::current(&scenario.name);
+    let output = attempt.output;
+    if let Some(e) = attempt.error {
+        let message = format!("{}: the run failed: {e}", scenario.name);
+        report::write_failed_run(&dir, &scenario, &output, &provenance, &message)
+            .with_context(|| format!("{message}; and writing {} failed", dir.display()))
+            .map_err(Failure::run)?;
+        return Err(Failure::run(anyhow!(
+            "{message} (trace and summary up to it in {})",
+            dir.display()
+        )));
+    }
     let files = RunFiles {
         trace: true,
         plots: !no_plots,
@@ -458,8 +486,8 @@ fn cmd_run(
     report::write_run(&dir, &scenario, &output, &provenance, files)
         .with_context(|| format!("writing {}", dir.display()))
         .map_err(Failure::run)?;
+    let s = &output.summary;
     if !quiet {
-        let s = &output.summary;
         let fy = s.metrics.get(Channel::Fy).expect("Fy is a channel");
         let x = s.metrics.get(Channel::X).expect("x is a channel");
         println!(
@@ -472,6 +500,20 @@ fn cmd_run(
             x.final_error,
             dir.display()
         );
+    }
+    for line in s.health.warning_lines(&scenario.name) {
+        eprintln!("{line}");
+    }
+    let verdict = s.health.verdict_line(&scenario.name);
+    if strict && !s.health.ok {
+        return Err(Failure::unhealthy(anyhow!("{verdict} (--strict)")));
+    }
+    if s.health.ok {
+        if !quiet {
+            println!("{verdict}");
+        }
+    } else {
+        eprintln!("{verdict}");
     }
     Ok(())
 }

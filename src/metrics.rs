@@ -182,6 +182,17 @@ impl ChannelRecorder {
         self.target = target;
     }
 
+    /// The first time (s) at or after `from_t` where |e| exceeds `pct` % of
+    /// |reference| (the last reference, as `_pct` uses); None if never.
+    pub fn first_time_above_pct(&self, pct: f64, from_t: f64) -> Option<f64> {
+        let limit = self.target.abs() * pct / 100.0;
+        self.t
+            .iter()
+            .zip(&self.e)
+            .find(|&(&t, &e)| t >= from_t && (e.is_nan() || e.abs() > limit))
+            .map(|(&t, _)| t)
+    }
+
     /// The statistics. `transient_end` is the first time (s) counted as after
     /// the transient; `pct` says whether percentages are reported.
     pub fn finish(

@@ -67,6 +67,13 @@ pub struct Summary<'a> {
     /// Provenance keys.
     #[serde(flatten)]
     pub provenance: &'a Provenance,
+    /// `failed` for a run that stopped at a run-time error (absent for a
+    /// run that reached its end).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub status: Option<&'a str>,
+    /// The run-time error of a failed run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<&'a str>,
     /// The run's own keys.
     #[serde(flatten)]
     pub run: &'a RunSummary,
@@ -112,11 +119,44 @@ impl Default for RunFiles {
 
 /// The text of `summary.json`.
 pub fn summary_json(output: &RunOutput, provenance: &Provenance) -> String {
+    summary_json_with_error(output, provenance, None)
+}
+
+/// The text of `summary.json`, with `status: "failed"` and the `error`
+/// when the run stopped at one.
+pub fn summary_json_with_error(
+    output: &RunOutput,
+    provenance: &Provenance,
+    error: Option<&str>,
+) -> String {
     let summary = Summary {
         provenance,
+        status: error.map(|_| "failed"),
+        error,
         run: &output.summary,
     };
     serde_json::to_string_pretty(&summary).expect("a summary serialises") + "\n"
+}
+
+/// Writes the folder of a run that failed at run time, atomically like a
+/// good run: `scenario.resolved.toml`, the trace up to the failure and
+/// `summary.json` with `status: "failed"` and the `error` (no figures).
+pub fn write_failed_run(
+    dir: &Path,
+    scenario: &Scenario,
+    output: &RunOutput,
+    provenance: &Provenance,
+    error: &str,
+) -> std::io::Result<()> {
+    write_atomically(dir, |tmp| {
+        fs::create_dir_all(tmp)?;
+        fs::write(tmp.join("scenario.resolved.toml"), scenario.resolved_toml())?;
+        write_trace_csv(output, &tmp.join("trace.csv"))?;
+        fs::write(
+            tmp.join("summary.json"),
+            summary_json_with_error(output, provenance, Some(error)),
+        )
+    })
 }
 
 /// Writes a run's files into `dir` (staged in `tmp` by [`write_atomically`]).
@@ -192,6 +232,76 @@ pub fn check_output_dir(dir: &Path) -> Result<(), String> {
         Err(format!(
             "--out {shown}: exists and was not written by dynimp (no {OUTPUT_MARKER} in it); refusing to replace it"
         ))
+    }
+}
+
+/// Checks before a run that `dir` can be written: its nearest existing
+/// ancestor (the folder the staging folder goes into, or the one it will be
+/// created under) takes a probe file. Returns a message naming `--out`
+/// otherwise. Creates nothing that stays.
+pub fn check_writable(dir: &Path) -> Result<(), String> {
+    let shown = dir.display();
+    let parent = match dir.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let mut base = parent.as_path();
+    while !base.exists() {
+        match base.parent() {
+            Some(p) if !p.as_os_str().is_empty() => base = p,
+            _ => {
+                base = Path::new(".");
+                break;
+            }
+        }
+    }
+    if !base.is_dir() {
+        return Err(format!("--out {shown}: {} is not a folder", base.display()));
+    }
+    let probe = base.join(format!(
+        ".dynimp-write-probe-{}-{}",
+        host_name(),
+        std::process::id()
+    ));
+    match fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+    {
+        Ok(_) => {
+            let _ = fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) => Err(format!(
+            "--out {shown}: cannot write in {}: {e}",
+            base.display()
+        )),
+    }
+}
+
+/// This host's name (`/proc/sys/kernel/hostname`, `$HOSTNAME`, or
+/// `localhost`), with anything but `[A-Za-z0-9_-]` replaced by `_` so that it
+/// can sit in a folder name.
+pub fn host_name() -> String {
+    let raw = fs::read_to_string("/proc/sys/kernel/hostname")
+        .ok()
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .unwrap_or_default();
+    let name: String = raw
+        .trim()
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if name.is_empty() {
+        "localhost".into()
+    } else {
+        name
     }
 }
 

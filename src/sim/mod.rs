@@ -10,6 +10,7 @@
 //! controller or surface. The trace ([`trace`]) and the metrics
 //! ([`summary`]) are recorders.
 
+pub mod health;
 pub mod summary;
 pub mod trace;
 
@@ -241,8 +242,29 @@ pub fn build(scenario: &Scenario) -> Result<Simulation, PhysicsError> {
     ))
 }
 
+/// A run that may have stopped early: the output up to the end or up to
+/// the failure, and the failure.
+#[derive(Debug, Clone)]
+pub struct RunAttempt {
+    /// The trace and the summary of the steps made.
+    pub output: RunOutput,
+    /// Why the run stopped before its end, if it did.
+    pub error: Option<PhysicsError>,
+}
+
 /// Runs a validated scenario to its end, with the trace and metrics recorders.
 pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, PhysicsError> {
+    let attempt = run_attempt(scenario, options)?;
+    match attempt.error {
+        Some(e) => Err(e),
+        None => Ok(attempt.output),
+    }
+}
+
+/// Runs a validated scenario to its end or to its first run-time failure,
+/// keeping the trace and the summary up to it (an error only when the
+/// simulation cannot even be built).
+pub fn run_attempt(scenario: &Scenario, options: &RunOptions) -> Result<RunAttempt, PhysicsError> {
     let mut sim = build(scenario)?;
     let dt = scenario.file.physics.dt;
     let steps = (scenario.file.task.duration_s / dt).round() as u64;
@@ -251,20 +273,29 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, Physi
     let progress_every = (steps / 50).max(1);
 
     let started = Instant::now();
+    let mut error = None;
     for step in 0..steps {
-        sim.step(&mut [&mut trace, &mut metrics])?;
+        if let Err(e) = sim.step(&mut [&mut trace, &mut metrics]) {
+            error = Some(e);
+            break;
+        }
         if let Some(progress) = options.progress
             && step % progress_every == 0
         {
             progress(step as f64 / steps as f64);
         }
     }
-    sim.observe(&mut [&mut trace, &mut metrics]);
+    if error.is_none() {
+        sim.observe(&mut [&mut trace, &mut metrics]);
+    }
     let wall_time_s = started.elapsed().as_secs_f64();
 
     let summary = metrics.finish(&sim, scenario, wall_time_s);
-    Ok(RunOutput {
-        trace: trace.finish(),
-        summary,
+    Ok(RunAttempt {
+        output: RunOutput {
+            trace: trace.finish(),
+            summary,
+        },
+        error,
     })
 }

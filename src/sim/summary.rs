@@ -4,6 +4,7 @@
 
 use serde::Serialize;
 
+use super::health::{Health, HealthInputs};
 use super::{Recorder, Simulation, StepView};
 use crate::control::ControllerStats;
 use crate::control::impedance::ImpedanceStats;
@@ -40,6 +41,8 @@ pub struct RunSummary {
     pub controller: ControllerStats,
     /// Error metrics per channel, in the order of [`Channel::ALL`].
     pub metrics: ChannelTable,
+    /// The health verdict read off the numbers above ([`Health::assess`]).
+    pub health: Health,
 }
 
 /// The metrics of every channel, serialised as a JSON object keyed by
@@ -72,7 +75,15 @@ pub struct MetricsRecorder {
     after_contact_steps: u64,
     lost_steps: u64,
     min_manipulability: f64,
+    first_loss: Option<f64>,
+    first_saturation: Option<f64>,
+    first_non_finite: Option<f64>,
 }
+
+/// Most samples preallocated per channel (2^20, 8 MB per channel and
+/// buffer): longer runs grow their buffers as they go, so a huge request
+/// costs nothing before it runs.
+pub const MAX_PREALLOCATED_SAMPLES: usize = 1 << 20;
 
 impl MetricsRecorder {
     /// A recorder for a run of `steps` physics steps.
@@ -80,12 +91,19 @@ impl MetricsRecorder {
         Self {
             channels: Channel::ALL
                 .iter()
-                .map(|_| ChannelRecorder::with_capacity(steps as usize + 1))
+                .map(|_| {
+                    ChannelRecorder::with_capacity(
+                        (steps.saturating_add(1)).min(MAX_PREALLOCATED_SAMPLES as u64) as usize,
+                    )
+                })
                 .collect(),
             first_contact: None,
             after_contact_steps: 0,
             lost_steps: 0,
             min_manipulability: f64::INFINITY,
+            first_loss: None,
+            first_saturation: None,
+            first_non_finite: None,
         }
     }
 
@@ -129,6 +147,31 @@ impl MetricsRecorder {
                 .collect(),
         );
         let diagnostics = sim.controller().diagnostics();
+        let force_errors = metrics
+            .0
+            .iter()
+            .enumerate()
+            .filter(|(i, (c, m))| (6..9).contains(i) && m.controlled && c.is_wrench())
+            .map(|(i, (c, m))| {
+                let limit = super::health::MAX_FORCE_ERROR_PCT;
+                let t = self.channels[i].first_time_above_pct(limit, transient_end);
+                (c.name().to_string(), m.max_abs_error_after_transient_pct, t)
+            })
+            .collect();
+        let contact_loss_fraction = self
+            .first_contact
+            .map(|_| self.lost_steps as f64 / self.after_contact_steps.max(1) as f64);
+        let torque_saturation_fraction = sim.world().clipped_steps() as f64 / steps.max(1) as f64;
+        let health = Health::assess(&HealthInputs {
+            contact_loss_fraction,
+            first_contact_loss_s: self.first_loss,
+            torque_saturation_fraction,
+            first_saturation_s: self.first_saturation,
+            updates: diagnostics.stats.updates,
+            ik_failures: diagnostics.stats.ik_failures,
+            force_errors,
+            first_non_finite_s: self.first_non_finite,
+        });
         RunSummary {
             steps,
             dt,
@@ -136,14 +179,13 @@ impl MetricsRecorder {
             sim_time_s: steps as f64 * dt,
             wall_time_s,
             first_contact_s: self.first_contact,
-            contact_loss_fraction: self
-                .first_contact
-                .map(|_| self.lost_steps as f64 / self.after_contact_steps.max(1) as f64),
-            torque_saturation_fraction: sim.world().clipped_steps() as f64 / steps.max(1) as f64,
+            contact_loss_fraction,
+            torque_saturation_fraction,
             min_manipulability: self.min_manipulability,
             impedance: diagnostics.impedance,
             controller: diagnostics.stats,
             metrics,
+            health,
         }
     }
 }
@@ -158,7 +200,15 @@ impl Recorder for MetricsRecorder {
             self.after_contact_steps += 1;
             if n_contact == 0 {
                 self.lost_steps += 1;
+                self.first_loss.get_or_insert(view.t);
             }
+        }
+        if self.first_non_finite.is_none() && view.tau_cmd.iter().any(|x| !x.is_finite()) {
+            self.first_non_finite = Some(view.t);
+        }
+        if self.first_saturation.is_none() && view.world.clip_torque(view.tau_cmd) != *view.tau_cmd
+        {
+            self.first_saturation = Some(view.t);
         }
         self.min_manipulability = self
             .min_manipulability

@@ -134,6 +134,10 @@ pub struct TraceRecorder {
     trace: Trace,
 }
 
+/// Most trace values preallocated (2^24 values, 128 MB): the 10 s paper
+/// runs fit, longer ones grow their buffer as they go.
+pub const MAX_PREALLOCATED_TRACE_VALUES: usize = 1 << 24;
+
 impl TraceRecorder {
     /// A recorder of every `every`-th step (0 counts as 1) of a run of
     /// `steps` physics steps with `controller`.
@@ -145,12 +149,17 @@ impl TraceRecorder {
             .chain(controller.trace_columns().iter())
             .flat_map(|g| g.columns().collect::<Vec<_>>())
             .collect();
-        let rows = (steps / every + 1) as usize;
+        // Preallocate at most MAX_PREALLOCATED_TRACE_VALUES: a huge request
+        // grows as it runs instead of reserving its memory up front.
+        let rows = (steps / every).saturating_add(1);
+        let values = rows
+            .saturating_mul(columns.len() as u64)
+            .min(MAX_PREALLOCATED_TRACE_VALUES as u64) as usize;
         Self {
             fills,
             every,
             trace: Trace {
-                values: Vec::with_capacity(rows * columns.len()),
+                values: Vec::with_capacity(values),
                 columns,
             },
         }
