@@ -129,7 +129,7 @@ impl ScenarioSource {
                     let path = entry?.path();
                     if path.is_file() && path.extension().is_some_and(|e| e == "toml") {
                         let name = path.file_stem().unwrap_or_default().to_string_lossy();
-                        out.push((name.into_owned(), std::fs::read_to_string(&path)?));
+                        out.push((name.into_owned(), crate::params::read_limited(&path)?));
                     }
                 }
                 out.sort();

@@ -596,13 +596,28 @@ fn cmd_reproduce(
     Ok(())
 }
 
+/// `crosscheck --dt` bounds (s): its convergence rows step down to dt/1000
+/// and are calibrated around the default 1e-4 s.
+const CROSSCHECK_DT_S: [f64; 2] = [1e-6, 1e-3];
+/// `crosscheck --duration` bounds (s): the trajectory and energy checks run
+/// at dt and finer, so their work grows with the duration.
+const CROSSCHECK_DURATION_S: [f64; 2] = [1e-3, 10.0];
+
 fn cmd_crosscheck(urdf: Option<&Path>, dt: f64, duration: f64) -> Result<(), Failure> {
-    for (name, v) in [("dt", dt), ("duration", duration)] {
-        if !v.is_finite() || v <= 0.0 {
+    for (name, v, [lo, hi]) in [
+        ("dt", dt, CROSSCHECK_DT_S),
+        ("duration", duration, CROSSCHECK_DURATION_S),
+    ] {
+        if !(lo..=hi).contains(&v) {
             return Err(Failure::input(anyhow!(
-                "--{name}: {v} must be a positive number"
+                "--{name}: {v} must be between {lo:e} and {hi:e} s"
             )));
         }
+    }
+    if duration < dt {
+        return Err(Failure::input(anyhow!(
+            "--duration: {duration} must be at least --dt {dt}"
+        )));
     }
     let arm = load_arm(urdf)?;
     let params = CrosscheckParams {

@@ -156,6 +156,16 @@ pub enum ModelError {
         /// (ixx, iyy, izz, ixy, ixz, iyz) as read.
         inertia: [f64; 6],
     },
+    /// Principal moments that violate the triangle inequality (no rigid body has them).
+    #[error(
+        "link '{link}' has an inertia tensor whose principal moments {principal:?} kg m^2 violate the triangle inequality (each at most the sum of the other two)"
+    )]
+    InertiaTriangle {
+        /// The link.
+        link: String,
+        /// The principal moments, ascending.
+        principal: [f64; 3],
+    },
     /// A revolute joint without a usable `<limit>`.
     #[error(
         "revolute joint '{joint}' has no usable <limit>: lower {lower}, upper {upper}, \
@@ -221,6 +231,11 @@ fn pose_of(p: &urdf_rs::Pose) -> Pose {
 
 /// Reads and validates a link's inertial block. `moving` says whether the
 /// link must carry mass (it is the child of a revolute joint).
+/// Relative slack (of the trace) on the inertia triangle inequality
+/// `I1 + I2 >= I3`: a flat plate meets it with equality, so rounding of the
+/// eigenvalues must not refuse it.
+pub const INERTIA_TRIANGLE_REL_TOL: f64 = 1e-9;
+
 fn link_inertia(link: &urdf_rs::Link, moving: bool) -> Result<BodyInertia, ModelError> {
     let inertial = &link.inertial;
     let mass = inertial.mass.value;
@@ -250,6 +265,20 @@ fn link_inertia(link: &urdf_rs::Link, moving: bool) -> Result<BodyInertia, Model
             inertia: raw,
         });
     }
+    let mut principal: Vec<f64> = tensor
+        .symmetric_eigen()
+        .eigenvalues
+        .iter()
+        .copied()
+        .collect();
+    principal.sort_by(f64::total_cmp);
+    let slack = INERTIA_TRIANGLE_REL_TOL * (principal[0] + principal[1] + principal[2]);
+    if principal[0] + principal[1] + slack < principal[2] {
+        return Err(ModelError::InertiaTriangle {
+            link: link.name.clone(),
+            principal: [principal[0], principal[1], principal[2]],
+        });
+    }
     let frame = pose_of(&inertial.origin);
     if !frame
         .translation
@@ -273,7 +302,7 @@ impl<const N: usize> RobotModel<N> {
     /// Loads a URDF file.
     pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Self, ModelError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| ModelError::Io {
+        let text = crate::params::read_limited(path).map_err(|e| ModelError::Io {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;

@@ -13,6 +13,33 @@ use crate::math::Vec3;
 /// so that a huge value cannot make a huge error line.
 pub const MAX_VALUE_CHARS: usize = 80;
 
+/// Largest scenario or URDF file read (bytes, 16 MB): the built-in files
+/// are a few kB; a bigger file is a mistake (or `/dev/zero`).
+pub const MAX_INPUT_FILE_BYTES: u64 = 16 * 1024 * 1024;
+
+/// Reads a regular file of at most [`MAX_INPUT_FILE_BYTES`] as UTF-8 text,
+/// through a limited reader, so that a device (`/dev/zero`), a FIFO or a
+/// huge file is refused instead of read without end.
+pub fn read_limited(path: &std::path::Path) -> std::io::Result<String> {
+    use std::io::Read;
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        return Err(std::io::Error::other(
+            "not a regular file (a device, FIFO or folder is not read)",
+        ));
+    }
+    let mut text = String::new();
+    std::fs::File::open(path)?
+        .take(MAX_INPUT_FILE_BYTES + 1)
+        .read_to_string(&mut text)?;
+    if text.len() as u64 > MAX_INPUT_FILE_BYTES {
+        return Err(std::io::Error::other(format!(
+            "larger than {MAX_INPUT_FILE_BYTES} bytes (16 MB)"
+        )));
+    }
+    Ok(text)
+}
+
 /// Norm below which a direction (a normal, an axis) counts as zero.
 pub const MIN_DIRECTION_NORM: f64 = 1e-12;
 

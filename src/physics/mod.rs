@@ -75,12 +75,20 @@ impl PhysicsParams {
     pub fn validate(&self) -> Result<(), ParamError> {
         check_positive("physics.dt", self.dt)?;
         check_nonneg("physics.gravity", self.gravity)?;
-        if self.solver_iterations == 0 {
-            return Err(ParamError::new("physics.solver_iterations", 0, ">= 1"));
+        if self.solver_iterations == 0 || self.solver_iterations > MAX_SOLVER_ITERATIONS {
+            return Err(ParamError::new(
+                "physics.solver_iterations",
+                self.solver_iterations,
+                format!("between 1 and {MAX_SOLVER_ITERATIONS}"),
+            ));
         }
         Ok(())
     }
 }
+
+/// Most Rapier solver iterations per step: the cost grows linearly (100
+/// already took 28 s for a 0.8 s wipe), and the default 1 suffices.
+pub const MAX_SOLVER_ITERATIONS: usize = 64;
 
 /// Contact-wide settings: the penetration bound and the sensor model.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -60,6 +60,9 @@ pub struct Comparison {
     pub dynimp_version: String,
     /// The git commit of the source tree, or null.
     pub git_commit: Option<String>,
+    /// The health verdicts of A and B (`ok` or the problem kinds).
+    #[serde(default)]
+    pub health: [String; 2],
     /// The table.
     pub rows: Vec<CompareRow>,
 }
@@ -91,7 +94,7 @@ fn numbers(summary: &RunSummary) -> Vec<(String, String, String, String, Option<
         }
     }
     for (key, v) in in_field_order(summary) {
-        if key != "metrics" {
+        if key != "metrics" && key != "health" {
             flatten_run(&key, &v, &mut out);
         }
     }
@@ -238,6 +241,7 @@ impl Comparison {
             b,
             dynimp_version: provenance.dynimp_version,
             git_commit: provenance.git_commit,
+            health: [sa.health.verdict(), sb.health.verdict()],
             rows,
         }
     }
@@ -257,6 +261,10 @@ impl Comparison {
             self.a.label,
             self.b.label
         );
+        s.push_str(&format!(
+            "| run | health | | {} | {} | |\n",
+            self.health[0], self.health[1]
+        ));
         for r in &self.rows {
             s.push_str(&format!(
                 "| {} | {} | {} | {} | {} | {} |\n",

@@ -107,7 +107,7 @@ impl Scenario {
     /// Reads, parses and validates a scenario file.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let file_name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+        let text = crate::params::read_limited(path).map_err(|e| ScenarioError {
             file: file_name.clone(),
             key: "(file)".into(),
             value: file_name.clone(),
@@ -218,6 +218,18 @@ fn parse(text: &str) -> Result<ScenarioFile, (String, String, String)> {
     })
 }
 
+/// Smallest physics step (s): below it a run's step count explodes and
+/// Rapier's solver works at rounding level.
+pub const MIN_DT_S: f64 = 1e-7;
+/// Largest physics step (s): the contact law (1e5 N/m on a ~1 kg pad link,
+/// ~50 Hz) and the joint servo need steps well below 10 ms.
+pub const MAX_DT_S: f64 = 1e-2;
+/// Most physics steps a run may ask for (`task.duration_s / physics.dt`):
+/// 1e8 steps are about 3 h of simulation at ~10 kHz; the ratio must be finite.
+pub const MAX_STEPS: f64 = 1e8;
+/// Largest wall tilt (deg): beyond a right angle the wall faces away.
+pub const MAX_TILT_DEG: f64 = 90.0;
+
 /// Checks every number of `file` and places the wall and the task frame.
 fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     let t = &file.task;
@@ -228,7 +240,22 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     check_vector("task.force_n", t.force_n, false)?;
     check_vector("task.moment_n_m", t.moment_n_m, false)?;
     check_all_finite("task.start_seed_rad", &t.start_seed_rad)?;
-    check_positive("physics.dt", file.physics.dt)?;
+    let dt = check_positive("physics.dt", file.physics.dt)?;
+    if !(MIN_DT_S..=MAX_DT_S).contains(&dt) {
+        return Err(ParamError::new(
+            "physics.dt",
+            format!("{dt:?}"),
+            format!("between {MIN_DT_S:e} and {MAX_DT_S:e} s"),
+        ));
+    }
+    let steps = t.duration_s / dt;
+    if !(steps.is_finite() && steps <= MAX_STEPS) {
+        return Err(ParamError::new(
+            "task.duration_s",
+            format!("{:?}", t.duration_s),
+            format!("at most {MAX_STEPS:e} steps of physics.dt = {dt} s (here {steps:e})"),
+        ));
+    }
     check_positive("controller.control_dt_s", file.controller.control_dt_s)?;
     let ratio = file.controller.control_dt_s / file.physics.dt;
     if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-6 {
@@ -259,7 +286,13 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     check_nonneg("wall.offset_m", w.offset_m)?;
     let normal = check_vector("wall.normal", w.normal, true)?.normalize();
     let tilt_axis = check_vector("wall.tilt_axis", w.tilt_axis, false)?;
-    check_nonneg("wall.tilt_deg", w.tilt_deg.abs())?;
+    if !(w.tilt_deg.is_finite() && w.tilt_deg.abs() <= MAX_TILT_DEG) {
+        return Err(ParamError::new(
+            "wall.tilt_deg",
+            w.tilt_deg,
+            format!("finite, between -{MAX_TILT_DEG} and {MAX_TILT_DEG} deg"),
+        ));
+    }
     if w.tilt_deg != 0.0 && tilt_axis.norm() < 1e-9 {
         return Err(ParamError::new(
             "wall.tilt_axis",

@@ -126,6 +126,9 @@ pub struct RunLine {
     pub dt: f64,
     /// `ok` or `failed`.
     pub status: RunStatus,
+    /// The health verdict: `ok` or the problem kinds (null for a failed run).
+    #[serde(default)]
+    pub health: Option<String>,
     /// The failure's message.
     pub error: Option<String>,
     /// Simulated time (s).
@@ -485,6 +488,7 @@ pub(super) fn run_line(r: &RunRecord) -> RunLine {
             RunStatus::Failed
         },
         error: r.result.as_ref().err().cloned(),
+        health: s.map(|s| s.health.verdict()),
         sim_time_s: s.map(|s| s.sim_time_s),
         wall_time_s: s.map(|s| s.wall_time_s),
         fy_max_after_transient_pct: g("Fy", Statistic::MaxAfterTransientPct),

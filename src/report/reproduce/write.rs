@@ -95,18 +95,19 @@ impl Report {
             );
         }
 
-        s += "\n## Every run\n\n| case | mode | dt (s) | status | Fy max after transient (%) | Fy p99 (%) | Fy late max (%) | Mx max (N m) | Mz max (N m) | x final error (m) | contact loss | torque saturation | wall time (s) |\n";
-        s += "| --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+        s += "\n## Every run\n\n| case | mode | dt (s) | status | health | Fy max after transient (%) | Fy p99 (%) | Fy late max (%) | Mx max (N m) | Mz max (N m) | x final error (m) | contact loss | torque saturation | wall time (s) |\n";
+        s += "| --- | --- | ---: | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
         for r in &self.runs {
             let status = match &r.error {
                 Some(e) => format!("failed: {}", md_cell(e)),
                 None => r.status.to_string(),
             };
             s += &format!(
-                "| {} | {} | {} | {status} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                "| {} | {} | {} | {status} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                 r.case,
                 r.mode,
                 o(Some(r.dt)),
+                r.health.as_deref().unwrap_or("-"),
                 o(r.fy_max_after_transient_pct),
                 o(r.fy_p99_after_transient_pct),
                 o(r.fy_late_max_pct),
