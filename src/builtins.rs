@@ -60,23 +60,13 @@ pub fn builtin_path(name: &str) -> PathBuf {
 /// Parses and validates scenario TOML `text` as if read from `path`, named
 /// `name`. Parse errors name the line, like [`Scenario::load`].
 pub fn scenario_from_text(text: &str, name: &str, path: &Path) -> Result<Scenario, ScenarioError> {
-    let file: ScenarioFile = toml::from_str(text).map_err(|e| {
-        let line = e.span().map(|s| text[..s.start].matches('\n').count() + 1);
-        let key = line.map_or("(file)".to_string(), |l| format!("(line {l})"));
-        let value: String = e
-            .span()
-            .and_then(|s| text[s].trim().lines().next().map(str::to_string))
-            .unwrap_or_default()
-            .chars()
-            .take(60)
-            .collect();
-        ScenarioError {
+    let file: ScenarioFile =
+        crate::scenario::parse(text).map_err(|(key, value, message)| ScenarioError {
             file: path.display().to_string(),
             key,
             value,
-            message: e.message().replace('\n', " "),
-        }
-    })?;
+            message,
+        })?;
     Scenario::from_file(file, name.to_string(), path)
 }
 

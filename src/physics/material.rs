@@ -46,6 +46,13 @@ impl FrictionParams {
         check_nonneg("mu_viscous_s_per_m", self.mu_viscous_s_per_m)?;
         check_nonneg("stribeck_decay_s_per_m", self.stribeck_decay_s_per_m)?;
         check_positive("v_dry_m_per_s", self.v_dry_m_per_s)?;
+        if self.mu_kinetic > self.mu_static {
+            return Err(ParamError::new(
+                "mu_kinetic",
+                self.mu_kinetic,
+                format!("at most mu_static = {}", self.mu_static),
+            ));
+        }
         Ok(())
     }
 }

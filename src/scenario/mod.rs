@@ -18,6 +18,7 @@ pub mod file;
 
 use std::path::{Path, PathBuf};
 
+use crate::control::impedance::ImpedanceParams;
 use crate::control::{ControllerSpec, HybridAxes};
 use crate::ik::{self, IkOptions};
 use crate::math::{Mat3, Pose, Vec3, exp_so3};
@@ -200,22 +201,148 @@ impl Scenario {
     }
 }
 
-/// Parses scenario TOML; an error is (`(line N)` or `(file)`, the offending
-/// text, the message).
-fn parse(text: &str) -> Result<ScenarioFile, (String, String, String)> {
-    toml::from_str(text).map_err(|e: toml::de::Error| {
-        let line = e.span().map(|s| text[..s.start].matches('\n').count() + 1);
-        let key = line.map_or("(file)".to_string(), |l| format!("(line {l})"));
-        // The offending text, first line only, at most 60 characters.
-        let snippet: String = e
-            .span()
-            .and_then(|s| text[s].trim().lines().next().map(str::to_string))
+/// Parses scenario TOML; an error is (`KEY (line N)` or `(file)`, the
+/// offending text, the message). Arrays must have exactly the length the
+/// file's field has: serde reads the first N elements of a longer array and
+/// drops the rest, so that is checked against the parsed file.
+pub(crate) fn parse(text: &str) -> Result<ScenarioFile, (String, String, String)> {
+    let file: ScenarioFile = toml::from_str(text).map_err(|e: toml::de::Error| {
+        let start = e.span().map(|s| s.start.min(text.len()));
+        let line = start.map(|s| text[..s].matches('\n').count() + 1);
+        let key = match line {
+            Some(l) => match key_on_line(text, l) {
+                Some(k) => format!("{k} (line {l})"),
+                None => format!("(line {l})"),
+            },
+            None => "(file)".to_string(),
+        };
+        // The offending text from the error's start to the end of its line
+        // (a span may cover one character only), at most 60 characters.
+        let snippet: String = start
+            .and_then(|s| text[s..].lines().next().map(|l| l.trim().to_string()))
             .unwrap_or_default()
             .chars()
             .take(60)
             .collect();
         (key, snippet, e.message().replace('\n', " "))
+    })?;
+    let given: toml::Value = toml::from_str(text).map_err(|e: toml::de::Error| {
+        (
+            "(file)".into(),
+            String::new(),
+            e.message().replace('\n', " "),
+        )
+    })?;
+    let parsed = toml::Value::try_from(&file)
+        .map_err(|e| ("(file)".into(), String::new(), e.to_string()))?;
+    check_lengths("", &given, &parsed)?;
+    Ok(file)
+}
+
+/// The dotted key written on line `line` (1-based) of `text`: the last
+/// `[table]` header above it and the name before its `=`.
+fn key_on_line(text: &str, line: usize) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let here = lines.get(line.checked_sub(1)?)?.trim();
+    let table = lines[..line - 1]
+        .iter()
+        .rev()
+        .map(|l| l.trim())
+        .find(|l| l.starts_with('[') && !l.starts_with("[["))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+    let name = here.split_once('=')?.0.trim();
+    if name.is_empty() || name.starts_with('#') || name.starts_with('[') {
+        return None;
+    }
+    Some(match table {
+        Some(t) if !t.is_empty() => format!("{t}.{name}"),
+        _ => name.to_string(),
     })
+}
+
+/// Every array `given` holds has the length of the same key in `parsed`.
+fn check_lengths(
+    key: &str,
+    given: &toml::Value,
+    parsed: &toml::Value,
+) -> Result<(), (String, String, String)> {
+    match (given, parsed) {
+        (toml::Value::Table(g), toml::Value::Table(p)) => {
+            for (k, gv) in g {
+                if let Some(pv) = p.get(k) {
+                    let dotted = if key.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{key}.{k}")
+                    };
+                    check_lengths(&dotted, gv, pv)?;
+                }
+            }
+            Ok(())
+        }
+        (toml::Value::Array(g), toml::Value::Array(p)) if g.len() != p.len() => {
+            let shown: String = given.to_string().chars().take(60).collect();
+            Err((
+                key.to_string(),
+                shown,
+                format!(
+                    "invalid length {}, expected an array of length {}",
+                    g.len(),
+                    p.len()
+                ),
+            ))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The dynamic impedance's K, C and M at the floor `s = s_floor` (where
+/// they are smallest) must be finite and > 0: `K = design_gain s_floor`,
+/// `M = K / omega_n^2`, `C = 2 zeta K / omega_n`.
+fn check_impedance_range(imp: &ImpedanceParams) -> Result<(), ParamError> {
+    if let ImpedanceParams::Dynamic {
+        design_gain,
+        zeta,
+        omega_n,
+        s_floor,
+    } = *imp
+    {
+        let k = design_gain * s_floor;
+        let m = k / (omega_n * omega_n);
+        let c = 2.0 * zeta * k / omega_n;
+        let ok = |v: f64| v.is_finite() && v > 0.0;
+        let bad = if !ok(k) {
+            Some((
+                "impedance.design_gain",
+                design_gain,
+                format!("K = design_gain * s_floor = {k:e}"),
+            ))
+        } else if !ok(m) {
+            Some((
+                "impedance.omega_n",
+                omega_n,
+                format!("M = K / omega_n^2 = {m:e}"),
+            ))
+        } else if !ok(c) {
+            Some((
+                "impedance.zeta",
+                zeta,
+                format!("C = 2 zeta K / omega_n = {c:e}"),
+            ))
+        } else {
+            None
+        };
+        if let Some((key, value, what)) = bad {
+            return Err(ParamError::new(
+                key,
+                format!("{value:?}"),
+                format!(
+                    "such that K, C and M are finite and > 0 at s = s_floor = {s_floor:?} (here {what})"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Smallest physics step (s): below it a run's step count explodes and
@@ -238,6 +365,15 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     let start = check_vector("task.start_m", t.start_m, false)?;
     let end = check_vector("task.end_m", t.end_m, false)?;
     check_vector("task.force_n", t.force_n, false)?;
+    for (i, &f) in t.force_n.iter().enumerate() {
+        if t.force_axes[i] && f <= 0.0 {
+            return Err(ParamError::new(
+                format!("task.force_n[{i}]"),
+                f,
+                "> 0 on a force-controlled axis (the force the pad presses on the surface with; <= 0 would pull away from it)",
+            ));
+        }
+    }
     check_vector("task.moment_n_m", t.moment_n_m, false)?;
     check_all_finite("task.start_seed_rad", &t.start_seed_rad)?;
     let dt = check_positive("physics.dt", file.physics.dt)?;
@@ -278,6 +414,7 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     }
     file.controller.validate()?;
     file.impedance.validate()?;
+    check_impedance_range(&file.impedance)?;
     file.physics.validate()?;
     file.contact.validate()?;
 
