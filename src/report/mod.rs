@@ -314,6 +314,7 @@ pub fn write_atomically(
     fill: impl FnOnce(&Path) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
     check_output_dir(dir).map_err(std::io::Error::other)?;
+    remove_stale_staging(dir);
     let tmp = temporary_sibling(dir, "tmp");
     let result = (|| {
         if tmp.exists() {
@@ -341,11 +342,58 @@ pub fn write_atomically(
     result
 }
 
-/// A not-yet-existing folder beside `dir` for staging its contents.
+/// A not-yet-existing folder beside `dir` for staging its contents:
+/// `.NAME.KIND-HOST-PID`, so that a later run can tell a dead run's leftover
+/// of this host from a live one's (or another host's, on a shared folder).
 fn temporary_sibling(dir: &Path, kind: &str) -> PathBuf {
     let name = dir
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
-    dir.with_file_name(format!(".{name}.{kind}-{}", std::process::id()))
+    dir.with_file_name(format!(
+        ".{name}.{kind}-{}-{}",
+        host_name(),
+        std::process::id()
+    ))
+}
+
+/// The host and the PID of a staging folder's name (`.NAME.tmp-HOST-PID`
+/// or `.NAME.old-HOST-PID`), if it is one.
+pub fn staging_owner(file_name: &str) -> Option<(String, u32)> {
+    let rest = file_name.strip_prefix('.')?;
+    let at = rest.rfind(".tmp-").or_else(|| rest.rfind(".old-"))?;
+    let (host, pid) = rest[at + 5..].rsplit_once('-')?;
+    if host.is_empty() {
+        return None;
+    }
+    Some((host.to_string(), pid.parse().ok()?))
+}
+
+/// Removes the staging folders beside `dir` left by dead dynimp processes
+/// of this host (their PID is gone from `/proc`). Another host's are never
+/// touched (the folder may be shared), nor anything when `/proc` is absent.
+fn remove_stale_staging(dir: &Path) {
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() {
+        return;
+    }
+    let parent = match dir.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let Ok(entries) = fs::read_dir(parent) else {
+        return;
+    };
+    let host = host_name();
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some((h, pid)) = staging_owner(&name) else {
+            continue;
+        };
+        let is_dir = entry.file_type().is_ok_and(|t| t.is_dir());
+        if h == host && pid != std::process::id() && is_dir && !proc.join(pid.to_string()).exists()
+        {
+            let _ = fs::remove_dir_all(entry.path());
+        }
+    }
 }

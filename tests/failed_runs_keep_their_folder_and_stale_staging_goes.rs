@@ -1,0 +1,103 @@
+//! Nothing lost, nothing left: a run that fails at run time (exit 1) writes
+//! its folder with `status: "failed"`, the error and the trace up to the
+//! failure; invalid input (exit 2) leaves nothing; staging folders carry
+//! the host and the PID, and a dead process's of this host is removed by the
+//! next run beside it, while a live one's and another host's stay.
+
+use std::path::Path;
+use std::process::Command;
+
+use dynimp::builtins;
+use dynimp::report::{host_name, staging_owner};
+
+/// A PID above Linux's largest `pid_max` (2^22): never a live process.
+const DEAD_PID: u32 = 4_194_305;
+
+fn nominal_short() -> String {
+    builtins::scenario_text("wipe_dynamic")
+        .unwrap()
+        .replace("duration_s = 0.8", "duration_s = 0.05")
+}
+
+fn run(dir: &Path, text: &str) -> (i32, String) {
+    std::fs::write(dir.join("s.toml"), text).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+        .current_dir(dir)
+        .args(["run", "s.toml", "--out", "out", "--quiet", "--no-plots"])
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+fn hidden(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn a_run_failing_at_run_time_keeps_its_trace_and_says_failed() {
+    let dir = tempfile::tempdir().unwrap();
+    // A penetration bound the first contact already breaks.
+    let text = format!("{}\n[contact]\nmax_penetration_m = 1e-5\n", nominal_short());
+    let (code, stderr) = run(dir.path(), &text);
+    assert_eq!(code, 1, "{stderr}");
+    assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+    let out = dir.path().join("out");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "failed");
+    assert!(summary["error"].as_str().unwrap().contains("penetrates"), "{summary}");
+    assert!(summary["health"].is_object() && summary["steps"].is_u64());
+    let trace = std::fs::read_to_string(out.join("trace.csv")).unwrap();
+    assert!(trace.lines().count() > 2, "{trace}");
+    assert!(out.join("scenario.resolved.toml").is_file());
+    assert!(out.join(".dynimp-output").is_file());
+    assert!(hidden(dir.path()).is_empty(), "{:?}", hidden(dir.path()));
+}
+
+#[test]
+fn a_good_run_has_no_status_key_and_invalid_input_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, stderr) = run(dir.path(), &nominal_short());
+    assert_eq!(code, 0, "{stderr}");
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert!(summary.get("status").is_none() && summary["health"]["ok"].is_boolean());
+
+    let dir = tempfile::tempdir().unwrap();
+    let (code, _) = run(dir.path(), &format!("{}\n[physics]\ndt = -1\n", nominal_short()));
+    assert_eq!(code, 2);
+    assert!(!dir.path().join("out").exists());
+    assert!(hidden(dir.path()).is_empty());
+}
+
+#[test]
+fn stale_staging_of_this_host_is_removed_and_others_are_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let host = host_name();
+    let me = std::process::id();
+    let stale = format!(".out.tmp-{host}-{DEAD_PID}");
+    let stale_old = format!(".other.old-{host}-{DEAD_PID}");
+    let live = format!(".out.tmp-{host}-{me}");
+    let foreign = format!(".out.tmp-not{host}x-{DEAD_PID}");
+    for n in [&stale, &stale_old, &live, &foreign] {
+        std::fs::create_dir(dir.path().join(n)).unwrap();
+        assert!(staging_owner(n).is_some(), "{n}");
+    }
+    assert_eq!(staging_owner(&stale), Some((host.clone(), DEAD_PID)));
+    let (code, stderr) = run(dir.path(), &nominal_short());
+    assert_eq!(code, 0, "{stderr}");
+    let mut kept = vec![live, foreign];
+    kept.sort();
+    assert_eq!(hidden(dir.path()), kept);
+}
