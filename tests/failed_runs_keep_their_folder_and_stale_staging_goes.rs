@@ -54,7 +54,10 @@ fn a_run_failing_at_run_time_keeps_its_trace_and_says_failed() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "failed");
-    assert!(summary["error"].as_str().unwrap().contains("penetrates"), "{summary}");
+    assert!(
+        summary["error"].as_str().unwrap().contains("penetrates"),
+        "{summary}"
+    );
     assert!(summary["health"].is_object() && summary["steps"].is_u64());
     let trace = std::fs::read_to_string(out.join("trace.csv")).unwrap();
     assert!(trace.lines().count() > 2, "{trace}");
@@ -75,7 +78,10 @@ fn a_good_run_has_no_status_key_and_invalid_input_leaves_nothing() {
     assert!(summary.get("status").is_none() && summary["health"]["ok"].is_boolean());
 
     let dir = tempfile::tempdir().unwrap();
-    let (code, _) = run(dir.path(), &format!("{}\n[physics]\ndt = -1\n", nominal_short()));
+    let (code, _) = run(
+        dir.path(),
+        &format!("{}\n[physics]\ndt = -1\n", nominal_short()),
+    );
     assert_eq!(code, 2);
     assert!(!dir.path().join("out").exists());
     assert!(hidden(dir.path()).is_empty());
