@@ -40,7 +40,7 @@ const FIXTURE: &str = r#"<?xml version="1.0"?>
     <inertial>
       <origin xyz="0.02 0.03 0.15" rpy="0.1 0.2 -0.3"/>
       <mass value="1.5"/>
-      <inertia ixx="0.02" ixy="0.002" ixz="-0.001" iyy="0.03" iyz="0.003" izz="0.01"/>
+      <inertia ixx="0.02" ixy="0.002" ixz="-0.001" iyy="0.03" iyz="0.003" izz="0.025"/>
     </inertial>
   </link>
   <joint name="elbow" type="revolute">
@@ -53,7 +53,7 @@ const FIXTURE: &str = r#"<?xml version="1.0"?>
     <inertial>
       <origin xyz="-0.01 0.02 0.12" rpy="0.25 -0.15 0.4"/>
       <mass value="0.8"/>
-      <inertia ixx="0.008" ixy="-0.001" ixz="0.0005" iyy="0.006" iyz="0.0008" izz="0.004"/>
+      <inertia ixx="0.008" ixy="-0.001" ixz="0.0005" iyy="0.006" iyz="0.0008" izz="0.006"/>
     </inertial>
   </link>
   <joint name="payload_joint" type="fixed">
@@ -99,6 +99,7 @@ fn rpy(r: f64, p: f64, y: f64) -> M3 {
 }
 
 /// A symmetric inertia tensor from the URDF attributes.
+/// (The fixture's moments satisfy the triangle inequality, which loading checks.)
 fn tensor(ixx: f64, iyy: f64, izz: f64, ixy: f64, ixz: f64, iyz: f64) -> M3 {
     M3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz)
 }
@@ -153,7 +154,7 @@ fn fixture_by_hand(q: [f64; 2]) -> ([V3; 2], [V3; 2], [WorldBody; 3], (M3, V3)) 
         o1,
         V3::new(0.02, 0.03, 0.15),
         rpy(0.1, 0.2, -0.3),
-        tensor(0.02, 0.03, 0.01, 0.002, -0.001, 0.003),
+        tensor(0.02, 0.03, 0.025, 0.002, -0.001, 0.003),
         1,
     );
     let fore = body(
@@ -162,7 +163,7 @@ fn fixture_by_hand(q: [f64; 2]) -> ([V3; 2], [V3; 2], [WorldBody; 3], (M3, V3)) 
         o2,
         V3::new(-0.01, 0.02, 0.12),
         rpy(0.25, -0.15, 0.4),
-        tensor(0.008, 0.006, 0.004, -0.001, 0.0005, 0.0008),
+        tensor(0.008, 0.006, 0.006, -0.001, 0.0005, 0.0008),
         2,
     );
     let payload = body(

@@ -366,11 +366,11 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     let end = check_vector("task.end_m", t.end_m, false)?;
     check_vector("task.force_n", t.force_n, false)?;
     for (i, &f) in t.force_n.iter().enumerate() {
-        if t.force_axes[i] && f <= 0.0 {
+        if t.force_axes[i] && f < 0.0 {
             return Err(ParamError::new(
                 format!("task.force_n[{i}]"),
                 f,
-                "> 0 on a force-controlled axis (the force the pad presses on the surface with; <= 0 would pull away from it)",
+                ">= 0 on a force-controlled axis (the force the pad presses on the surface with; < 0 would pull away from it)",
             ));
         }
     }
