@@ -1,7 +1,8 @@
 //! The `dynimp` command line: argument parsing and output only; every
 //! computation lives in the library.
 //!
-//! Exit codes: 0 success, 2 invalid input or usage, 1 a failure during a run.
+//! Exit codes: 0 success, 2 invalid input or usage, 1 a failure during a run,
+//! 3 a completed but unhealthy run under `run --strict`.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -61,6 +62,9 @@ enum Command {
         /// `--set wall.stiffness_n_per_m=2e5 --set 'task.force_n=[0,20,0]'`.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<Override>,
+        /// Exit 3 when the run completes but its health verdict finds problems.
+        #[arg(long)]
+        strict: bool,
     },
     /// Write the 3D replay (replay.html) of an existing run folder by re-running its scenario.resolved.toml.
     Replay {
@@ -207,6 +211,9 @@ enum CompletionTarget {
     Man,
 }
 
+/// Exit code of `run --strict` when the run completed but is unhealthy.
+const EXIT_UNHEALTHY: u8 = 3;
+
 /// A failure with its exit code.
 struct Failure {
     code: u8,
@@ -221,6 +228,13 @@ impl Failure {
     fn run(error: anyhow::Error) -> Self {
         Self { code: 1, error }
     }
+
+    fn unhealthy(error: anyhow::Error) -> Self {
+        Self {
+            code: EXIT_UNHEALTHY,
+            error,
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -234,6 +248,7 @@ fn main() -> ExitCode {
             no_plots,
             no_replay,
             set,
+            strict,
         } => cmd_run(
             &scenario,
             &set,
@@ -242,6 +257,7 @@ fn main() -> ExitCode {
             trace_every,
             no_plots,
             no_replay,
+            strict,
         ),
         Command::Replay {
             run_dir,
@@ -497,6 +513,7 @@ fn cmd_run(
     trace_every: usize,
     no_plots: bool,
     no_replay: bool,
+    strict: bool,
 ) -> Result<(), Failure> {
     if trace_every == 0 {
         return Err(Failure::input(anyhow!("--trace-every: must be at least 1")));
@@ -504,6 +521,7 @@ fn cmd_run(
     let scenario = load_scenario(scenario, set)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&scenario.name));
     report::check_output_dir(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
+    report::check_writable(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
     let bar = progress_bar(quiet, &scenario.name);
     let update = bar.as_ref().map(progress_update);
     let options = RunOptions {
@@ -518,14 +536,25 @@ fn cmd_run(
     if let Some(r) = recorder.as_mut() {
         extra.push(r);
     }
-    let result = sim::run_with(&scenario, &options, &mut extra);
+    let result = sim::run_attempt(&scenario, &options, &mut extra);
     drop(extra);
     if let Some(bar) = &bar {
         bar.finish();
     }
-    let output =
+    let attempt =
         result.map_err(|e| Failure::run(anyhow!("{}: the run failed: {e}", scenario.name)))?;
     let provenance = Provenance::current(&scenario.name);
+    let output = attempt.output;
+    if let Some(e) = attempt.error {
+        let message = format!("{}: the run failed: {e}", scenario.name);
+        report::write_failed_run(&dir, &scenario, &output, &provenance, &message)
+            .with_context(|| format!("{message}; and writing {} failed", dir.display()))
+            .map_err(Failure::run)?;
+        return Err(Failure::run(anyhow!(
+            "{message} (trace and summary up to it in {})",
+            dir.display()
+        )));
+    }
     let files = RunFiles {
         trace: true,
         plots: !no_plots,
@@ -540,8 +569,8 @@ fn cmd_run(
             .with_context(|| format!("writing {}", page.display()))
             .map_err(Failure::run)?;
     }
+    let s = &output.summary;
     if !quiet {
-        let s = &output.summary;
         let fy = s.metrics.get(Channel::Fy).expect("Fy is a channel");
         let x = s.metrics.get(Channel::X).expect("x is a channel");
         println!(
@@ -554,6 +583,20 @@ fn cmd_run(
             x.final_error,
             dir.display()
         );
+    }
+    for line in s.health.warning_lines(&scenario.name) {
+        eprintln!("{line}");
+    }
+    let verdict = s.health.verdict_line(&scenario.name);
+    if strict && !s.health.ok {
+        return Err(Failure::unhealthy(anyhow!("{verdict} (--strict)")));
+    }
+    if s.health.ok {
+        if !quiet {
+            println!("{verdict}");
+        }
+    } else {
+        eprintln!("{verdict}");
     }
     Ok(())
 }
@@ -662,13 +705,28 @@ fn cmd_reproduce(
     Ok(())
 }
 
+/// `crosscheck --dt` bounds (s): its convergence rows step down to dt/1000
+/// and are calibrated around the default 1e-4 s.
+const CROSSCHECK_DT_S: [f64; 2] = [1e-6, 1e-3];
+/// `crosscheck --duration` bounds (s): the trajectory and energy checks run
+/// at dt and finer, so their work grows with the duration.
+const CROSSCHECK_DURATION_S: [f64; 2] = [1e-3, 10.0];
+
 fn cmd_crosscheck(urdf: Option<&Path>, dt: f64, duration: f64) -> Result<(), Failure> {
-    for (name, v) in [("dt", dt), ("duration", duration)] {
-        if !v.is_finite() || v <= 0.0 {
+    for (name, v, [lo, hi]) in [
+        ("dt", dt, CROSSCHECK_DT_S),
+        ("duration", duration, CROSSCHECK_DURATION_S),
+    ] {
+        if !(lo..=hi).contains(&v) {
             return Err(Failure::input(anyhow!(
-                "--{name}: {v} must be a positive number"
+                "--{name}: {v} must be between {lo:e} and {hi:e} s"
             )));
         }
+    }
+    if duration < dt {
+        return Err(Failure::input(anyhow!(
+            "--duration: {duration} must be at least --dt {dt}"
+        )));
     }
     let arm = load_arm(urdf)?;
     let params = CrosscheckParams {

@@ -63,6 +63,9 @@ pub struct Comparison {
     /// The resolved scenario keys whose values differ between A and B.
     #[serde(default)]
     pub differences: Vec<KeyDifference>,
+    /// The health verdicts of A and B (`ok` or the problem kinds).
+    #[serde(default)]
+    pub health: [String; 2],
     /// The table.
     pub rows: Vec<CompareRow>,
 }
@@ -165,7 +168,7 @@ fn numbers(summary: &RunSummary) -> Vec<(String, String, String, String, Option<
         }
     }
     for (key, v) in in_field_order(summary) {
-        if key != "metrics" {
+        if key != "metrics" && key != "health" {
             flatten_run(&key, &v, &mut out);
         }
     }
@@ -323,6 +326,7 @@ impl Comparison {
             dynimp_version: provenance.dynimp_version,
             git_commit: provenance.git_commit,
             differences: Vec::new(),
+            health: [sa.health.verdict(), sb.health.verdict()],
             rows,
         }
     }
@@ -355,6 +359,10 @@ impl Comparison {
             "B/A is left out (`-`) for times of maxima, signed final errors and the wall time.\n\n\
              | channel | statistic | unit | A: {} | B: {} | B/A |\n| --- | --- | --- | ---: | ---: | ---: |\n",
             self.a.label, self.b.label
+        ));
+        s.push_str(&format!(
+            "| run | health | | {} | {} | |\n",
+            self.health[0], self.health[1]
         ));
         for r in &self.rows {
             s.push_str(&format!(

@@ -69,6 +69,13 @@ pub struct Summary<'a> {
     /// Provenance keys.
     #[serde(flatten)]
     pub provenance: &'a Provenance,
+    /// `failed` for a run that stopped at a run-time error (absent for a
+    /// run that reached its end).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub status: Option<&'a str>,
+    /// The run-time error of a failed run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<&'a str>,
     /// The run's own keys.
     #[serde(flatten)]
     pub run: &'a RunSummary,
@@ -98,11 +105,44 @@ impl Default for RunFiles {
 
 /// The text of `summary.json`.
 pub fn summary_json(output: &RunOutput, provenance: &Provenance) -> String {
+    summary_json_with_error(output, provenance, None)
+}
+
+/// The text of `summary.json`, with `status: "failed"` and the `error`
+/// when the run stopped at one.
+pub fn summary_json_with_error(
+    output: &RunOutput,
+    provenance: &Provenance,
+    error: Option<&str>,
+) -> String {
     let summary = Summary {
         provenance,
+        status: error.map(|_| "failed"),
+        error,
         run: &output.summary,
     };
     serde_json::to_string_pretty(&summary).expect("a summary serialises") + "\n"
+}
+
+/// Writes the folder of a run that failed at run time, atomically like a
+/// good run: `scenario.resolved.toml`, the trace up to the failure and
+/// `summary.json` with `status: "failed"` and the `error` (no figures).
+pub fn write_failed_run(
+    dir: &Path,
+    scenario: &Scenario,
+    output: &RunOutput,
+    provenance: &Provenance,
+    error: &str,
+) -> std::io::Result<()> {
+    write_atomically(dir, |tmp| {
+        fs::create_dir_all(tmp)?;
+        fs::write(tmp.join("scenario.resolved.toml"), scenario.resolved_toml())?;
+        write_trace_csv(output, &tmp.join("trace.csv"))?;
+        fs::write(
+            tmp.join("summary.json"),
+            summary_json_with_error(output, provenance, Some(error)),
+        )
+    })
 }
 
 /// Writes a run's files into `dir` (staged in `tmp` by [`write_atomically`]).
@@ -182,6 +222,76 @@ pub fn check_output_dir(dir: &Path) -> Result<(), String> {
     }
 }
 
+/// Checks before a run that `dir` can be written: its nearest existing
+/// ancestor (the folder the staging folder goes into, or the one it will be
+/// created under) takes a probe file. Returns a message naming `--out`
+/// otherwise. Creates nothing that stays.
+pub fn check_writable(dir: &Path) -> Result<(), String> {
+    let shown = dir.display();
+    let parent = match dir.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let mut base = parent.as_path();
+    while !base.exists() {
+        match base.parent() {
+            Some(p) if !p.as_os_str().is_empty() => base = p,
+            _ => {
+                base = Path::new(".");
+                break;
+            }
+        }
+    }
+    if !base.is_dir() {
+        return Err(format!("--out {shown}: {} is not a folder", base.display()));
+    }
+    let probe = base.join(format!(
+        ".dynimp-write-probe-{}-{}",
+        host_name(),
+        std::process::id()
+    ));
+    match fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+    {
+        Ok(_) => {
+            let _ = fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) => Err(format!(
+            "--out {shown}: cannot write in {}: {e}",
+            base.display()
+        )),
+    }
+}
+
+/// This host's name (`/proc/sys/kernel/hostname`, `$HOSTNAME`, or
+/// `localhost`), with anything but `[A-Za-z0-9_-]` replaced by `_` so that it
+/// can sit in a folder name.
+pub fn host_name() -> String {
+    let raw = fs::read_to_string("/proc/sys/kernel/hostname")
+        .ok()
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .unwrap_or_default();
+    let name: String = raw
+        .trim()
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if name.is_empty() {
+        "localhost".into()
+    } else {
+        name
+    }
+}
+
 /// Fills a fresh temporary sibling of `dir` with `fill`, then puts it in
 /// place of `dir`: the old `dir` (allowed by [`check_output_dir`]) is moved
 /// aside first and removed only once the new one is in place. On an error
@@ -191,6 +301,7 @@ pub fn write_atomically(
     fill: impl FnOnce(&Path) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
     check_output_dir(dir).map_err(std::io::Error::other)?;
+    remove_stale_staging(dir);
     let tmp = temporary_sibling(dir, "tmp");
     let result = (|| {
         if tmp.exists() {
@@ -218,11 +329,58 @@ pub fn write_atomically(
     result
 }
 
-/// A not-yet-existing folder beside `dir` for staging its contents.
+/// A not-yet-existing folder beside `dir` for staging its contents:
+/// `.NAME.KIND-HOST-PID`, so that a later run can tell a dead run's leftover
+/// of this host from a live one's (or another host's, on a shared folder).
 fn temporary_sibling(dir: &Path, kind: &str) -> PathBuf {
     let name = dir
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
-    dir.with_file_name(format!(".{name}.{kind}-{}", std::process::id()))
+    dir.with_file_name(format!(
+        ".{name}.{kind}-{}-{}",
+        host_name(),
+        std::process::id()
+    ))
+}
+
+/// The host and the PID of a staging folder's name (`.NAME.tmp-HOST-PID`
+/// or `.NAME.old-HOST-PID`), if it is one.
+pub fn staging_owner(file_name: &str) -> Option<(String, u32)> {
+    let rest = file_name.strip_prefix('.')?;
+    let at = rest.rfind(".tmp-").or_else(|| rest.rfind(".old-"))?;
+    let (host, pid) = rest[at + 5..].rsplit_once('-')?;
+    if host.is_empty() {
+        return None;
+    }
+    Some((host.to_string(), pid.parse().ok()?))
+}
+
+/// Removes the staging folders beside `dir` left by dead dynimp processes
+/// of this host (their PID is gone from `/proc`). Another host's are never
+/// touched (the folder may be shared), nor anything when `/proc` is absent.
+fn remove_stale_staging(dir: &Path) {
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() {
+        return;
+    }
+    let parent = match dir.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let Ok(entries) = fs::read_dir(parent) else {
+        return;
+    };
+    let host = host_name();
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some((h, pid)) = staging_owner(&name) else {
+            continue;
+        };
+        let is_dir = entry.file_type().is_ok_and(|t| t.is_dir());
+        if h == host && pid != std::process::id() && is_dir && !proc.join(pid.to_string()).exists()
+        {
+            let _ = fs::remove_dir_all(entry.path());
+        }
+    }
 }

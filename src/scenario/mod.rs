@@ -19,6 +19,7 @@ pub mod overrides;
 
 use std::path::{Path, PathBuf};
 
+use crate::control::impedance::ImpedanceParams;
 use crate::control::{ControllerSpec, HybridAxes};
 use crate::ik::{self, IkOptions};
 use crate::math::{Mat3, Pose, Vec3, exp_so3};
@@ -115,7 +116,7 @@ impl Scenario {
     /// Reads, parses and validates a scenario file.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let file_name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+        let text = crate::params::read_limited(path).map_err(|e| ScenarioError {
             file: file_name.clone(),
             key: "(file)".into(),
             value: file_name.clone(),
@@ -154,7 +155,7 @@ impl Scenario {
         let name = file.name.clone().unwrap_or(name);
         file.name = Some(name.clone());
         let urdf_text = match &urdf {
-            Some(urdf) => std::fs::read_to_string(urdf).map_err(|e| {
+            Some(urdf) => crate::params::read_limited(Path::new(urdf)).map_err(|e| {
                 bad(ParamError::new(
                     "urdf",
                     urdf,
@@ -261,23 +262,161 @@ impl Scenario {
     }
 }
 
-/// Parses scenario TOML; an error is (`(line N)` or `(file)`, the offending
-/// text, the message).
-fn parse(text: &str) -> Result<ScenarioFile, (String, String, String)> {
-    toml::from_str(text).map_err(|e: toml::de::Error| {
-        let line = e.span().map(|s| text[..s.start].matches('\n').count() + 1);
-        let key = line.map_or("(file)".to_string(), |l| format!("(line {l})"));
-        // The offending text, first line only, at most 60 characters.
-        let snippet: String = e
-            .span()
-            .and_then(|s| text[s].trim().lines().next().map(str::to_string))
+/// Parses scenario TOML; an error is (`KEY (line N)` or `(file)`, the
+/// offending text, the message). Arrays must have exactly the length the
+/// file's field has: serde reads the first N elements of a longer array and
+/// drops the rest, so that is checked against the parsed file.
+pub(crate) fn parse(text: &str) -> Result<ScenarioFile, (String, String, String)> {
+    let file: ScenarioFile = toml::from_str(text).map_err(|e: toml::de::Error| {
+        let start = e.span().map(|s| s.start.min(text.len()));
+        let line = start.map(|s| text[..s].matches('\n').count() + 1);
+        let key = match line {
+            Some(l) => match key_on_line(text, l) {
+                Some(k) => format!("{k} (line {l})"),
+                None => format!("(line {l})"),
+            },
+            None => "(file)".to_string(),
+        };
+        // The offending text from the error's start to the end of its line
+        // (a span may cover one character only), at most 60 characters.
+        let snippet: String = start
+            .and_then(|s| text[s..].lines().next().map(|l| l.trim().to_string()))
             .unwrap_or_default()
             .chars()
             .take(60)
             .collect();
         (key, snippet, e.message().replace('\n', " "))
+    })?;
+    let given: toml::Value = toml::from_str(text).map_err(|e: toml::de::Error| {
+        (
+            "(file)".into(),
+            String::new(),
+            e.message().replace('\n', " "),
+        )
+    })?;
+    let parsed = toml::Value::try_from(&file)
+        .map_err(|e| ("(file)".into(), String::new(), e.to_string()))?;
+    check_lengths("", &given, &parsed)?;
+    Ok(file)
+}
+
+/// The dotted key written on line `line` (1-based) of `text`: the last
+/// `[table]` header above it and the name before its `=`.
+fn key_on_line(text: &str, line: usize) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let here = lines.get(line.checked_sub(1)?)?.trim();
+    let table = lines[..line - 1]
+        .iter()
+        .rev()
+        .map(|l| l.trim())
+        .find(|l| l.starts_with('[') && !l.starts_with("[["))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+    let name = here.split_once('=')?.0.trim();
+    if name.is_empty() || name.starts_with('#') || name.starts_with('[') {
+        return None;
+    }
+    Some(match table {
+        Some(t) if !t.is_empty() => format!("{t}.{name}"),
+        _ => name.to_string(),
     })
 }
+
+/// Every array `given` holds has the length of the same key in `parsed`.
+fn check_lengths(
+    key: &str,
+    given: &toml::Value,
+    parsed: &toml::Value,
+) -> Result<(), (String, String, String)> {
+    match (given, parsed) {
+        (toml::Value::Table(g), toml::Value::Table(p)) => {
+            for (k, gv) in g {
+                if let Some(pv) = p.get(k) {
+                    let dotted = if key.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{key}.{k}")
+                    };
+                    check_lengths(&dotted, gv, pv)?;
+                }
+            }
+            Ok(())
+        }
+        (toml::Value::Array(g), toml::Value::Array(p)) if g.len() != p.len() => {
+            let shown: String = given.to_string().chars().take(60).collect();
+            Err((
+                key.to_string(),
+                shown,
+                format!(
+                    "invalid length {}, expected an array of length {}",
+                    g.len(),
+                    p.len()
+                ),
+            ))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The dynamic impedance's K, C and M at the floor `s = s_floor` (where
+/// they are smallest) must be finite and > 0: `K = design_gain s_floor`,
+/// `M = K / omega_n^2`, `C = 2 zeta K / omega_n`.
+fn check_impedance_range(imp: &ImpedanceParams) -> Result<(), ParamError> {
+    if let ImpedanceParams::Dynamic {
+        design_gain,
+        zeta,
+        omega_n,
+        s_floor,
+    } = *imp
+    {
+        let k = design_gain * s_floor;
+        let m = k / (omega_n * omega_n);
+        let c = 2.0 * zeta * k / omega_n;
+        let ok = |v: f64| v.is_finite() && v > 0.0;
+        let bad = if !ok(k) {
+            Some((
+                "impedance.design_gain",
+                design_gain,
+                format!("K = design_gain * s_floor = {k:e}"),
+            ))
+        } else if !ok(m) {
+            Some((
+                "impedance.omega_n",
+                omega_n,
+                format!("M = K / omega_n^2 = {m:e}"),
+            ))
+        } else if !ok(c) {
+            Some((
+                "impedance.zeta",
+                zeta,
+                format!("C = 2 zeta K / omega_n = {c:e}"),
+            ))
+        } else {
+            None
+        };
+        if let Some((key, value, what)) = bad {
+            return Err(ParamError::new(
+                key,
+                format!("{value:?}"),
+                format!(
+                    "such that K, C and M are finite and > 0 at s = s_floor = {s_floor:?} (here {what})"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Smallest physics step (s): below it a run's step count explodes and
+/// Rapier's solver works at rounding level.
+pub const MIN_DT_S: f64 = 1e-7;
+/// Largest physics step (s): the contact law (1e5 N/m on a ~1 kg pad link,
+/// ~50 Hz) and the joint servo need steps well below 10 ms.
+pub const MAX_DT_S: f64 = 1e-2;
+/// Most physics steps a run may ask for (`task.duration_s / physics.dt`):
+/// 1e8 steps are about 3 h of simulation at ~10 kHz; the ratio must be finite.
+pub const MAX_STEPS: f64 = 1e8;
+/// Largest wall tilt (deg): beyond a right angle the wall faces away.
+pub const MAX_TILT_DEG: f64 = 90.0;
 
 /// Checks every number of `file` and places the wall and the task frame.
 fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
@@ -287,9 +426,33 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     let start = check_vector("task.start_m", t.start_m, false)?;
     let end = check_vector("task.end_m", t.end_m, false)?;
     check_vector("task.force_n", t.force_n, false)?;
+    for (i, &f) in t.force_n.iter().enumerate() {
+        if t.force_axes[i] && f < 0.0 {
+            return Err(ParamError::new(
+                format!("task.force_n[{i}]"),
+                f,
+                ">= 0 on a force-controlled axis (the force the pad presses on the surface with; < 0 would pull away from it)",
+            ));
+        }
+    }
     check_vector("task.moment_n_m", t.moment_n_m, false)?;
     check_all_finite("task.start_seed_rad", &t.start_seed_rad)?;
-    check_positive("physics.dt", file.physics.dt)?;
+    let dt = check_positive("physics.dt", file.physics.dt)?;
+    if !(MIN_DT_S..=MAX_DT_S).contains(&dt) {
+        return Err(ParamError::new(
+            "physics.dt",
+            format!("{dt:?}"),
+            format!("between {MIN_DT_S:e} and {MAX_DT_S:e} s"),
+        ));
+    }
+    let steps = t.duration_s / dt;
+    if !(steps.is_finite() && steps <= MAX_STEPS) {
+        return Err(ParamError::new(
+            "task.duration_s",
+            format!("{:?}", t.duration_s),
+            format!("at most {MAX_STEPS:e} steps of physics.dt = {dt} s (here {steps:e})"),
+        ));
+    }
     check_positive("controller.control_dt_s", file.controller.control_dt_s)?;
     let ratio = file.controller.control_dt_s / file.physics.dt;
     if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-6 {
@@ -312,6 +475,7 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     }
     file.controller.validate()?;
     file.impedance.validate()?;
+    check_impedance_range(&file.impedance)?;
     file.physics.validate()?;
     file.contact.validate()?;
 
@@ -320,7 +484,13 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     check_nonneg("wall.offset_m", w.offset_m)?;
     let normal = check_vector("wall.normal", w.normal, true)?.normalize();
     let tilt_axis = check_vector("wall.tilt_axis", w.tilt_axis, false)?;
-    check_nonneg("wall.tilt_deg", w.tilt_deg.abs())?;
+    if !(w.tilt_deg.is_finite() && w.tilt_deg.abs() <= MAX_TILT_DEG) {
+        return Err(ParamError::new(
+            "wall.tilt_deg",
+            w.tilt_deg,
+            format!("finite, between -{MAX_TILT_DEG} and {MAX_TILT_DEG} deg"),
+        ));
+    }
     if w.tilt_deg != 0.0 && tilt_axis.norm() < 1e-9 {
         return Err(ParamError::new(
             "wall.tilt_axis",

@@ -10,6 +10,7 @@
 //! controller or surface. The trace ([`trace`]) and the metrics
 //! ([`summary`]) are recorders.
 
+pub mod health;
 pub mod summary;
 pub mod trace;
 
@@ -241,6 +242,16 @@ pub fn build(scenario: &Scenario) -> Result<Simulation, PhysicsError> {
     ))
 }
 
+/// A run that may have stopped early: the output up to the end or up to
+/// the failure, and the failure.
+#[derive(Debug, Clone)]
+pub struct RunAttempt {
+    /// The trace and the summary of the steps made.
+    pub output: RunOutput,
+    /// Why the run stopped before its end, if it did.
+    pub error: Option<PhysicsError>,
+}
+
 /// Runs a validated scenario to its end, with the trace and metrics recorders.
 pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, PhysicsError> {
     run_with(scenario, options, &mut [])
@@ -253,6 +264,22 @@ pub fn run_with(
     options: &RunOptions,
     extra: &mut [&mut dyn Recorder],
 ) -> Result<RunOutput, PhysicsError> {
+    let attempt = run_attempt(scenario, options, extra)?;
+    match attempt.error {
+        Some(e) => Err(e),
+        None => Ok(attempt.output),
+    }
+}
+
+/// Runs a validated scenario to its end or to its first run-time failure,
+/// keeping the trace and the summary up to it (an error only when the
+/// simulation cannot even be built); `extra` recorders watch beside the
+/// trace and the metrics.
+pub fn run_attempt(
+    scenario: &Scenario,
+    options: &RunOptions,
+    extra: &mut [&mut dyn Recorder],
+) -> Result<RunAttempt, PhysicsError> {
     let mut sim = build(scenario)?;
     let dt = scenario.file.physics.dt;
     let steps = (scenario.file.task.duration_s / dt).round() as u64;
@@ -263,21 +290,30 @@ pub fn run_with(
     let started = Instant::now();
     let mut recorders: Vec<&mut dyn Recorder> = vec![&mut trace, &mut metrics];
     recorders.extend(extra.iter_mut().map(|r| &mut **r as &mut dyn Recorder));
+    let mut error = None;
     for step in 0..steps {
-        sim.step(&mut recorders)?;
+        if let Err(e) = sim.step(&mut recorders) {
+            error = Some(e);
+            break;
+        }
         if let Some(progress) = options.progress
             && step % progress_every == 0
         {
             progress(step as f64 / steps as f64);
         }
     }
-    sim.observe(&mut recorders);
+    if error.is_none() {
+        sim.observe(&mut recorders);
+    }
     let wall_time_s = started.elapsed().as_secs_f64();
     drop(recorders);
 
     let summary = metrics.finish(&sim, scenario, wall_time_s);
-    Ok(RunOutput {
-        trace: trace.finish(),
-        summary,
+    Ok(RunAttempt {
+        output: RunOutput {
+            trace: trace.finish(),
+            summary,
+        },
+        error,
     })
 }
