@@ -24,6 +24,8 @@ fn dynamic() -> ScenarioFile {
             zeta: 0.7,
             omega_n: 60.0,
             s_floor: 0.01,
+            s_source: dynimp::control::impedance::ScheduleSource::Acceleration,
+            s_map: dynimp::control::impedance::ScheduleMap::Literal,
         },
         ..ScenarioFile::default()
     }

@@ -51,7 +51,7 @@ pub enum ImpedanceParams {
     },
     /// Dynamic impedance, Sections 4.2-4.3.
     Dynamic {
-        /// Design constant K in `K_i = K s_i` (N/m per unit of `s`; default 4e5).
+        /// Design constant K in `K_i = K s_i` (1/m with the default schedule; default 1e5).
         #[serde(default = "default_design_gain")]
         design_gain: f64,
         /// Damping ratio zeta of the impedance poles (default 0.7).
@@ -60,11 +60,46 @@ pub enum ImpedanceParams {
         /// Natural frequency w_n of the impedance poles (rad/s, default 60).
         #[serde(default = "default_omega_n")]
         omega_n: f64,
-        /// Floor on |s_i| (units of `D J^T a`: N m/s per rad/s^2 ... see the
-        /// controller docs; default 0.01), so that K_i >= K s_floor > 0.
+        /// Floor on |s_i| (units of s: N or N m for `inverse_transpose`,
+        /// N m rad/s^2-like for `literal`; see the controller docs; default
+        /// 0.01), so that K_i >= K s_floor > 0.
         #[serde(default = "default_s_floor")]
         s_floor: f64,
+        /// The joint quantity the schedule reads: `velocity` (default; the
+        /// ramp of the paper's final-value derivation, Section 4.2) or
+        /// `acceleration` (the word beside it, read literally).
+        #[serde(default)]
+        s_source: ScheduleSource,
+        /// How the joint quantity maps to task axes: `inverse_transpose`
+        /// (default; s = J^-T D u, the joint viscous torque seen at the tool,
+        /// per axis of the tool frame) or `literal` (component i of D J^T u
+        /// drives task axis i).
+        #[serde(default)]
+        s_map: ScheduleMap,
     },
+}
+
+/// The joint quantity `u` the dynamic schedule reads (`impedance.s_source`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ScheduleSource {
+    /// Measured joint rates q' (rad/s).
+    #[default]
+    Velocity,
+    /// Low-passed estimated joint accelerations (rad/s^2).
+    Acceleration,
+}
+
+/// How `u` maps to task axes (`impedance.s_map`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ScheduleMap {
+    /// s = J^-T D u in world axes, then expressed in tool axes (force rows
+    /// N, moment rows N m for u = q').
+    #[default]
+    InverseTranspose,
+    /// s_i = (D ⊙ (J^T u))_i, component i driving task axis i.
+    Literal,
 }
 
 fn table5_stiffness() -> [f64; TASK_AXES] {
@@ -77,17 +112,27 @@ fn table5_inertia() -> [f64; TASK_AXES] {
     [0.0, 10.0, 0.0, 1.0, 0.0, 1.0]
 }
 fn default_design_gain() -> f64 {
-    4e5
+    DEFAULT_DESIGN_GAIN
 }
 fn default_zeta() -> f64 {
-    0.7
+    DEFAULT_ZETA
 }
 fn default_omega_n() -> f64 {
-    60.0
+    DEFAULT_OMEGA_N
 }
 fn default_s_floor() -> f64 {
-    0.01
+    DEFAULT_S_FLOOR
 }
+
+/// Default design constant K (1/m with the default schedule): the inverse
+/// of the designed steady-state offset (docs/paper-config.md).
+pub const DEFAULT_DESIGN_GAIN: f64 = 1e5;
+/// Default damping ratio of the impedance poles (docs/paper-config.md).
+pub const DEFAULT_ZETA: f64 = 0.7;
+/// Default natural frequency of the impedance poles (rad/s; docs/paper-config.md).
+pub const DEFAULT_OMEGA_N: f64 = 60.0;
+/// Default floor on |s_i| (docs/paper-config.md).
+pub const DEFAULT_S_FLOOR: f64 = 0.01;
 
 impl Default for ImpedanceParams {
     fn default() -> Self {
@@ -142,6 +187,7 @@ impl ImpedanceParams {
                 zeta,
                 omega_n,
                 s_floor,
+                ..
             } => {
                 check("impedance.design_gain".into(), *design_gain, true)?;
                 check("impedance.zeta".into(), *zeta, true)?;
@@ -218,9 +264,17 @@ impl Impedance {
         }
     }
 
-    /// Whether the mode needs `s = D J^T a` each update.
+    /// Whether the mode needs `s` each update.
     pub fn is_dynamic(&self) -> bool {
         matches!(self.params, ImpedanceParams::Dynamic { .. })
+    }
+
+    /// The schedule's source and map (dynamic mode only).
+    pub fn schedule(&self) -> Option<(ScheduleSource, ScheduleMap)> {
+        match self.params {
+            ImpedanceParams::Dynamic { s_source, s_map, .. } => Some((s_source, s_map)),
+            _ => None,
+        }
     }
 
     /// Current K_i, C_i, M_i per axis (0 on inactive axes and in mode `none`).
@@ -247,6 +301,7 @@ impl Impedance {
             zeta,
             omega_n,
             s_floor,
+            ..
         } = self.params
         {
             for i in 0..TASK_AXES {
@@ -397,6 +452,8 @@ mod tests {
             zeta,
             omega_n: wn,
             s_floor: 1e-3,
+            s_source: ScheduleSource::Velocity,
+            s_map: ScheduleMap::InverseTranspose,
         };
         let mut imp = Impedance::new(params, [false, true, false, false, false, false]);
         let f = 10.0;
@@ -432,6 +489,8 @@ mod tests {
             zeta: 0.7,
             omega_n: 50.0,
             s_floor: 0.01,
+            s_source: ScheduleSource::Velocity,
+            s_map: ScheduleMap::InverseTranspose,
         };
         let mut imp = Impedance::new(params, [false, true, false, false, false, false]);
         imp.update(&[0.0; TASK_AXES], &[0.0, 0.001, 0.0, 0.0, 0.0, 0.0], 1e-4);

@@ -57,16 +57,19 @@
 //!   or contact lost), the force axes are damped like the others and the
 //!   force integral is held; otherwise the free force axis runs away.
 //!
-//! Dynamic impedance needs the joint accelerations `a`: they are estimated
-//! here from the measured joint rates by a backward difference at the control
-//! period, low-passed by a first-order filter of cut-off
-//! `accel_filter_hz`. Then `s = D J^T a` with `D` the model's viscous joint
-//! friction (diagonal) and `J` the tool Jacobian (world axes). The paper
-//! writes `K_i = K (D J^T a)` without saying how the joint-indexed vector maps
-//! to task axes, and `J^T a` has no consistent physical unit (it multiplies
-//! joint accelerations as if they were a task-space vector); this project
-//! reads it literally: component i of `D J^T a` drives task axis i (x, y, z,
-//! roll, pitch, yaw), and `s` serves only as the paper's scalar schedule.
+//! Dynamic impedance schedules on a joint quantity `u`
+//! (`impedance.s_source`): the measured joint rates q' (`velocity`, the
+//! default, the ramp of the paper's final-value derivation, Section 4.2) or
+//! the joint accelerations (`acceleration`), estimated from the measured
+//! rates by a backward difference at the control period, low-passed by a
+//! first-order filter of cut-off `accel_filter_hz`. `impedance.s_map` maps
+//! it to task axes ([`schedule_s`]): `inverse_transpose` (default),
+//! s = J^-T D u expressed in the tool frame (with u = q' the joint viscous
+//! torque seen at the tool, N and N m; then x_e(inf) = 1/K,
+//! docs/paper-config.md), or `literal`, component i of D J^T u driving task
+//! axis i (the paper's `K_i = K (D J^T a)` read component-wise; no physical
+//! basis, kept for the tuned configuration). `D` is the model's viscous
+//! joint friction (diagonal).
 
 pub mod impedance;
 pub mod posture;
@@ -82,7 +85,10 @@ use crate::model::{Arm, JointVec};
 use crate::params::{ParamError, check_nonneg, check_positive};
 use crate::task::TaskTarget;
 
-use impedance::{Impedance, ImpedanceParams, ImpedanceStats, TASK_AXES, TASK_AXIS_NAMES};
+use impedance::{
+    Impedance, ImpedanceParams, ImpedanceStats, ScheduleMap, ScheduleSource, TASK_AXES,
+    TASK_AXIS_NAMES,
+};
 use posture::{AxisMask, free_angles, free_rotation, select, select_complement};
 
 /// What the controller measures at one control instant.
@@ -361,6 +367,41 @@ impl HybridController {
     }
 }
 
+/// The dynamic impedance's schedule variable s per task axis, from the joint
+/// quantity `u` (rates or accelerations), the tool Jacobian `jacobian`
+/// (world axes, linear rows first) and the tool posture `r`:
+/// - [`ScheduleMap::InverseTranspose`]: the wrench w = J^-T D u (world),
+///   expressed in tool axes, (R^T w_lin, R^T w_ang); with u = q' it is the
+///   joint viscous torque seen at the tool (N, N m). Zero if J is singular.
+/// - [`ScheduleMap::Literal`]: s_i = D_i (J^T u)_i, the paper's `D J^T a`
+///   read component-wise.
+pub fn schedule_s(
+    model: &Arm,
+    jacobian: &crate::kinematics::Jacobian<6>,
+    r: &Mat3,
+    u: &JointVec<6>,
+    map: ScheduleMap,
+) -> [f64; TASK_AXES] {
+    let d = JointVec::<6>::from_fn(|i, _| model.joints[i].damping);
+    match map {
+        ScheduleMap::Literal => {
+            let jt_u = jacobian.tr_mul(u);
+            std::array::from_fn(|i| d[i] * jt_u[i])
+        }
+        ScheduleMap::InverseTranspose => {
+            let tau = d.component_mul(u);
+            let w = jacobian
+                .transpose()
+                .lu()
+                .solve(&tau)
+                .unwrap_or_else(nalgebra::Vector6::zeros);
+            let lin = r.transpose() * Vec3::new(w[0], w[1], w[2]);
+            let ang = r.transpose() * Vec3::new(w[3], w[4], w[5]);
+            [lin.x, lin.y, lin.z, ang.x, ang.y, ang.z]
+        }
+    }
+}
+
 /// Clamps an integral state so that each component of `gain * integral`
 /// stays within `+-limit` (anti-windup).
 fn clamp_integral(integral: Vec3, gain: f64, limit: f64) -> Vec3 {
@@ -401,13 +442,15 @@ impl Controller for HybridController {
 
         // Impedance displacement on the force- and moment-controlled axes.
         self.estimate_acceleration(&sensors.v);
-        let s_raw: [f64; TASK_AXES] = if self.impedance.is_dynamic() {
-            // The paper's J^T a, read literally: the joint accelerations
-            // multiply J^T as a 6-vector (there is no frame to rotate them into).
-            let jt_a = jacobian.tr_mul(&self.accel);
-            std::array::from_fn(|i| self.model.joints[i].damping * jt_a[i])
-        } else {
-            [0.0; TASK_AXES]
+        let s_raw: [f64; TASK_AXES] = match self.impedance.schedule() {
+            Some((source, map)) => {
+                let u = match source {
+                    ScheduleSource::Velocity => sensors.v,
+                    ScheduleSource::Acceleration => self.accel,
+                };
+                schedule_s(&self.model, &jacobian, &r, &u, map)
+            }
+            None => [0.0; TASK_AXES],
         };
         // Until the sensor feels the surface, the force axes are damped like
         // the others and the force integral is held: a guarded approach.

@@ -260,6 +260,8 @@ mod tests {
             zeta: 0.5,
             omega_n: 10.0,
             s_floor: 0.1,
+            s_source: Default::default(),
+            s_map: Default::default(),
         };
         assert_eq!(
             with_mode(&own, ImpedanceMode::Dynamic).impedance,

@@ -197,6 +197,7 @@ pub(super) fn readings(cases: &[Case], runs: &[RunRecord]) -> Vec<Reading> {
             zeta,
             omega_n,
             s_floor,
+            ..
         } = imp
         {
             let floor = find(runs, PAPER_CASES[0].stem, ImpedanceMode::Dynamic, false)
