@@ -10,13 +10,13 @@
 //! impedance of Section 4 on the force- and moment-controlled axes:
 //!
 //! ```text
-//! e_p     = p_ref - p                                position error, world axes
-//! p_hat   = p + S_p e_p + R_ref S_f x_e,lin           virtual target position
+//! e_p     = R^T (p_ref - p)                          position error, tool axes
+//! p_hat   = p + R (S_p e_p + S_f x_e,lin)             virtual target position
 //! E       = R_ref^T R = R_free R_ctrl                 posture decomposition (posture.rs)
 //! R_hat   = R_ref R_free(angles_free + S_m x_e,rot)   virtual target posture
 //! q_hat   = IK(p_hat, R_hat)                          warm-started at the last q_hat
 //! tau_po  = Kp e + Ki int(e) + Kd (q_f' - q')        joint PID (Section 3.1), e = q_hat - q
-//! q_f'    = J^-1 [S_p p_ref' + R S_f R^T J_v q'; 0]   reference velocity fed forward,
+//! q_f'    = J^-1 [R S_p R^T p_ref' + R S_f R^T J_v q'; 0]  reference velocity fed forward,
 //!                                                     force-axis motion left undamped
 //!                                                     while the sensor feels contact
 //! f_err   = S_f (f_ref - f),  m_err = S_m (m_ref - m) tool axes
@@ -25,11 +25,12 @@
 //! tau     = tau_po + tau_f + tau_m + g(q)
 //! ```
 //!
-//! `R_ref` is the reference posture of the tool (flush with the surface);
-//! the force and moment switches `S_f`, `S_m` act in its (tool) axes, the
-//! position switch `S_p = I - S_f` in world axes, because the position
-//! references do not tilt with the wall (for the untilted wall both are the
-//! same). `R`, `p` are the measured tool posture and position (forward
+//! `R_ref` is the reference posture of the tool. All switches act in one
+//! frame, the compliance frame: the measured tool frame `R` (y = pad
+//! normal). `S_f`, `S_p = I - S_f` select tool axes of the force and
+//! position errors, so position and force control never act on the same
+//! axis, even on a tilted wall; `S_m`, `S_o` select rotations about the axes
+//! of `R_ref^T R` (posture.rs). `R`, `p` are the measured tool posture and position (forward
 //! kinematics of the measured joints), `f`, `m`
 //! the sensor's reading (the wrench the pad exerts on the surface, about the
 //! tool origin, tool axes), and `J_v`, `J_w` the linear and angular rows of
@@ -55,7 +56,8 @@
 //! - A guarded approach: until the sensor reads more than
 //!   `contact_force_threshold_n` along the force axes (a gap at the start,
 //!   or contact lost), the force axes are damped like the others and the
-//!   force integral is held; otherwise the free force axis runs away.
+//!   force integral is held; otherwise the free force axis runs away. The
+//!   moment loop is off and its integral held likewise.
 //!
 //! Dynamic impedance schedules on a joint quantity `u`
 //! (`impedance.s_source`): the measured joint rates q' (`velocity`, the
@@ -460,19 +462,26 @@ impl Controller for HybridController {
         let (x_lin, x_rot) = split(&self.impedance.update(&err6, &s_raw, self.dt));
 
         // Virtual target (Section 3.2): free axes follow the measurement.
-        // Position switches act in world (= task) axes, since the position
-        // references do not tilt with the wall; the impedance displacement
-        // acts along the force axes of the task frame.
+        // Every switch acts in the compliance frame, the measured tool frame
+        // (y = pad normal): the position error is expressed there before
+        // S_p = I - S_f selects it, and x_e acts along its force axes.
         let e_p = target.pose.translation - p;
         let p_hat = p
-            + select_complement(&self.axes.force, &e_p)
-            + r_ref * select(&self.axes.force, &x_lin);
-        let free = free_angles(&(r_ref.transpose() * r), &self.axes.moment);
-        let r_hat = r_ref
-            * free_rotation(
-                &(free + select(&self.axes.moment, &x_rot)),
-                &self.axes.moment,
-            );
+            + r * select_complement(&self.axes.force, &(r.transpose() * e_p))
+            + r * select(&self.axes.force, &x_lin);
+        // Without contact the moment axes are guarded like the force axes:
+        // they hold the reference posture instead of following the
+        // measurement (nothing else would stop a free rotation).
+        let r_hat = if touching {
+            let free = free_angles(&(r_ref.transpose() * r), &self.axes.moment);
+            r_ref
+                * free_rotation(
+                    &(free + select(&self.axes.moment, &x_rot)),
+                    &self.axes.moment,
+                )
+        } else {
+            r_ref
+        };
         let seed = self.q_hat.unwrap_or(*q);
         let q_hat = match ik::solve(
             &self.model,
@@ -508,7 +517,7 @@ impl Controller for HybridController {
         } else {
             Vec3::zeros()
         };
-        let v_free = select_complement(&self.axes.force, &p_ref_dot) + v_force;
+        let v_free = r * select_complement(&self.axes.force, &(r.transpose() * p_ref_dot)) + v_force;
         let twist = nalgebra::Vector6::new(v_free.x, v_free.y, v_free.z, 0.0, 0.0, 0.0);
         let e_dot = jacobian.lu().solve(&twist).unwrap_or_else(JointVec::zeros) - sensors.v;
         self.joint_integral += e * self.dt;
@@ -526,15 +535,22 @@ impl Controller for HybridController {
             self.params.force_ki,
             self.params.force_integral_limit_n,
         );
+        // Without contact no moment can be felt: the moment loop is off and
+        // its integral held, or the free rotations run away (an unflush
+        // start on a tilted wall bounces off the edge).
+        let m_integrated = if touching { m_err } else { Vec3::zeros() };
         self.moment_integral = clamp_integral(
-            self.moment_integral + m_err * self.dt,
+            self.moment_integral + m_integrated * self.dt,
             self.params.moment_ki,
             self.params.moment_integral_limit_n_m,
         );
         let f_cmd_w =
             r * (f_err * self.params.force_kp + self.force_integral * self.params.force_ki);
-        let m_cmd_w =
-            r * (m_err * self.params.moment_kp + self.moment_integral * self.params.moment_ki);
+        let m_cmd_w = if touching {
+            r * (m_err * self.params.moment_kp + self.moment_integral * self.params.moment_ki)
+        } else {
+            Vec3::zeros()
+        };
         let j_v = jacobian.fixed_rows::<3>(0);
         let j_w = jacobian.fixed_rows::<3>(3);
         let tau_fm = j_v.transpose() * f_cmd_w + j_w.transpose() * m_cmd_w;

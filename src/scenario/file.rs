@@ -34,6 +34,16 @@ pub struct TaskParams {
     /// IK seed for the start configuration: picks the arm's branch (rad;
     /// default (0, 0.2, -0.85, 0, -0.95, 0): upper arm leaning back, forearm forward, wrist bent -54 deg, away from the wrist singularity q2 + q3 = 0).
     pub start_seed_rad: [f64; 6],
+    /// Reference posture (deg): roll, pitch, yaw of the tool about world
+    /// x, y, z (`math::rpy_to_rot`) applied to the untilted flush posture
+    /// (default (0, 0, 0), Table 4). It never follows a wall's tilt: a tilted
+    /// wall is a disturbance that moment control must absorb.
+    pub rpy_ref_deg: [f64; 3],
+    /// Turn the reference posture with the wall's tilt (default false, the
+    /// paper's reading). A stop-gap kept for the tilted cases: with the
+    /// nominal posture the pad's edge-first start on a 30 degree wall is not
+    /// yet held by either configuration (docs/paper-config.md).
+    pub rpy_ref_follows_wall: bool,
 }
 
 impl Default for TaskParams {
@@ -48,6 +58,8 @@ impl Default for TaskParams {
             force_axes: [false, true, false],
             moment_axes: [true, false, true],
             start_seed_rad: [0.0, 0.2, -0.85, 0.0, -0.95, 0.0],
+            rpy_ref_deg: [0.0; 3],
+            rpy_ref_follows_wall: false,
         }
     }
 }

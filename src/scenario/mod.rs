@@ -9,10 +9,16 @@
 //! pressing `task.force_n` (tool axes) with the pad flush on the wall. The
 //! wall's surface passes through the path's start point (moved by
 //! `wall.offset_m` along the inward normal); a tilt pivots about an axis
-//! through that start point. The posture reference is the flush orientation:
-//! the world axes rotated by the wall's tilt (tool +y along the inward
-//! normal, the 4 cm side along the path for the untilted wall). Position
-//! references do not tilt.
+//! through that start point. The posture reference is `task.rpy_ref_deg`
+//! (default (0, 0, 0), Table 4) applied to the untilted flush posture (tool
+//! +y along the untilted inward normal, the 4 cm side along the path); it
+//! never follows the tilt. On a tilted wall the pad therefore starts in the
+//! nominal posture and meets the wall edge-first: the tilted wall is shifted
+//! along its normal so that the pad's deepest corner just touches at t = 0
+//! (plus `wall.offset_m`), and moment control must turn the pad flush.
+//! `task.rpy_ref_follows_wall = true` turns the reference with the tilt
+//! instead (the pad then starts flush; a stop-gap, see docs/paper-config.md).
+//! Position references do not tilt.
 
 pub mod file;
 
@@ -20,10 +26,10 @@ use std::path::{Path, PathBuf};
 
 use crate::control::{ControllerSpec, HybridAxes};
 use crate::ik::{self, IkOptions};
-use crate::math::{Mat3, Pose, Vec3, exp_so3};
+use crate::math::{Mat3, Pose, Vec3, exp_so3, rpy_to_rot};
 use crate::model::{Arm, JointVec};
 use crate::params::{ParamError, check_all_finite, check_nonneg, check_positive, check_vector};
-use crate::physics::{Surface, Wall, WallParams};
+use crate::physics::{Surface, Wall, WallParams, pad_points_tool};
 use crate::task::StraightPath;
 
 pub use file::{ScenarioFile, TaskParams, WallFile};
@@ -273,13 +279,35 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     } else {
         exp_so3(&(tilt_axis.normalize() * tilt_rad))
     };
-    let surface_point = start - normal * w.offset_m;
+    check_vector("task.rpy_ref_deg", t.rpy_ref_deg, false)?;
+    // The reference posture: the untilted flush posture (tool +y = -normal,
+    // tool x = world x projected) turned by rpy_ref_deg; never by the tilt.
+    let y_t = -normal;
+    let x_t = (Vec3::x() - y_t * y_t.x)
+        .try_normalize(1e-9)
+        .unwrap_or_else(|| Vec3::z().cross(&y_t).normalize());
+    let flush = Mat3::from_columns(&[x_t, y_t, x_t.cross(&y_t)]);
+    let rpy = Vec3::from(t.rpy_ref_deg).map(f64::to_radians);
+    let task_rotation = if t.rpy_ref_follows_wall {
+        tilt * rpy_to_rot(&rpy) * flush
+    } else {
+        rpy_to_rot(&rpy) * flush
+    };
+    // Edge-first: shift the tilted surface outward along its normal until the
+    // deepest pad corner in the reference posture at the start just touches.
+    let n_tilted = tilt * normal;
+    let depth = pad_points_tool()
+        .iter()
+        .map(|c| -(task_rotation * c).dot(&n_tilted))
+        .fold(0.0_f64, f64::max);
+    let shift = -n_tilted * depth;
+    let surface_point = start - normal * w.offset_m + shift;
     let wall = WallParams {
         point_m: surface_point.into(),
         normal: normal.into(),
         tilt_rad,
         tilt_axis: w.tilt_axis,
-        tilt_pivot_m: Some(start.into()),
+        tilt_pivot_m: Some((start + shift).into()),
         motion: w.motion,
         stiffness_n_per_m: w.stiffness_n_per_m,
         damping_n_s_per_m: w.damping_n_s_per_m,
@@ -287,20 +315,13 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     };
     Wall::new(&wall)?;
 
-    // The flush posture: the untilted flush posture (tool +y = -normal,
-    // tool x = world x projected) rotated with the wall.
-    let y_t = -normal;
-    let x_t = (Vec3::x() - y_t * y_t.x)
-        .try_normalize(1e-9)
-        .unwrap_or_else(|| Vec3::z().cross(&y_t).normalize());
-    let flush = Mat3::from_columns(&[x_t, y_t, x_t.cross(&y_t)]);
     Ok(Geometry {
         start,
         end,
         wall,
         tilt,
         normal,
-        task_rotation: tilt * flush,
+        task_rotation,
     })
 }
 
