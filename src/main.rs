@@ -527,10 +527,10 @@ fn cmd_reproduce(
     if !quiet {
         let r = &result.report;
         print!("{}", r.rows_markdown());
-        let met = r.rows.iter().filter(|row| row.verdict == "met").count();
+        let met = r.rows.iter().filter(|row| row.verdict.reaches()).count();
         let failed = r.runs.iter().filter(|run| run.status != "ok").count();
         println!(
-            "{} runs ({failed} failed) in {:.2} s, {:.2} s in all; {met} of {} paper figures met -> {}",
+            "{} runs ({failed} failed) in {:.2} s, {:.2} s in all; {met} of {} paper figures reproduced or better -> {}",
             r.runs.len(),
             r.wall_time_s,
             started.elapsed().as_secs_f64(),

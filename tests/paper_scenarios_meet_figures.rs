@@ -3,7 +3,9 @@
 //! where this project reaches them. Where it does not, the bound is the figure
 //! this project reaches (with a stated margin) and the constant's doc says so:
 //! those are the honest "not met" rows, reported with numbers in the README's
-//! results table.
+//! results table. These are the tuned configuration's files
+//! (`scenarios/tuned/`, docs/paper-config.md): the paper configuration aims
+//! at reproducing the figures, not at beating them.
 
 use std::path::Path;
 
@@ -13,6 +15,7 @@ use dynimp::sim::{RunOptions, RunSummary, run};
 fn run_scenario(file: &str) -> RunSummary {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("scenarios")
+        .join("tuned")
         .join(file);
     let scenario = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
     run(&scenario, &RunOptions::default())

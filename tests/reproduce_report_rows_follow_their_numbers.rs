@@ -45,36 +45,40 @@ fn options() -> ReproduceOptions<'static> {
     }
 }
 
-/// Every row's verdict against its numbers.
+/// Every row's verdict against its numbers: the verdict names the band the
+/// ratio |ours| / |paper| falls in (reproduced within a factor 3 either
+/// way, better below, worse above), and a row without a number failed and
+/// says why. At least one row must carry a number, so a report in which
+/// every run failed does not pass.
 fn check_verdicts(report: &Report) {
+    let mut numbers = 0;
     for r in &report.rows {
+        let what = format!("{} {} {}", r.case, r.channel, r.quantity);
         match r.ours {
             Some(ours) => {
-                let met = ours.abs() <= r.paper.abs();
-                assert_eq!(
-                    r.verdict,
-                    if met { "met" } else { "not met" },
-                    "{} {} {}: ours {ours} against {}",
-                    r.case,
-                    r.channel,
-                    r.quantity,
-                    r.paper
+                numbers += 1;
+                let ratio = ours.abs() / r.paper.abs();
+                let band_holds = match r.verdict.as_str() {
+                    "reproduced" => (1.0 / 3.0..=3.0).contains(&ratio),
+                    "better" => ratio < 1.0 / 3.0,
+                    "worse" => ratio > 3.0,
+                    "not comparable" => r.reason.is_some(),
+                    other => panic!("{what}: verdict {other} beside a number"),
+                };
+                assert!(
+                    band_holds,
+                    "{what}: ours {ours} against {} (ratio {ratio}) is not {}",
+                    r.paper, r.verdict
                 );
             }
             None => {
                 let why = r.reason.as_deref().unwrap_or_default();
-                assert!(
-                    (r.verdict == "not met" && why.starts_with("run failed: "))
-                        || r.verdict == "not measurable",
-                    "{} {}: no number, verdict {} ({why})",
-                    r.case,
-                    r.channel,
-                    r.verdict
-                );
-                assert!(!why.is_empty(), "a row without a number says why");
+                assert_eq!(r.verdict, "failed", "{what}: no number ({why})");
+                assert!(!why.is_empty(), "{what}: a row without a number says why");
             }
         }
     }
+    assert!(numbers > 0, "every row failed: no run gave a number");
 }
 
 #[test]
@@ -87,6 +91,10 @@ fn the_report_holds_every_row_and_parses_back() {
 
     // 6 cases x 3 modes + the half-step run.
     assert_eq!(result.runs.len(), PAPER_CASES.len() * MODES.len() + 1);
+    assert!(
+        result.runs.iter().any(|r| r.result.is_ok()),
+        "every run failed"
+    );
     let report: Report =
         serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
     assert_eq!(report, result.report, "report.json round-trips");
@@ -114,7 +122,7 @@ fn the_report_holds_every_row_and_parses_back() {
     // The rows that need the full 0.8 s say so on the short horizon.
     for r in report.rows.iter().filter(|r| [1, 4].contains(&r.notes_row)) {
         assert_eq!(
-            r.verdict, "not measurable",
+            r.verdict, "failed",
             "row {} {}",
             r.notes_row, r.channel
         );
@@ -226,7 +234,7 @@ fn a_failing_run_is_reported_and_the_others_carry_on() {
         .iter()
         .find(|r| r.notes_row == 8)
         .unwrap();
-    assert_eq!(row.verdict, "not met");
+    assert_eq!(row.verdict, "failed");
     assert!(row.reason.as_deref().unwrap().starts_with("run failed: "));
     assert!(row.ours.is_none());
     let line = result

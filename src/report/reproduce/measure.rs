@@ -12,28 +12,45 @@ use crate::task::Reference;
 use super::RunRecord;
 use super::cases::{Measure, PAPER_CASES, PAPER_END_S, RowSpec};
 
-/// How a row of the paper's table compares with ours.
+/// How a row of the paper's table compares with ours, on magnitudes
+/// (issue 9): within a factor 3 either way is a reproduction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Verdict {
-    /// |ours| <= |paper's figure|.
-    #[serde(rename = "met")]
-    Met,
-    /// |ours| > |paper's figure|, our number is not finite, or the run failed.
-    #[serde(rename = "not met")]
-    NotMet,
-    /// The runs cannot give the number (a shortened horizon, a case not run).
-    #[serde(rename = "not measurable")]
-    NotMeasurable,
+    /// |paper|/3 <= |ours| <= 3 |paper|.
+    #[serde(rename = "reproduced")]
+    Reproduced,
+    /// |ours| < |paper|/3: a different (better) regime, not a reproduction.
+    #[serde(rename = "better")]
+    Better,
+    /// |ours| > 3 |paper|.
+    #[serde(rename = "worse")]
+    Worse,
+    /// The run failed, the window is empty, or our number is not finite.
+    #[serde(rename = "failed")]
+    Failed,
+    /// The two numbers measure different things (the row says why).
+    #[serde(rename = "not comparable")]
+    NotComparable,
 }
+
+/// The factor either way within which a number is reproduced.
+pub const REPRODUCED_FACTOR: f64 = 3.0;
 
 impl Verdict {
     /// The verdict as the report writes it.
     pub fn as_str(self) -> &'static str {
         match self {
-            Verdict::Met => "met",
-            Verdict::NotMet => "not met",
-            Verdict::NotMeasurable => "not measurable",
+            Verdict::Reproduced => "reproduced",
+            Verdict::Better => "better",
+            Verdict::Worse => "worse",
+            Verdict::Failed => "failed",
+            Verdict::NotComparable => "not comparable",
         }
+    }
+
+    /// Whether the row reaches the paper's figure (reproduced or better).
+    pub fn reaches(self) -> bool {
+        matches!(self, Verdict::Reproduced | Verdict::Better)
     }
 }
 
@@ -109,7 +126,7 @@ pub struct Row {
     /// The whole run's max |error| in the same unit, for comparison (null
     /// where it does not apply).
     pub whole_run_max: Option<f64>,
-    /// `met` (|ours| <= |paper|), `not met`, or `not measurable`.
+    /// `reproduced`, `better`, `worse`, `failed` or `not comparable`.
     pub verdict: Verdict,
     /// Why it is not met or not measurable, when it is not a plain comparison.
     pub reason: Option<String>,
@@ -299,17 +316,26 @@ pub(super) fn peak(output: &RunOutput, channel: &str) -> Option<(f64, f64)> {
         })
 }
 
-/// [`Verdict::Met`] when |ours| <= |paper|, else [`Verdict::NotMet`].
+/// [`Verdict::Reproduced`] when |paper|/3 <= |ours| <= 3 |paper|,
+/// [`Verdict::Better`] below, [`Verdict::Worse`] above, [`Verdict::Failed`]
+/// when either number is not finite.
 pub fn verdict(ours: f64, paper: f64) -> Verdict {
-    if ours.is_finite() && ours.abs() <= paper.abs() {
-        Verdict::Met
+    if !ours.is_finite() || !paper.is_finite() {
+        return Verdict::Failed;
+    }
+    let (a, p) = (ours.abs(), paper.abs());
+    if a < p / REPRODUCED_FACTOR {
+        Verdict::Better
+    } else if a > p * REPRODUCED_FACTOR {
+        Verdict::Worse
     } else {
-        Verdict::NotMet
+        Verdict::Reproduced
     }
 }
 
 /// The rule the verdicts follow, for the report.
-pub(super) const RULE: &str = "A row is met when |ours| <= |paper's figure| (a '~' figure taken at face value). \
+pub(super) const RULE: &str = "A row is reproduced when |paper|/3 <= |ours| <= 3 |paper| (a '~' figure taken at face value), \
+better below, worse above, failed when the run failed or the window is empty. \
 Paper maxima are compared with our max |error| after the transient window (the first \
 metrics.transient_s = 0.05 s of contact; the whole run's max is shown beside), 'excluding spikes' \
 with the 99th percentile of |error| after the transient, a spike's height with the signal's \
@@ -351,14 +377,14 @@ pub(super) fn unmeasured_row(spec: &RowSpec, case: &str) -> Row {
     blank_row(
         spec,
         case,
-        Verdict::NotMeasurable,
+        Verdict::Failed,
         Some("the case was not run".into()),
     )
 }
 
 /// Our number of one row in one run.
 pub(super) fn measure_row(spec: &RowSpec, record: &RunRecord) -> Row {
-    let mut row = blank_row(spec, &record.case, Verdict::NotMet, None);
+    let mut row = blank_row(spec, &record.case, Verdict::Failed, None);
     let output = match &record.result {
         Ok(o) => o,
         Err(e) => {
@@ -460,7 +486,7 @@ pub(super) fn measure_row(spec: &RowSpec, record: &RunRecord) -> Row {
             row.verdict = verdict(v, spec.paper);
         }
         Err(reason) => {
-            row.verdict = Verdict::NotMeasurable;
+            row.verdict = Verdict::Failed;
             row.reason = Some(reason);
         }
     }
@@ -573,18 +599,24 @@ mod tests {
 
     #[test]
     fn verdicts_compare_magnitudes() {
-        assert_eq!(verdict(0.005, -0.0058), Verdict::Met);
-        assert_eq!(verdict(-0.006, -0.0058), Verdict::NotMet);
-        assert_eq!(verdict(2.05, 2.05), Verdict::Met);
-        assert_eq!(verdict(f64::NAN, 1.0), Verdict::NotMet);
+        assert_eq!(verdict(0.005, -0.0058), Verdict::Reproduced);
+        assert_eq!(verdict(-0.006, -0.0058), Verdict::Reproduced);
+        assert_eq!(verdict(2.05, 2.05), Verdict::Reproduced);
+        assert_eq!(verdict(0.6, 2.0), Verdict::Better);
+        assert_eq!(verdict(7.0, 2.0), Verdict::Worse);
+        assert_eq!(verdict(6.0, 2.0), Verdict::Reproduced);
+        assert_eq!(verdict(1e-3, 2.05), Verdict::Better);
+        assert_eq!(verdict(f64::NAN, 1.0), Verdict::Failed);
     }
 
     #[test]
-    fn verdicts_and_statuses_serialise_as_before() {
+    fn verdicts_and_statuses_serialise_as_written() {
         for (v, text) in [
-            (Verdict::Met, "\"met\""),
-            (Verdict::NotMet, "\"not met\""),
-            (Verdict::NotMeasurable, "\"not measurable\""),
+            (Verdict::Reproduced, "\"reproduced\""),
+            (Verdict::Better, "\"better\""),
+            (Verdict::Worse, "\"worse\""),
+            (Verdict::Failed, "\"failed\""),
+            (Verdict::NotComparable, "\"not comparable\""),
         ] {
             assert_eq!(serde_json::to_string(&v).unwrap(), text);
             assert_eq!(format!("\"{v}\""), text);

@@ -7,7 +7,7 @@ use crate::control::impedance::{ImpedanceMode, ImpedanceParams, TASK_AXIS_NAMES}
 use super::super::fmt_number;
 use super::cases::{Case, CaseSpec, MODES, PAPER_CASES, TILTS, VIBRATIONS};
 use super::document::Reading;
-use super::measure::{RULE, Row, Statistic, Verdict, find, peak, stat};
+use super::measure::{RULE, Row, Statistic, find, peak, stat};
 use super::{RunRecord, with_mode};
 /// A number for the prose: four significant digits.
 fn num(v: f64) -> String {
@@ -142,10 +142,10 @@ pub(super) fn case_paragraph(spec: &CaseSpec, runs: &[RunRecord], rows: &[Row]) 
     // Against the paper.
     let mine: Vec<&Row> = rows.iter().filter(|r| r.case == spec.stem).collect();
     if !mine.is_empty() {
-        let met = mine.iter().filter(|r| r.verdict == Verdict::Met).count();
+        let met = mine.iter().filter(|r| r.verdict.reaches()).count();
         let misses: Vec<String> = mine
             .iter()
-            .filter(|r| r.verdict != Verdict::Met)
+            .filter(|r| !r.verdict.reaches())
             .map(|r| match (r.ours, &r.reason) {
                 (Some(v), _) => format!(
                     "{} ({}) is {} {} against the paper's {}",
@@ -159,9 +159,12 @@ pub(super) fn case_paragraph(spec: &CaseSpec, runs: &[RunRecord], rows: &[Row]) 
                 (None, None) => format!("{} ({})", r.quantity, r.channel),
             })
             .collect();
-        let mut text = format!("Against the paper: {met} of {} figures met", mine.len());
+        let mut text = format!(
+            "Against the paper: {met} of {} figures reproduced or better",
+            mine.len()
+        );
         if !misses.is_empty() {
-            text += &format!("; not met: {}", misses.join("; "));
+            text += &format!("; worse or failed: {}", misses.join("; "));
         }
         text += ".";
         p.push(text);

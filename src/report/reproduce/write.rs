@@ -49,9 +49,18 @@ impl Report {
         let met = self
             .rows
             .iter()
-            .filter(|r| r.verdict == Verdict::Met)
+            .filter(|r| r.verdict.reaches())
             .count();
-        s += &format!("\n{met} of {} figures met.\n", self.rows.len());
+        let count = |v: Verdict| self.rows.iter().filter(|r| r.verdict == v).count();
+        s += &format!(
+            "\n{met} of {} figures reproduced or better: {} reproduced, {} better, {} worse, {} failed, {} not comparable.\n",
+            self.rows.len(),
+            count(Verdict::Reproduced),
+            count(Verdict::Better),
+            count(Verdict::Worse),
+            count(Verdict::Failed),
+            count(Verdict::NotComparable)
+        );
         s
     }
 
