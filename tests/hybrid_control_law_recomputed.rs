@@ -87,8 +87,11 @@ fn torque_matches_the_equations_over_two_updates() {
         let poses = forward_kinematics(&arm, q);
         let (p, r) = (poses.tool.translation, poses.tool.rotation);
         let j = tool_jacobian_from(&poses);
-        // Virtual target: x and z from the reference, y from the measurement.
-        let p_hat = Vec3::new(p_ref.x, p.y, p_ref.z);
+        // Virtual target in the compliance (tool) frame: the position error
+        // along tool x and z from the reference, along tool y (force) none.
+        let (x_tool, z_tool) = (r.column(0).into_owned(), r.column(2).into_owned());
+        let e_p = p_ref - p;
+        let p_hat = p + x_tool * x_tool.dot(&e_p) + z_tool * z_tool.dot(&e_p);
         // Posture: E = R_ref^T R = Rx(a) Rz(c) Ry(b); keep Rx(a) Rz(c), drop Ry(b).
         let e_rot = r_ref.transpose() * r;
         let a = e_rot[(2, 1)].atan2(e_rot[(1, 1)]);
@@ -116,7 +119,9 @@ fn torque_matches_the_equations_over_two_updates() {
         prev_p_ref = Some(p_ref);
         let v_tool = j.fixed_rows::<3>(0) * v;
         let y_tool = r.column(1).into_owned();
-        let v_free = Vec3::new(p_ref_dot.x, 0.0, p_ref_dot.z) + y_tool * y_tool.dot(&v_tool);
+        let v_free = x_tool * x_tool.dot(&p_ref_dot)
+            + z_tool * z_tool.dot(&p_ref_dot)
+            + y_tool * y_tool.dot(&v_tool);
         let twist = nalgebra::Vector6::new(v_free.x, v_free.y, v_free.z, 0.0, 0.0, 0.0);
         let q_free_dot = j.try_inverse().unwrap() * twist;
         if k == 1 {

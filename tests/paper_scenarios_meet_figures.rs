@@ -50,9 +50,13 @@ const TILTED_Z_MX_REACHED_NM: f64 = 0.02;
 /// On the z-tilted wall the pad must travel at least this far in y (m): the
 /// surface moves 0.24 tan(30 deg) = 0.139 m along the path.
 const TILTED_Z_MIN_Y_TRAVEL_M: f64 = 0.1;
-/// x error at 0.8 s on the z-tilted wall (m): the paper gives no figure; this
-/// project reaches 0.44 mm.
-const TILTED_Z_X_FINAL_M: f64 = 1e-3;
+/// World-x error at 0.8 s on the z-tilted wall (m). S_p acts in the tool
+/// frame, so it is the tool-x error that is held near zero. The reference
+/// ends 0.24 tan(30 deg) = 0.139 m off the surface along world y, and
+/// zeroing the tool-x part of that offset leaves a world-x error of at most
+/// 0.139 tan(30 deg) = 0.080 m (measured 0.060 m). Before the compliance
+/// frame (S_p in world axes) it was 0.44 mm.
+const TILTED_Z_X_FINAL_M: f64 = 0.08;
 /// Paper: stiffer wall, largest Fy spike 4 %.
 const STIFFER_FY_PCT: f64 = 4.0;
 /// Paper: vibrating wall, Fy max error 3.5 %.
