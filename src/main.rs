@@ -505,6 +505,8 @@ fn load_scenario(arg: &str, set: &[Override]) -> Result<Scenario, Failure> {
         .map_err(|e| Failure::input(e.into()))
 }
 
+// One parameter per `run` flag, as clap parses them.
+#[allow(clippy::too_many_arguments)]
 fn cmd_run(
     scenario: &str,
     set: &[Override],

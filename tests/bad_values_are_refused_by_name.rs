@@ -13,8 +13,13 @@ use dynimp::model::{Arm, ModelError};
 /// The longest error line accepted (characters): the value is cut to ~80.
 const MAX_ERROR_LINE_CHARS: usize = 400;
 
+/// The nominal wipe's task and wall, the controller at its defaults (a
+/// test may add its own `[controller]`) and the dynamic impedance at its
+/// defaults (a test may add keys under `[impedance]`).
 fn nominal() -> String {
-    builtins::scenario_text("wipe_dynamic").unwrap().to_string()
+    let text = builtins::scenario_text("wipe_dynamic").unwrap();
+    let end = text.find("\n[controller]").unwrap_or(text.len());
+    format!("{}\n[impedance]\nmode = \"dynamic\"\n", &text[..end])
 }
 
 /// (exit code, stderr, whether --out exists) of `dynimp run` on `text`.

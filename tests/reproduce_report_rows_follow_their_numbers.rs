@@ -121,11 +121,7 @@ fn the_report_holds_every_row_and_parses_back() {
     check_verdicts(&report);
     // The rows that need the full 0.8 s say so on the short horizon.
     for r in report.rows.iter().filter(|r| [1, 4].contains(&r.notes_row)) {
-        assert_eq!(
-            r.verdict, "failed",
-            "row {} {}",
-            r.notes_row, r.channel
-        );
+        assert_eq!(r.verdict, "failed", "row {} {}", r.notes_row, r.channel);
     }
     // The rest are measured when their run succeeded.
     for r in report

@@ -14,7 +14,7 @@ use dynimp::sim::{self, RunOptions};
 const EXIT_UNHEALTHY: i32 = 3;
 
 fn nominal() -> Scenario {
-    builtins::load_builtin("wipe_dynamic").unwrap()
+    builtins::load_builtin("tuned/wipe_dynamic").unwrap()
 }
 
 /// The kinds of the run of the nominal wipe edited by `edit`.
@@ -67,7 +67,9 @@ fn no_force_gains_give_a_force_error() {
         f.controller.force_kp = 0.0;
         f.controller.force_ki = 0.0;
     });
-    assert_eq!(kinds, vec![ProblemKind::ForceError], "{h:?}");
+    // Without any force regulation the pad also drifts off the wall now and
+    // then (contact_lost may come too); the force error must be named.
+    assert!(kinds.contains(&ProblemKind::ForceError), "{h:?}");
 }
 
 #[test]

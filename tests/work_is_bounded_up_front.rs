@@ -12,7 +12,7 @@ use dynimp::sim::{self, MetricsRecorder, TraceRecorder};
 /// What a bounded check may take (s): it happens before any stepping.
 const UP_FRONT_S: f64 = 10.0;
 
-const NOMINAL: &str = "wipe_dynamic";
+const NOMINAL: &str = "tuned/wipe_dynamic";
 
 /// `dynimp ARGS` in a fresh folder; (exit code, stderr, seconds, whether `out` exists).
 fn dynimp(args: &[&str], files: &[(&str, String)]) -> (i32, String, f64, bool) {

@@ -272,7 +272,9 @@ impl Impedance {
     /// The schedule's source and map (dynamic mode only).
     pub fn schedule(&self) -> Option<(ScheduleSource, ScheduleMap)> {
         match self.params {
-            ImpedanceParams::Dynamic { s_source, s_map, .. } => Some((s_source, s_map)),
+            ImpedanceParams::Dynamic {
+                s_source, s_map, ..
+            } => Some((s_source, s_map)),
             _ => None,
         }
     }

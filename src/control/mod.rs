@@ -517,7 +517,8 @@ impl Controller for HybridController {
         } else {
             Vec3::zeros()
         };
-        let v_free = r * select_complement(&self.axes.force, &(r.transpose() * p_ref_dot)) + v_force;
+        let v_free =
+            r * select_complement(&self.axes.force, &(r.transpose() * p_ref_dot)) + v_force;
         let twist = nalgebra::Vector6::new(v_free.x, v_free.y, v_free.z, 0.0, 0.0, 0.0);
         let e_dot = jacobian.lu().solve(&twist).unwrap_or_else(JointVec::zeros) - sensors.v;
         self.joint_integral += e * self.dt;

@@ -372,6 +372,7 @@ fn check_impedance_range(imp: &ImpedanceParams) -> Result<(), ParamError> {
         zeta,
         omega_n,
         s_floor,
+        ..
     } = *imp
     {
         let k = design_gain * s_floor;

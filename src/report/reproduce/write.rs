@@ -46,11 +46,7 @@ impl Report {
                 o(r.whole_run_max)
             );
         }
-        let met = self
-            .rows
-            .iter()
-            .filter(|r| r.verdict.reaches())
-            .count();
+        let met = self.rows.iter().filter(|r| r.verdict.reaches()).count();
         let count = |v: Verdict| self.rows.iter().filter(|r| r.verdict == v).count();
         s += &format!(
             "\n{met} of {} figures reproduced or better: {} reproduced, {} better, {} worse, {} failed, {} not comparable.\n",
