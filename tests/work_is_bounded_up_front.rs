@@ -66,11 +66,9 @@ fn assert_refused(text: String, needles: &[&str]) {
 
 #[test]
 fn the_step_must_lie_between_1e_7_and_1e_2_s() {
+    // The control period equal to the step, so only the step's size is wrong.
     assert_refused(
-        edited(
-            "physics",
-            "dt = 5e-324\n[controller]\ncontrol_dt_s = 5e-324",
-        ),
+        edited("physics", "dt = 5e-324").replace("control_dt_s = 1e-4", "control_dt_s = 5e-324"),
         &["physics.dt", "5e-324"],
     );
     assert_refused(edited("physics", "dt = 1e-8"), &["physics.dt", "1e-8"]);
