@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use dynimp::control::impedance::ImpedanceParams;
+use dynimp::control::impedance::{ImpedanceParams, ScheduleParams};
 use dynimp::metrics::Channel;
 use dynimp::scenario::{Scenario, ScenarioFile};
 use dynimp::sim::{RunOptions, RunSummary, run};
@@ -19,14 +19,14 @@ const FREE_DRIFT_TOL_M: f64 = 0.01;
 /// approach: its late Fy error stays near 8 N.)
 fn dynamic() -> ScenarioFile {
     ScenarioFile {
-        impedance: ImpedanceParams::Dynamic {
+        impedance: ImpedanceParams::Dynamic(ScheduleParams {
             design_gain: 4e5,
             zeta: 0.7,
             omega_n: 60.0,
             s_floor: 0.01,
             s_source: dynimp::control::impedance::ScheduleSource::Acceleration,
             s_map: dynimp::control::impedance::ScheduleMap::Literal,
-        },
+        }),
         ..ScenarioFile::default()
     }
 }

@@ -33,8 +33,14 @@ fn torque_matches_the_equations_over_two_updates() {
     let g_w = Vec3::new(0.0, 0.0, -9.81);
     let params = HybridParams::default();
     let dt = params.control_dt_s;
-    let mut controller =
-        HybridController::new(&arm, params.clone(), ImpedanceParams::None, axes(), g_w);
+    let mut controller = HybridController::new(
+        &arm,
+        params.clone(),
+        ImpedanceParams::None,
+        axes(),
+        g_w,
+        None,
+    );
 
     // A flush start pose of the wipe, and a measured state slightly off it.
     let r_ref = Mat3::identity();

@@ -88,7 +88,7 @@ impl Controller for Hold {
                 ik_mean_iterations: 0.0,
                 ik_max_iterations: 0,
             },
-            impedance: Impedance::new(ImpedanceParams::None, [false; 6]).stats(),
+            impedance: Impedance::new(ImpedanceParams::None, [false; 6], None).stats(),
         }
     }
 }

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use dynimp::control::impedance::{
-    Impedance, ImpedanceParams, ScheduleMap, ScheduleSource, TASK_AXES,
+    Impedance, ImpedanceParams, ScheduleMap, ScheduleParams, ScheduleSource, TASK_AXES,
 };
 use dynimp::control::schedule_s;
 use dynimp::kinematics::{tool_jacobian, tool_pose};
@@ -67,15 +67,15 @@ fn dynamic_stiffness_is_design_gain_times_abs_s() {
     let s_hand = [lin.x, lin.y, lin.z, ang.x, ang.y, ang.z];
     let s = schedule_s(&arm, &j, &r, &qd, ScheduleMap::InverseTranspose);
     let k = 1e5;
-    let params = ImpedanceParams::Dynamic {
+    let params = ImpedanceParams::Dynamic(ScheduleParams {
         design_gain: k,
         zeta: 0.7,
         omega_n: 60.0,
         s_floor: 1e-12,
         s_source: ScheduleSource::Velocity,
         s_map: ScheduleMap::InverseTranspose,
-    };
-    let mut imp = Impedance::new(params, [true; TASK_AXES]);
+    });
+    let mut imp = Impedance::new(params, [true; TASK_AXES], None);
     imp.update(&[0.0; TASK_AXES], &s, 1e-4);
     let (ki, _, _) = imp.coefficients();
     for i in 0..TASK_AXES {

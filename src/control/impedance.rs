@@ -50,34 +50,63 @@ pub enum ImpedanceParams {
         inertia: [f64; TASK_AXES],
     },
     /// Dynamic impedance, Sections 4.2-4.3.
-    Dynamic {
-        /// Design constant K in `K_i = K s_i` (1/m with the default schedule; default 1e5).
-        #[serde(default = "default_design_gain")]
-        design_gain: f64,
-        /// Damping ratio zeta of the impedance poles (default 0.7).
-        #[serde(default = "default_zeta")]
-        zeta: f64,
-        /// Natural frequency w_n of the impedance poles (rad/s, default 60).
-        #[serde(default = "default_omega_n")]
-        omega_n: f64,
-        /// Floor on |s_i| (units of s: N or N m for `inverse_transpose`,
-        /// N m rad/s^2-like for `literal`; see the controller docs; default
-        /// 0.01), so that K_i >= K s_floor > 0.
-        #[serde(default = "default_s_floor")]
-        s_floor: f64,
-        /// The joint quantity the schedule reads: `velocity` (default; the
-        /// ramp of the paper's final-value derivation, Section 4.2) or
-        /// `acceleration` (the word beside it, read literally).
-        #[serde(default)]
-        s_source: ScheduleSource,
-        /// How the joint quantity maps to task axes: `inverse_transpose`
-        /// (default; s = J^-T D u, the joint viscous torque seen at the tool,
-        /// per axis of the tool frame) or `literal` (component i of D J^T u
-        /// drives task axis i).
-        #[serde(default)]
-        s_map: ScheduleMap,
-    },
+    Dynamic(ScheduleParams),
+    /// A fixed impedance matched to the dynamic one (issue 9's ablation):
+    /// the dynamic mode's zeta and omega_n, with K_i the mean |K_i| that a
+    /// dynamic run of the same scenario (its twin, run first) takes over
+    /// [`MATCHED_WINDOW_S`]. It answers whether the scheduling adds anything
+    /// beyond good damping.
+    Matched(ScheduleParams),
 }
+
+/// The dynamic schedule's constants: the `[impedance]` keys of the modes
+/// `dynamic` and `matched`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScheduleParams {
+    /// Design constant K in `K_i = K s_i` (1/m with the default schedule; default 1e5).
+    #[serde(default = "default_design_gain")]
+    pub design_gain: f64,
+    /// Damping ratio zeta of the impedance poles (default 0.7).
+    #[serde(default = "default_zeta")]
+    pub zeta: f64,
+    /// Natural frequency w_n of the impedance poles (rad/s, default 60).
+    #[serde(default = "default_omega_n")]
+    pub omega_n: f64,
+    /// Floor on |s_i| (units of s: N or N m for `inverse_transpose`,
+    /// N m rad/s^2-like for `literal`; see the controller docs; default
+    /// 0.01), so that K_i >= K s_floor > 0.
+    #[serde(default = "default_s_floor")]
+    pub s_floor: f64,
+    /// The joint quantity the schedule reads: `velocity` (default; the
+    /// ramp of the paper's final-value derivation, Section 4.2) or
+    /// `acceleration` (the word beside it, read literally).
+    #[serde(default)]
+    pub s_source: ScheduleSource,
+    /// How the joint quantity maps to task axes: `inverse_transpose`
+    /// (default; s = J^-T D u, the joint viscous torque seen at the tool,
+    /// per axis of the tool frame) or `literal` (component i of D J^T u
+    /// drives task axis i).
+    #[serde(default)]
+    pub s_map: ScheduleMap,
+}
+
+impl Default for ScheduleParams {
+    fn default() -> Self {
+        Self {
+            design_gain: DEFAULT_DESIGN_GAIN,
+            zeta: DEFAULT_ZETA,
+            omega_n: DEFAULT_OMEGA_N,
+            s_floor: DEFAULT_S_FLOOR,
+            s_source: ScheduleSource::default(),
+            s_map: ScheduleMap::default(),
+        }
+    }
+}
+
+/// The window over which a `matched` run averages its dynamic twin's |K_i|
+/// (s): from the end of the paper's transient to the end of its wipe.
+pub const MATCHED_WINDOW_S: [f64; 2] = [0.05, 0.8];
 
 /// The joint quantity `u` the dynamic schedule reads (`impedance.s_source`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -147,10 +176,14 @@ impl Default for ImpedanceParams {
 impl ImpedanceParams {
     /// The mode's name as written in scenario files.
     pub fn mode_name(&self) -> &'static str {
+        self.mode().as_str()
+    }
+
+    /// The schedule's constants (modes `dynamic` and `matched`).
+    pub fn schedule(&self) -> Option<&ScheduleParams> {
         match self {
-            ImpedanceParams::None => "none",
-            ImpedanceParams::Fixed { .. } => "fixed",
-            ImpedanceParams::Dynamic { .. } => "dynamic",
+            ImpedanceParams::Dynamic(p) | ImpedanceParams::Matched(p) => Some(p),
+            ImpedanceParams::None | ImpedanceParams::Fixed { .. } => None,
         }
     }
 
@@ -182,17 +215,11 @@ impl ImpedanceParams {
                 }
                 Ok(())
             }
-            ImpedanceParams::Dynamic {
-                design_gain,
-                zeta,
-                omega_n,
-                s_floor,
-                ..
-            } => {
-                check("impedance.design_gain".into(), *design_gain, true)?;
-                check("impedance.zeta".into(), *zeta, true)?;
-                check("impedance.omega_n".into(), *omega_n, true)?;
-                check("impedance.s_floor".into(), *s_floor, true)
+            ImpedanceParams::Dynamic(p) | ImpedanceParams::Matched(p) => {
+                check("impedance.design_gain".into(), p.design_gain, true)?;
+                check("impedance.zeta".into(), p.zeta, true)?;
+                check("impedance.omega_n".into(), p.omega_n, true)?;
+                check("impedance.s_floor".into(), p.s_floor, true)
             }
         }
     }
@@ -216,6 +243,10 @@ pub struct ImpedanceStats {
     pub inertia_range: [[f64; 2]; TASK_AXES],
     /// Per axis: smallest and largest raw s_i = (D J^T a)_i before regularisation.
     pub s_raw_range: [[f64; 2]; TASK_AXES],
+    /// Mode `matched`: the twin's mean |K_i| per axis over
+    /// [`MATCHED_WINDOW_S`], the constant K_i this run used (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub matched_stiffness: Option<[f64; TASK_AXES]>,
 }
 
 /// The impedance filter's state.
@@ -232,6 +263,7 @@ pub struct Impedance {
     updates: u64,
     floor_active: [u64; TASK_AXES],
     ranges: [[[f64; 2]; TASK_AXES]; 4],
+    matched_stiffness: Option<[f64; TASK_AXES]>,
 }
 
 fn widen(range: &mut [f64; 2], v: f64) {
@@ -239,16 +271,38 @@ fn widen(range: &mut [f64; 2], v: f64) {
     range[1] = range[1].max(v);
 }
 
+/// C_i and M_i of a stiffness K_i with the poles (zeta, omega_n):
+/// `M_i = K_i / omega_n^2`, `C_i = 2 zeta K_i / omega_n`.
+fn with_poles(k: f64, p: &ScheduleParams) -> (f64, f64) {
+    (2.0 * p.zeta * k / p.omega_n, k / (p.omega_n * p.omega_n))
+}
+
 impl Impedance {
-    /// A filter at rest acting on the `active` axes.
-    pub fn new(params: ImpedanceParams, active: [bool; TASK_AXES]) -> Self {
-        let (k, c, m) = match &params {
-            ImpedanceParams::Fixed {
-                stiffness,
-                damping,
-                inertia,
-            } => (*stiffness, *damping, *inertia),
-            _ => ([0.0; TASK_AXES], [0.0; TASK_AXES], [0.0; TASK_AXES]),
+    /// A filter at rest acting on the `active` axes. In mode `matched`,
+    /// `matched_stiffness` is the twin's mean |K_i| (see [`MATCHED_WINDOW_S`];
+    /// `sim::build` measures it); the other modes ignore it.
+    pub fn new(
+        params: ImpedanceParams,
+        active: [bool; TASK_AXES],
+        matched_stiffness: Option<[f64; TASK_AXES]>,
+    ) -> Self {
+        let zero = [0.0; TASK_AXES];
+        let matched_stiffness =
+            matched_stiffness.filter(|_| matches!(params, ImpedanceParams::Matched(_)));
+        let (k, c, m) = match (&params, matched_stiffness) {
+            (
+                ImpedanceParams::Fixed {
+                    stiffness,
+                    damping,
+                    inertia,
+                },
+                _,
+            ) => (*stiffness, *damping, *inertia),
+            (ImpedanceParams::Matched(p), Some(k)) => {
+                let poles = k.map(|k| with_poles(k, p));
+                (k, poles.map(|(c, _)| c), poles.map(|(_, m)| m))
+            }
+            _ => (zero, zero, zero),
         };
         Self {
             params,
@@ -261,20 +315,19 @@ impl Impedance {
             updates: 0,
             floor_active: [0; TASK_AXES],
             ranges: [[[f64::INFINITY, f64::NEG_INFINITY]; TASK_AXES]; 4],
+            matched_stiffness,
         }
     }
 
     /// Whether the mode needs `s` each update.
     pub fn is_dynamic(&self) -> bool {
-        matches!(self.params, ImpedanceParams::Dynamic { .. })
+        matches!(self.params, ImpedanceParams::Dynamic(_))
     }
 
     /// The schedule's source and map (dynamic mode only).
     pub fn schedule(&self) -> Option<(ScheduleSource, ScheduleMap)> {
-        match self.params {
-            ImpedanceParams::Dynamic {
-                s_source, s_map, ..
-            } => Some((s_source, s_map)),
+        match &self.params {
+            ImpedanceParams::Dynamic(p) => Some((p.s_source, p.s_map)),
             _ => None,
         }
     }
@@ -298,26 +351,18 @@ impl Impedance {
         dt: f64,
     ) -> [f64; TASK_AXES] {
         self.updates += 1;
-        if let ImpedanceParams::Dynamic {
-            design_gain,
-            zeta,
-            omega_n,
-            s_floor,
-            ..
-        } = self.params
-        {
+        if let ImpedanceParams::Dynamic(p) = &self.params {
             for i in 0..TASK_AXES {
-                let s = if s_raw[i].abs() < s_floor {
+                let s = if s_raw[i].abs() < p.s_floor {
                     if self.active[i] {
                         self.floor_active[i] += 1;
                     }
-                    s_floor
+                    p.s_floor
                 } else {
                     s_raw[i].abs()
                 };
-                self.k[i] = design_gain * s;
-                self.m[i] = self.k[i] / (omega_n * omega_n);
-                self.c[i] = 2.0 * zeta * self.k[i] / omega_n;
+                self.k[i] = p.design_gain * s;
+                (self.c[i], self.m[i]) = with_poles(self.k[i], p);
                 widen(&mut self.ranges[3][i], s_raw[i]);
             }
         }
@@ -361,6 +406,7 @@ impl Impedance {
             damping_range: range(&self.ranges[1]),
             inertia_range: range(&self.ranges[2]),
             s_raw_range: range(&self.ranges[3]),
+            matched_stiffness: self.matched_stiffness,
         }
     }
 }
@@ -376,22 +422,27 @@ pub enum ImpedanceMode {
     Fixed,
     /// Dynamic impedance (paper Sections 4.2-4.3).
     Dynamic,
+    /// Fixed impedance matched to a dynamic twin run (the ablation).
+    Matched,
 }
 
 impl ImpedanceMode {
-    /// Every mode, in the order none, fixed, dynamic.
-    pub const ALL: [ImpedanceMode; 3] = [
+    /// Every mode, in the order none, fixed, dynamic, matched.
+    pub const ALL: [ImpedanceMode; 4] = [
         ImpedanceMode::None,
         ImpedanceMode::Fixed,
         ImpedanceMode::Dynamic,
+        ImpedanceMode::Matched,
     ];
 
-    /// The mode as the scenario file spells it (`none`, `fixed`, `dynamic`).
+    /// The mode as the scenario file spells it (`none`, `fixed`, `dynamic`,
+    /// `matched`).
     pub fn as_str(self) -> &'static str {
         match self {
             ImpedanceMode::None => "none",
             ImpedanceMode::Fixed => "fixed",
             ImpedanceMode::Dynamic => "dynamic",
+            ImpedanceMode::Matched => "matched",
         }
     }
 }
@@ -408,7 +459,8 @@ impl ImpedanceParams {
         match self {
             ImpedanceParams::None => ImpedanceMode::None,
             ImpedanceParams::Fixed { .. } => ImpedanceMode::Fixed,
-            ImpedanceParams::Dynamic { .. } => ImpedanceMode::Dynamic,
+            ImpedanceParams::Dynamic(_) => ImpedanceMode::Dynamic,
+            ImpedanceParams::Matched(_) => ImpedanceMode::Matched,
         }
     }
 }
@@ -433,7 +485,7 @@ mod tests {
             damping: [0.0, 200.0, 0.0, 0.0, 0.0, 0.0],
             inertia: [0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
         };
-        let mut imp = Impedance::new(params, [false, true, false, false, false, false]);
+        let mut imp = Impedance::new(params, [false, true, false, false, false, false], None);
         let f = [0.0, 10.0, 0.0, 0.0, 0.0, 0.0];
         let mut x = [0.0; TASK_AXES];
         for _ in 0..20000 {
@@ -449,15 +501,15 @@ mod tests {
         // a second-order step response with the poles (zeta, wn).
         let (kd, zeta, wn) = (4e5, 0.5, 50.0);
         let s = 0.05;
-        let params = ImpedanceParams::Dynamic {
+        let params = ImpedanceParams::Dynamic(ScheduleParams {
             design_gain: kd,
             zeta,
             omega_n: wn,
             s_floor: 1e-3,
             s_source: ScheduleSource::Velocity,
             s_map: ScheduleMap::InverseTranspose,
-        };
-        let mut imp = Impedance::new(params, [false, true, false, false, false, false]);
+        });
+        let mut imp = Impedance::new(params, [false, true, false, false, false, false], None);
         let f = 10.0;
         let x_inf = f / (kd * s);
         let dt = 1e-5;
@@ -486,15 +538,15 @@ mod tests {
 
     #[test]
     fn dynamic_floor_is_counted() {
-        let params = ImpedanceParams::Dynamic {
+        let params = ImpedanceParams::Dynamic(ScheduleParams {
             design_gain: 1e5,
             zeta: 0.7,
             omega_n: 50.0,
             s_floor: 0.01,
             s_source: ScheduleSource::Velocity,
             s_map: ScheduleMap::InverseTranspose,
-        };
-        let mut imp = Impedance::new(params, [false, true, false, false, false, false]);
+        });
+        let mut imp = Impedance::new(params, [false, true, false, false, false, false], None);
         imp.update(&[0.0; TASK_AXES], &[0.0, 0.001, 0.0, 0.0, 0.0, 0.0], 1e-4);
         imp.update(&[0.0; TASK_AXES], &[0.0, -0.02, 0.0, 0.0, 0.0, 0.0], 1e-4);
         let stats = imp.stats();

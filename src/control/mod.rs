@@ -115,7 +115,7 @@ pub struct ControllerDiagnostics {
     pub stats: ControllerStats,
     /// Impedance statistics (`impedance`); a controller without an
     /// impedance reports mode `none`
-    /// (`Impedance::new(ImpedanceParams::None, [false; 6]).stats()`).
+    /// (`Impedance::new(ImpedanceParams::None, [false; 6], None).stats()`).
     pub impedance: ImpedanceStats,
 }
 
@@ -157,6 +157,9 @@ pub enum ControllerSpec {
         impedance: ImpedanceParams,
         /// Force- and moment-controlled axes.
         axes: HybridAxes,
+        /// Mode `matched`: the dynamic twin's mean |K_i| per task axis, which
+        /// `sim::build` measures before the run (None otherwise).
+        matched_stiffness: Option<[f64; TASK_AXES]>,
     },
 }
 
@@ -168,12 +171,14 @@ pub fn build(model: &Arm, spec: &ControllerSpec, gravity_w: Vec3) -> Box<dyn Con
             params,
             impedance,
             axes,
+            matched_stiffness,
         } => Box::new(HybridController::new(
             model,
             params.clone(),
             impedance.clone(),
             *axes,
             gravity_w,
+            *matched_stiffness,
         )),
     }
 }
@@ -318,14 +323,16 @@ pub struct HybridController {
 
 impl HybridController {
     /// A controller at rest, updated every `params.control_dt_s`.
-    /// `gravity_w` is the gravity it compensates (m/s^2, world). Parameters
-    /// must have passed their `validate`.
+    /// `gravity_w` is the gravity it compensates (m/s^2, world);
+    /// `matched_stiffness` is the constant K_i of mode `matched` (see
+    /// [`Impedance::new`]). Parameters must have passed their `validate`.
     pub fn new(
         model: &Arm,
         params: HybridParams,
         impedance: ImpedanceParams,
         axes: HybridAxes,
         gravity_w: Vec3,
+        matched_stiffness: Option<[f64; TASK_AXES]>,
     ) -> Self {
         let control_dt = params.control_dt_s;
         let active = std::array::from_fn(|i| {
@@ -342,7 +349,7 @@ impl HybridController {
             ik_options: IkOptions::default(),
             gravity_w,
             dt: control_dt,
-            impedance: Impedance::new(impedance, active),
+            impedance: Impedance::new(impedance, active, matched_stiffness),
             q_hat: None,
             prev_target_position: None,
             joint_integral: JointVec::zeros(),

@@ -25,7 +25,7 @@ pub mod overrides;
 
 use std::path::{Path, PathBuf};
 
-use crate::control::impedance::ImpedanceParams;
+use crate::control::impedance::{ImpedanceParams, ScheduleParams};
 use crate::control::{ControllerSpec, HybridAxes};
 use crate::ik::{self, IkOptions};
 use crate::math::{Mat3, Pose, Vec3, exp_so3, rpy_to_rot};
@@ -221,6 +221,7 @@ impl Scenario {
             params: self.file.controller.clone(),
             impedance: self.file.impedance.clone(),
             axes: self.axes,
+            matched_stiffness: None,
         }
     }
 
@@ -367,13 +368,13 @@ fn check_lengths(
 /// they are smallest) must be finite and > 0: `K = design_gain s_floor`,
 /// `M = K / omega_n^2`, `C = 2 zeta K / omega_n`.
 fn check_impedance_range(imp: &ImpedanceParams) -> Result<(), ParamError> {
-    if let ImpedanceParams::Dynamic {
+    if let Some(&ScheduleParams {
         design_gain,
         zeta,
         omega_n,
         s_floor,
         ..
-    } = *imp
+    }) = imp.schedule()
     {
         let k = design_gain * s_floor;
         let m = k / (omega_n * omega_n);

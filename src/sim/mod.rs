@@ -11,12 +11,14 @@
 //! ([`summary`]) are recorders.
 
 pub mod health;
+pub mod matched;
 pub mod summary;
 pub mod trace;
 
 use std::time::Instant;
 
-use crate::control::{self, Controller, JointTorques, Sensors};
+use crate::control::impedance::ImpedanceParams;
+use crate::control::{self, Controller, ControllerSpec, JointTorques, Sensors};
 use crate::kinematics::ChainPoses;
 use crate::math::{Vec3, log_so3};
 use crate::model::JointVec;
@@ -217,8 +219,14 @@ pub struct RunOutput {
     pub summary: RunSummary,
 }
 
+/// The number of physics steps of a scenario's run.
+pub fn steps(scenario: &Scenario) -> u64 {
+    (scenario.file.task.duration_s / scenario.file.physics.dt).round() as u64
+}
+
 /// Builds a scenario's simulation: its world at the start state, its
-/// controller and its reference.
+/// controller and its reference. With impedance `matched`, this first runs
+/// the dynamic twin ([`matched::twin_stiffness`]) for the constant K_i.
 pub fn build(scenario: &Scenario) -> Result<Simulation, PhysicsError> {
     let file = &scenario.file;
     let world = World::new(
@@ -230,7 +238,16 @@ pub fn build(scenario: &Scenario) -> Result<Simulation, PhysicsError> {
         &file.contact,
     )?;
     let gravity_w = Vec3::new(0.0, 0.0, -file.physics.gravity);
-    let controller = control::build(&scenario.arm, &scenario.controller_spec(), gravity_w);
+    let mut spec = scenario.controller_spec();
+    if let ControllerSpec::Hybrid {
+        impedance: ImpedanceParams::Matched(schedule),
+        matched_stiffness,
+        ..
+    } = &mut spec
+    {
+        *matched_stiffness = Some(matched::twin_stiffness(scenario, schedule)?);
+    }
+    let controller = control::build(&scenario.arm, &spec, gravity_w);
     let control_every = (file.controller.control_dt_s / file.physics.dt)
         .round()
         .max(1.0) as u64;
@@ -281,8 +298,7 @@ pub fn run_attempt(
     extra: &mut [&mut dyn Recorder],
 ) -> Result<RunAttempt, PhysicsError> {
     let mut sim = build(scenario)?;
-    let dt = scenario.file.physics.dt;
-    let steps = (scenario.file.task.duration_s / dt).round() as u64;
+    let steps = steps(scenario);
     let mut trace = TraceRecorder::new(sim.controller(), options.trace_every, steps);
     let mut metrics = MetricsRecorder::new(steps);
     let progress_every = (steps / 50).max(1);

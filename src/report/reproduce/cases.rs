@@ -13,7 +13,7 @@ use crate::scenario::{Scenario, ScenarioError};
 use super::super::figures::FigureKind;
 
 /// The impedance modes every case runs with, in order.
-pub const MODES: [ImpedanceMode; 3] = ImpedanceMode::ALL;
+pub const MODES: [ImpedanceMode; 4] = ImpedanceMode::ALL;
 
 /// A paper figure of Section 6 and the figure of ours that answers it.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -105,11 +105,11 @@ pub(crate) fn with_mode(file: &ScenarioFile, mode: ImpedanceMode) -> ScenarioFil
         (ImpedanceMode::None, _) => ImpedanceParams::None,
         (ImpedanceMode::Fixed, p @ ImpedanceParams::Fixed { .. }) => p.clone(),
         (ImpedanceMode::Fixed, _) => ImpedanceParams::default(),
-        (ImpedanceMode::Dynamic, p @ ImpedanceParams::Dynamic { .. }) => p.clone(),
-        // The dynamic defaults are the ones serde fills in for `mode = "dynamic"`.
-        (ImpedanceMode::Dynamic, _) => {
-            serde_json::from_value(serde_json::json!({ "mode": "dynamic" }))
-                .expect("the dynamic mode has defaults for every constant")
+        (ImpedanceMode::Dynamic, p) => {
+            ImpedanceParams::Dynamic(p.schedule().copied().unwrap_or_default())
+        }
+        (ImpedanceMode::Matched, p) => {
+            ImpedanceParams::Matched(p.schedule().copied().unwrap_or_default())
         }
     };
     f
@@ -236,6 +236,7 @@ pub fn reproduce(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::control::impedance::ScheduleParams;
 
     #[test]
     fn modes_are_overridden_with_their_constants() {
@@ -255,14 +256,14 @@ mod tests {
         assert_eq!(dynamic, expected);
         // A dynamic file keeps its own constants, and gets Table 5 for fixed.
         let mut own = fixed_file.clone();
-        own.impedance = ImpedanceParams::Dynamic {
+        own.impedance = ImpedanceParams::Dynamic(ScheduleParams {
             design_gain: 1.0,
             zeta: 0.5,
             omega_n: 10.0,
             s_floor: 0.1,
             s_source: Default::default(),
             s_map: Default::default(),
-        };
+        });
         assert_eq!(
             with_mode(&own, ImpedanceMode::Dynamic).impedance,
             own.impedance

@@ -2,7 +2,7 @@
 //! case and the readings the project adopted for the paper's ambiguous
 //! points.
 
-use crate::control::impedance::{ImpedanceMode, ImpedanceParams, TASK_AXIS_NAMES};
+use crate::control::impedance::{ImpedanceMode, ImpedanceParams, ScheduleParams, TASK_AXIS_NAMES};
 
 use super::super::fmt_number;
 use super::cases::{Case, CaseSpec, MODES, PAPER_CASES, TILTS, VIBRATIONS};
@@ -195,13 +195,13 @@ pub(super) fn readings(cases: &[Case], runs: &[RunRecord]) -> Vec<Reading> {
             ),
         });
         let imp = with_mode(&nominal.file, ImpedanceMode::Dynamic).impedance;
-        if let ImpedanceParams::Dynamic {
+        if let ImpedanceParams::Dynamic(ScheduleParams {
             design_gain,
             zeta,
             omega_n,
             s_floor,
             ..
-        } = imp
+        }) = imp
         {
             let floor = find(runs, PAPER_CASES[0].stem, ImpedanceMode::Dynamic, false)
                 .and_then(RunRecord::summary)

@@ -1,0 +1,106 @@
+//! The `matched` impedance mode's twin run (issue 9's ablation).
+//!
+//! A `matched` run is a fixed impedance with the dynamic mode's zeta and
+//! omega_n and K_i equal to the mean |K_i| that the dynamic impedance takes
+//! on the same scenario over [`MATCHED_WINDOW_S`]. So that a matched run
+//! stands alone (in a sweep, a shard or `reproduce`), it runs that dynamic
+//! twin itself first: [`twin_stiffness`] steps the scenario with
+//! `mode = "dynamic"` and the same constants, and averages |K_i| per task
+//! axis over the physics steps in the window (K_i is held between control
+//! updates, so this is the time average). The run's summary records the
+//! result as `controller.impedance.matched_stiffness`.
+
+use crate::control::impedance::{
+    ImpedanceParams, MATCHED_WINDOW_S, ScheduleParams, TASK_AXES, TASK_AXIS_NAMES,
+};
+use crate::physics::PhysicsError;
+use crate::scenario::Scenario;
+
+use super::{Recorder, StepView};
+
+/// Averages |K_i| of the controller's `K_<axis>` trace columns over a window.
+struct StiffnessMean {
+    /// Window (s).
+    window: [f64; 2],
+    /// Position of `K_x` .. `K_yaw` in the controller's trace values.
+    columns: Option<[usize; TASK_AXES]>,
+    sum: [f64; TASK_AXES],
+    samples: u64,
+    values: Vec<f64>,
+}
+
+impl Recorder for StiffnessMean {
+    fn record(&mut self, view: &StepView) {
+        if view.t < self.window[0] || view.t > self.window[1] {
+            return;
+        }
+        let columns = *self.columns.get_or_insert_with(|| {
+            let names: Vec<String> = view
+                .controller
+                .trace_columns()
+                .iter()
+                .flat_map(|g| g.names.clone())
+                .collect();
+            TASK_AXIS_NAMES.map(|a| {
+                names
+                    .iter()
+                    .position(|n| *n == format!("K_{a}"))
+                    .expect("the hybrid controller traces K_i per task axis")
+            })
+        });
+        self.values.clear();
+        view.controller.trace_values(&mut self.values);
+        for (sum, &c) in self.sum.iter_mut().zip(&columns) {
+            *sum += self.values[c].abs();
+        }
+        self.samples += 1;
+    }
+}
+
+/// The window a scenario's twin averages over (s): [`MATCHED_WINDOW_S`]
+/// cut to the run's end, or the whole run when it ends before the window
+/// starts.
+fn window(duration_s: f64) -> [f64; 2] {
+    if duration_s > MATCHED_WINDOW_S[0] {
+        [MATCHED_WINDOW_S[0], MATCHED_WINDOW_S[1].min(duration_s)]
+    } else {
+        [0.0, duration_s]
+    }
+}
+
+/// The mean |K_i| per task axis of `scenario` run with dynamic impedance
+/// of constants `schedule` (0 on axes the impedance does not act on).
+pub fn twin_stiffness(
+    scenario: &Scenario,
+    schedule: &ScheduleParams,
+) -> Result<[f64; TASK_AXES], PhysicsError> {
+    let mut twin = scenario.clone();
+    twin.file.impedance = ImpedanceParams::Dynamic(*schedule);
+    let mut sim = super::build(&twin)?;
+    let mut mean = StiffnessMean {
+        window: window(twin.file.task.duration_s),
+        columns: None,
+        sum: [0.0; TASK_AXES],
+        samples: 0,
+        values: Vec::new(),
+    };
+    for _ in 0..super::steps(&twin) {
+        sim.step(&mut [&mut mean])?;
+    }
+    sim.observe(&mut [&mut mean]);
+    let n = mean.samples.max(1) as f64;
+    Ok(mean.sum.map(|s| s / n))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_window_is_cut_to_the_run() {
+        assert_eq!(window(0.8), MATCHED_WINDOW_S);
+        assert_eq!(window(2.0), MATCHED_WINDOW_S);
+        assert_eq!(window(0.3), [MATCHED_WINDOW_S[0], 0.3]);
+        assert_eq!(window(0.01), [0.0, 0.01]);
+    }
+}
