@@ -20,7 +20,7 @@ use dynimp::math::{Pose, SplitMix64, Vec3, rpy_to_rot};
 use dynimp::metrics::Channel;
 use dynimp::model::{Arm, JointVec};
 use dynimp::report::replay::{self, ReplayError, ReplayRecorder};
-use dynimp::report::reproduce::{self, Case, PAPER_CASES, ReproduceOptions};
+use dynimp::report::reproduce::{self, Case, Config, PAPER_CASES, ReproduceOptions};
 use dynimp::report::{self, Provenance, RunFiles, compare};
 use dynimp::scenario::{Override, Scenario};
 use dynimp::sim::{self, RunOptions};
@@ -652,12 +652,14 @@ fn cmd_reproduce(
 ) -> Result<(), Failure> {
     let started = std::time::Instant::now();
     let source = scenarios.map_or(ScenarioSource::BuiltIn, ScenarioSource::Dir);
-    let cases = PAPER_CASES
+    let cases = Config::ALL
         .iter()
-        .map(|spec| {
+        .flat_map(|&config| PAPER_CASES.iter().map(move |spec| (config, spec)))
+        .map(|(config, spec)| {
             Ok(Case {
                 spec: *spec,
-                scenario: source.load(spec.stem)?.with_overrides(set)?,
+                config,
+                scenario: source.load(&config.key(spec.stem))?.with_overrides(set)?,
             })
         })
         .collect::<Result<Vec<_>, dynimp::scenario::ScenarioError>>()

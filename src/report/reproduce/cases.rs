@@ -7,6 +7,8 @@
 
 use std::path::Path;
 
+use serde::{Deserialize, Serialize};
+
 use crate::control::impedance::ImpedanceMode;
 use crate::scenario::{Scenario, ScenarioError};
 
@@ -14,6 +16,52 @@ use super::super::figures::FigureKind;
 
 /// The impedance modes every case runs with, in order.
 pub const MODES: [ImpedanceMode; 4] = ImpedanceMode::ALL;
+
+/// The two configurations of every case (issue 9, `docs/paper-config.md`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Config {
+    /// The paper's architecture: the impedance carries the force
+    /// regulation (`scenarios/<case>.toml`).
+    Paper,
+    /// The project's best controller, one gain set for every case
+    /// (`scenarios/tuned/<case>.toml`).
+    Tuned,
+}
+
+impl Config {
+    /// Both configurations, in report order.
+    pub const ALL: [Config; 2] = [Config::Paper, Config::Tuned];
+
+    /// The configuration as the report writes it (`paper`, `tuned`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Config::Paper => "paper",
+            Config::Tuned => "tuned",
+        }
+    }
+
+    /// The folder of its scenario files under `scenarios/` (and of its runs
+    /// under the report's folder): empty or `tuned/`.
+    pub fn prefix(self) -> &'static str {
+        match self {
+            Config::Paper => "",
+            Config::Tuned => "tuned/",
+        }
+    }
+
+    /// The built-in name (and report folder) of case `stem` in this
+    /// configuration: `wipe_dynamic`, `tuned/wipe_dynamic`.
+    pub fn key(self, stem: &str) -> String {
+        format!("{}{stem}", self.prefix())
+    }
+}
+
+impl std::fmt::Display for Config {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
 
 /// A paper figure of Section 6 and the figure of ours that answers it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -140,41 +188,63 @@ pub const PAPER_CASES: [CaseSpec; 6] = [
     },
 ];
 
-/// How our number of a row is measured.
+/// How our number of a row is measured: the window the paper's sentence
+/// implies (issue 9), from t = 0 unless said.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) enum Measure {
     /// |e| at the run's end as % of |reference| there; the run must end at
     /// the paper's 0.8 s.
     FinalPctOfReference,
-    /// max |e| after the transient.
-    MaxAfterTransient,
-    /// max |e| after the transient, % of the target.
-    MaxAfterTransientPct,
-    /// max |e| over `metrics.late_window_s`, % of the target; the run must
-    /// reach the window's end.
-    LateMaxPct,
-    /// 99th percentile of |e| after the transient ("excluding spikes").
-    P99AfterTransient,
+    /// The same number, shown but not judged: on the force axis our
+    /// position error is the wall's compression F/K_w, the paper's is not.
+    FinalNotComparable,
+    /// max |e| over the whole run from t = 0 ("maximum error").
+    MaxWholeRun,
     /// The same, % of the target.
-    P99AfterTransientPct,
-    /// The largest value of the signal itself over the run (a spike's height).
-    Peak,
+    MaxWholeRunPct,
+    /// max |e| over `metrics.late_window_s` (0.5-0.8 s), % of the target:
+    /// the fixed impedance's oscillation; the run must reach the window's end.
+    LateMaxPct,
+    /// max |e| over the whole run excluding spikes ([`super::spikes`]).
+    MaxExcludingSpikes,
+    /// The same, % of the target.
+    MaxExcludingSpikesPct,
+    /// A spike's height: the largest value minus the reference (the
+    /// paper's ~11 N on the 10 N reference is ~1 N).
+    PeakAboveReference,
+    /// The same, % of the reference.
+    PeakAboveReferencePct,
 }
 
 impl Measure {
-    /// The measure in words, for the report's `measure` column.
+    /// The window and statistic in words, for the report's `window` column.
     pub(super) fn describe(self) -> &'static str {
         match self {
-            Measure::FinalPctOfReference => "|error| at the end (0.8 s), % of |reference|",
-            Measure::MaxAfterTransient => "max |error| after the transient",
-            Measure::MaxAfterTransientPct => "max |error| after the transient, % of target",
-            Measure::LateMaxPct => "max |error| in metrics.late_window_s, % of target",
-            Measure::P99AfterTransient => "99th percentile |error| after the transient",
-            Measure::P99AfterTransientPct => {
-                "99th percentile |error| after the transient, % of target"
+            Measure::FinalPctOfReference | Measure::FinalNotComparable => {
+                "at 0.8 s: |error| / |reference|"
             }
-            Measure::Peak => "largest value over the run",
+            Measure::MaxWholeRun | Measure::MaxWholeRunPct => "whole run from t = 0: max |error|",
+            Measure::LateMaxPct => "0.5-0.8 s: max |error|",
+            Measure::MaxExcludingSpikes | Measure::MaxExcludingSpikesPct => {
+                "whole run from t = 0: max |error| excluding spikes (< 20 ms each, <= 5 % of the run)"
+            }
+            Measure::PeakAboveReference | Measure::PeakAboveReferencePct => {
+                "whole run from t = 0: peak minus reference"
+            }
         }
+    }
+
+    /// Whether the number is a percentage of the target.
+    pub(super) fn is_pct(self) -> bool {
+        matches!(
+            self,
+            Measure::FinalPctOfReference
+                | Measure::FinalNotComparable
+                | Measure::MaxWholeRunPct
+                | Measure::LateMaxPct
+                | Measure::MaxExcludingSpikesPct
+                | Measure::PeakAboveReferencePct
+        )
     }
 }
 
@@ -229,7 +299,7 @@ pub(super) const ROWS: [RowSpec; 16] = [
         mode: ImpedanceMode::Dynamic,
         quantity: "position error at 0.8 s",
         channel: "y",
-        measure: Measure::FinalPctOfReference,
+        measure: Measure::FinalNotComparable,
         paper: 5.35e-7,
         paper_text: "5.35e-7 %",
         unit: "%",
@@ -251,7 +321,7 @@ pub(super) const ROWS: [RowSpec; 16] = [
         mode: ImpedanceMode::Dynamic,
         quantity: "posture error max",
         channel: "roll",
-        measure: Measure::MaxAfterTransient,
+        measure: Measure::MaxWholeRun,
         paper: 1e-2,
         paper_text: "~1e-2 deg",
         unit: "deg",
@@ -262,7 +332,7 @@ pub(super) const ROWS: [RowSpec; 16] = [
         mode: ImpedanceMode::Dynamic,
         quantity: "posture error max",
         channel: "pitch",
-        measure: Measure::MaxAfterTransient,
+        measure: Measure::MaxWholeRun,
         paper: 2.29e-2,
         paper_text: "2.29e-2 deg",
         unit: "deg",
@@ -273,7 +343,7 @@ pub(super) const ROWS: [RowSpec; 16] = [
         mode: ImpedanceMode::Dynamic,
         quantity: "posture error max",
         channel: "yaw",
-        measure: Measure::MaxAfterTransient,
+        measure: Measure::MaxWholeRun,
         paper: 1.81e-2,
         paper_text: "1.81e-2 deg",
         unit: "deg",
@@ -284,7 +354,7 @@ pub(super) const ROWS: [RowSpec; 16] = [
         mode: ImpedanceMode::Dynamic,
         quantity: "Fy max error",
         channel: "Fy",
-        measure: Measure::MaxAfterTransientPct,
+        measure: Measure::MaxWholeRunPct,
         paper: 2.05,
         paper_text: "2.05 % (at 0.17 s)",
         unit: "%",
@@ -306,7 +376,7 @@ pub(super) const ROWS: [RowSpec; 16] = [
         mode: ImpedanceMode::Dynamic,
         quantity: "Mx, Mz max error",
         channel: "Mx",
-        measure: Measure::MaxAfterTransient,
+        measure: Measure::MaxWholeRun,
         paper: 1.0e-4,
         paper_text: "1.0e-4 N m",
         unit: "N m",
@@ -317,7 +387,7 @@ pub(super) const ROWS: [RowSpec; 16] = [
         mode: ImpedanceMode::Dynamic,
         quantity: "Mx, Mz max error",
         channel: "Mz",
-        measure: Measure::MaxAfterTransient,
+        measure: Measure::MaxWholeRun,
         paper: 1.0e-2,
         paper_text: "1.0e-2 N m",
         unit: "N m",
@@ -326,11 +396,11 @@ pub(super) const ROWS: [RowSpec; 16] = [
         notes_row: 6,
         cases: TILTS,
         mode: ImpedanceMode::Dynamic,
-        quantity: "Fy start spike",
+        quantity: "Fy start spike above the reference",
         channel: "Fy",
-        measure: Measure::Peak,
-        paper: 11.0,
-        paper_text: "~11 N",
+        measure: Measure::PeakAboveReference,
+        paper: 1.0,
+        paper_text: "~1 N (a ~11 N peak on the 10 N reference)",
         unit: "N",
     },
     RowSpec {
@@ -339,7 +409,7 @@ pub(super) const ROWS: [RowSpec; 16] = [
         mode: ImpedanceMode::Dynamic,
         quantity: "Fy max error excluding spikes",
         channel: "Fy",
-        measure: Measure::P99AfterTransientPct,
+        measure: Measure::MaxExcludingSpikesPct,
         paper: 1.0,
         paper_text: "1 %",
         unit: "%",
@@ -350,7 +420,7 @@ pub(super) const ROWS: [RowSpec; 16] = [
         mode: ImpedanceMode::Dynamic,
         quantity: "Mx / Mz max error excluding spikes",
         channel: "Mx",
-        measure: Measure::P99AfterTransient,
+        measure: Measure::MaxExcludingSpikes,
         paper: -0.0058,
         paper_text: "-0.0058 N m",
         unit: "N m",
@@ -361,7 +431,7 @@ pub(super) const ROWS: [RowSpec; 16] = [
         mode: ImpedanceMode::Dynamic,
         quantity: "Mx / Mz max error excluding spikes",
         channel: "Mz",
-        measure: Measure::P99AfterTransient,
+        measure: Measure::MaxExcludingSpikes,
         paper: 0.0007,
         paper_text: "0.0007 N m",
         unit: "N m",
@@ -370,9 +440,9 @@ pub(super) const ROWS: [RowSpec; 16] = [
         notes_row: 8,
         cases: &["stiffer_wall_5pct"],
         mode: ImpedanceMode::Dynamic,
-        quantity: "Fy largest spike",
+        quantity: "Fy largest spike above the reference",
         channel: "Fy",
-        measure: Measure::MaxAfterTransientPct,
+        measure: Measure::PeakAboveReferencePct,
         paper: 4.0,
         paper_text: "4 %",
         unit: "%",
@@ -383,7 +453,7 @@ pub(super) const ROWS: [RowSpec; 16] = [
         mode: ImpedanceMode::Dynamic,
         quantity: "Fy max error",
         channel: "Fy",
-        measure: Measure::MaxAfterTransientPct,
+        measure: Measure::MaxWholeRunPct,
         paper: 3.5,
         paper_text: "3.5 % (at 0.14 s)",
         unit: "%",
@@ -394,24 +464,38 @@ pub(super) const ROWS: [RowSpec; 16] = [
 /// numbers run from 1 to this).
 pub const N_PAPER_ROWS: usize = 9;
 
-/// A case with its validated scenario.
+/// A case in one configuration with its validated scenario.
 #[derive(Debug, Clone)]
 pub struct Case {
     /// The case.
     pub spec: CaseSpec,
+    /// The configuration.
+    pub config: Config,
     /// Its scenario as the file gives it.
     pub scenario: Scenario,
 }
 
-/// Loads every paper case from `dir` (`dir/<stem>.toml`).
+impl Case {
+    /// The case's key: its built-in name and report folder
+    /// ([`Config::key`]).
+    pub fn key(&self) -> String {
+        self.config.key(self.spec.stem)
+    }
+}
+
+/// Loads every paper case in both configurations from `dir`
+/// (`dir/<stem>.toml` and `dir/tuned/<stem>.toml`).
 pub fn load_cases(dir: &Path) -> Result<Vec<Case>, ScenarioError> {
-    PAPER_CASES
-        .iter()
-        .map(|spec| {
-            Ok(Case {
+    let mut cases = Vec::new();
+    for config in Config::ALL {
+        for spec in &PAPER_CASES {
+            let path = dir.join(format!("{}.toml", config.key(spec.stem)));
+            cases.push(Case {
                 spec: *spec,
-                scenario: Scenario::load(&dir.join(format!("{}.toml", spec.stem)))?,
-            })
-        })
-        .collect()
+                config,
+                scenario: Scenario::load(&path)?,
+            });
+        }
+    }
+    Ok(cases)
 }

@@ -12,9 +12,11 @@ use crate::scenario::ScenarioFile;
 use super::super::Provenance;
 use super::super::figures::FigureKind;
 use super::RunRecord;
-use super::cases::{Case, ROWS, TILTS};
+use super::cases::{Case, Config, ROWS, TILTS};
+use super::claims::{Claim, claims};
 use super::measure::{
-    Convergence, RULE, Row, RunLine, convergence, find, measure_row, run_line, unmeasured_row,
+    Convergence, RULE, Row, RunLine, Verdict, convergence, find, measure_row, run_line,
+    unmeasured_row,
 };
 use super::prose::{case_paragraph, readings};
 
@@ -33,10 +35,46 @@ pub struct FigureLink {
     pub note: String,
 }
 
+/// How many rows of one configuration got each verdict.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VerdictCounts {
+    /// The configuration.
+    pub config: Config,
+    /// Rows.
+    pub rows: usize,
+    /// Reproduced rows.
+    pub reproduced: usize,
+    /// Better rows.
+    pub better: usize,
+    /// Worse rows.
+    pub worse: usize,
+    /// Failed rows.
+    pub failed: usize,
+    /// Not comparable rows.
+    pub not_comparable: usize,
+}
+
+impl VerdictCounts {
+    /// The counts of `config`'s rows among `rows`.
+    fn of(config: Config, rows: &[Row]) -> Self {
+        let mine: Vec<&Row> = rows.iter().filter(|r| r.config == config).collect();
+        let n = |v: Verdict| mine.iter().filter(|r| r.verdict == v).count();
+        Self {
+            config,
+            rows: mine.len(),
+            reproduced: n(Verdict::Reproduced),
+            better: n(Verdict::Better),
+            worse: n(Verdict::Worse),
+            failed: n(Verdict::Failed),
+            not_comparable: n(Verdict::NotComparable),
+        }
+    }
+}
+
 /// A case in words.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CaseText {
-    /// The case.
+    /// The case (its key: `wipe_dynamic`, `tuned/wipe_dynamic`).
     pub case: String,
     /// Its title.
     pub title: String,
@@ -92,8 +130,12 @@ pub struct Report {
     pub threads: usize,
     /// How the verdicts are decided.
     pub rule: String,
-    /// The paper's Section 6 results table against ours.
+    /// The paper's Section 6 results table against ours, both configurations.
     pub rows: Vec<Row>,
+    /// The verdict counts per configuration.
+    pub counts: Vec<VerdictCounts>,
+    /// The paper's claim, case by case, in both configurations.
+    pub claims: Vec<Claim>,
     /// Every run's headline numbers.
     pub runs: Vec<RunLine>,
     /// The half-step check.
@@ -153,11 +195,13 @@ impl Report {
     ) -> Report {
         let provenance = Provenance::current("");
         let mut rows = Vec::new();
-        for spec in &ROWS {
-            for case in spec.cases {
-                match find(runs, case, spec.mode, false) {
-                    Some(record) => rows.push(measure_row(spec, record)),
-                    None => rows.push(unmeasured_row(spec, case)),
+        for config in Config::ALL {
+            for spec in &ROWS {
+                for stem in spec.cases {
+                    match find(runs, &config.key(stem), spec.mode, false) {
+                        Some(record) => rows.push(measure_row(spec, config, stem, record)),
+                        None => rows.push(unmeasured_row(spec, config, stem)),
+                    }
                 }
             }
         }
@@ -173,21 +217,21 @@ impl Report {
                             _ => "M_*",
                         }
                     ),
-                    _ => "none, fixed and dynamic impedance overlaid".into(),
+                    _ => "none, fixed, dynamic and matched impedance overlaid".into(),
                 };
                 figures.push(FigureLink {
                     paper_figure: f.number,
                     caption: f.caption.into(),
-                    case: case.spec.stem.into(),
-                    ours: Some(format!("{}/{}", case.spec.stem, f.kind.file_name())),
+                    case: case.key(),
+                    ours: Some(format!("{}/{}", case.key(), f.kind.file_name())),
                     note,
                 });
             }
-            if case.spec.stem == TILTS[0] {
+            if case.spec.stem == TILTS[0] && case.config == Config::Paper {
                 figures.push(FigureLink {
                     paper_figure: 19,
                     caption: "Three-dimensional model of a wall at a 30° angle".into(),
-                    case: case.spec.stem.into(),
+                    case: case.key(),
                     ours: None,
                     note: "a drawing of the setup, no data: the walls are tilted_wall_30.toml and tilted_wall_30_about_z.toml".into(),
                 });
@@ -197,10 +241,10 @@ impl Report {
         let case_texts = cases
             .iter()
             .map(|c| CaseText {
-                case: c.spec.stem.into(),
-                title: c.spec.title.into(),
+                case: c.key(),
+                title: format!("{}, {} configuration", c.spec.title, c.config),
                 file: c.scenario.path.display().to_string(),
-                paragraph: case_paragraph(&c.spec, runs, &rows),
+                paragraph: case_paragraph(c, runs, &rows),
             })
             .collect();
         let (parameters, case_differences) = match cases.first() {
@@ -215,12 +259,12 @@ impl Report {
                     })
                     .collect();
                 let mut diffs = Vec::new();
-                for case in &cases[1..] {
+                for case in cases[1..].iter().filter(|c| c.config == nominal.config) {
                     for (k, v) in flat_file(&case.scenario.file) {
                         let nominal_value = base.iter().find(|(bk, _)| *bk == k).map(|(_, v)| v);
                         if k != "description" && nominal_value != Some(&v) {
                             diffs.push(CaseDifference {
-                                case: case.spec.stem.into(),
+                                case: case.key(),
                                 key: k,
                                 nominal: nominal_value.cloned().unwrap_or_else(|| "-".into()),
                                 value: v,
@@ -245,6 +289,8 @@ impl Report {
             wall_time_s,
             threads,
             rule: RULE.into(),
+            counts: Config::ALL.map(|c| VerdictCounts::of(c, &rows)).to_vec(),
+            claims: claims(runs),
             rows,
             runs: runs.iter().map(run_line).collect(),
             convergence: convergence(runs),

@@ -10,7 +10,8 @@ use crate::sim::{RunOutput, RunSummary};
 use crate::task::Reference;
 
 use super::RunRecord;
-use super::cases::{Measure, PAPER_CASES, PAPER_END_S, RowSpec};
+use super::cases::{Config, Measure, PAPER_CASES, PAPER_END_S, RowSpec};
+use super::spikes::{Spike, excluding_spikes};
 
 /// How a row of the paper's table compares with ours, on magnitudes
 /// (issue 9): within a factor 3 either way is a reproduction.
@@ -105,14 +106,16 @@ pub struct Row {
     pub notes_row: usize,
     /// The case (scenario file stem).
     pub case: String,
+    /// The configuration (`paper` or `tuned`).
+    pub config: Config,
     /// The impedance mode of the run.
     pub mode: ImpedanceMode,
     /// The quantity as the paper's table names it.
     pub quantity: String,
     /// The channel (`x` .. `Mz`).
     pub channel: String,
-    /// How our number is measured.
-    pub measure: String,
+    /// The window and statistic our number is measured over.
+    pub window: String,
     /// Unit of `paper` and `ours`.
     pub unit: String,
     /// The paper's figure (signed as the paper gives it).
@@ -123,20 +126,25 @@ pub struct Row {
     pub ours: Option<f64>,
     /// When our number occurs (s), where defined.
     pub at_s: Option<f64>,
-    /// The whole run's max |error| in the same unit, for comparison (null
-    /// where it does not apply).
-    pub whole_run_max: Option<f64>,
+    /// The whole run's max |error| in the same unit (for a spike row, the
+    /// peak minus the reference), for comparison.
+    pub whole_run_peak: Option<f64>,
     /// `reproduced`, `better`, `worse`, `failed` or `not comparable`.
     pub verdict: Verdict,
-    /// Why it is not met or not measurable, when it is not a plain comparison.
+    /// Why it is not judged or not measurable, when it is not a plain comparison.
     pub reason: Option<String>,
+    /// The spikes left out (rows "excluding spikes" only).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub spikes: Vec<Spike>,
 }
 
 /// The headline numbers of one run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunLine {
-    /// The case.
+    /// The case (scenario file stem).
     pub case: String,
+    /// The configuration.
+    pub config: Config,
     /// The impedance mode, with ` (dt/2)` for the half-step run.
     pub mode: String,
     /// Physics step (s).
@@ -218,8 +226,6 @@ pub(super) enum Statistic {
     MaxAfterTransient,
     /// `max_abs_error_after_transient_pct`.
     MaxAfterTransientPct,
-    /// `p99_abs_error_after_transient`.
-    P99AfterTransient,
     /// `p99_abs_error_after_transient_pct`.
     P99AfterTransientPct,
     /// `max_abs_error_late_pct`.
@@ -235,7 +241,6 @@ impl Statistic {
             Statistic::FinalError => "final_error",
             Statistic::MaxAfterTransient => "max_abs_error_after_transient",
             Statistic::MaxAfterTransientPct => "max_abs_error_after_transient_pct",
-            Statistic::P99AfterTransient => "p99_abs_error_after_transient",
             Statistic::P99AfterTransientPct => "p99_abs_error_after_transient_pct",
             Statistic::MaxLatePct => "max_abs_error_late_pct",
         }
@@ -248,10 +253,7 @@ impl Statistic {
             | Statistic::MaxAfterTransientPct
             | Statistic::P99AfterTransientPct
             | Statistic::MaxLatePct => true,
-            Statistic::MaxAbsError
-            | Statistic::FinalError
-            | Statistic::MaxAfterTransient
-            | Statistic::P99AfterTransient => false,
+            Statistic::MaxAbsError | Statistic::FinalError | Statistic::MaxAfterTransient => false,
         }
     }
 
@@ -264,7 +266,6 @@ impl Statistic {
             Statistic::FinalError => Some(m.final_error),
             Statistic::MaxAfterTransient => m.max_abs_error_after_transient,
             Statistic::MaxAfterTransientPct => m.max_abs_error_after_transient_pct,
-            Statistic::P99AfterTransient => m.p99_abs_error_after_transient,
             Statistic::P99AfterTransientPct => m.p99_abs_error_after_transient_pct,
             Statistic::MaxLatePct => m.max_abs_error_late_pct,
         }
@@ -280,39 +281,26 @@ pub(super) fn stat(summary: &RunSummary, channel: &str, statistic: Statistic) ->
         .and_then(|m| statistic.of(m))
 }
 
-/// Time (s) of the largest |value - reference| of a trace channel from
-/// `from_s` to `to_s`, for channels whose error is that difference
-/// (positions, forces, moments; not the posture angles, whose error is a
-/// rotation vector).
-fn time_of_max_error(output: &RunOutput, channel: &str, from_s: f64, to_s: f64) -> Option<f64> {
-    if ["roll", "pitch", "yaw"].contains(&channel) {
-        return None;
-    }
+/// A trace channel's times (s) and errors `value - reference` (for the
+/// posture the `_ref` columns are 0 and the value is the rotation-vector
+/// error itself).
+pub(super) fn error_series(output: &RunOutput, channel: &str) -> Option<(Vec<f64>, Vec<f64>)> {
     let t = output.trace.column("t")?;
     let v = output.trace.column(channel)?;
     let r = output.trace.column(&format!("{channel}_ref"))?;
-    let mut best: Option<(f64, f64)> = None;
-    for k in 0..t.len() {
-        if t[k] < from_s || t[k] > to_s {
-            continue;
-        }
-        let e = (v[k] - r[k]).abs();
-        if best.is_none_or(|(_, b)| e > b) {
-            best = Some((t[k], e));
-        }
-    }
-    best.map(|(t, _)| t)
+    let e = v.iter().zip(&r).map(|(v, r)| v - r).collect();
+    Some((t, e))
 }
 
-/// The peak of a trace channel and its time: `(t (s), value)`.
-pub(super) fn peak(output: &RunOutput, channel: &str) -> Option<(f64, f64)> {
-    let t = output.trace.column("t")?;
-    let v = output.trace.column(channel)?;
-    t.iter()
-        .zip(&v)
-        .fold(None, |best: Option<(f64, f64)>, (&t, &v)| {
-            if best.is_none_or(|(_, b)| v > b) {
-                Some((t, v))
+/// The largest `value - reference` of a trace channel and its time:
+/// `(t (s), e)`.
+pub(super) fn peak_above_reference(output: &RunOutput, channel: &str) -> Option<(f64, f64)> {
+    let (t, e) = error_series(output, channel)?;
+    t.into_iter()
+        .zip(e)
+        .fold(None, |best: Option<(f64, f64)>, (t, e)| {
+            if best.is_none_or(|(_, b)| e > b) {
+                Some((t, e))
             } else {
                 best
             }
@@ -338,56 +326,75 @@ pub fn verdict(ours: f64, paper: f64) -> Verdict {
 
 /// The rule the verdicts follow, for the report.
 pub(super) const RULE: &str = "A row is reproduced when |paper|/3 <= |ours| <= 3 |paper| (a '~' figure taken at face value), \
-better below, worse above, failed when the run failed or the window is empty. \
-Paper maxima are compared with our max |error| after the transient window (the first \
-metrics.transient_s = 0.05 s of contact; the whole run's max is shown beside), 'excluding spikes' \
-with the 99th percentile of |error| after the transient, a spike's height with the signal's \
-peak, and position errors at 0.8 s with |error| / |reference| at the end of the run.";
+better below (a different regime, not a reproduction), worse above, failed when the run failed or the window is empty. \
+Each row is measured over the window the paper's sentence implies (docs/paper-readings.md, Section 6): \
+its maximum errors over the whole run from t = 0; the fixed impedance's oscillation (Section 6.1) as the max |error| over 0.5-0.8 s; \
+'excluding spikes' (Section 6.2) as the max |error| from t = 0 leaving out spikes, excursions shorter than 20 ms that take \
+at most 5 % of the run together, each listed beside its row; a spike's height as the peak minus the reference; \
+position errors at 0.8 s as |error| / |reference| at the end of the run. The y position at 0.8 s is not comparable: \
+ours is the wall's compression F/K_w on the force-controlled axis, the paper's is not.";
 
-/// The run of `case` in `mode` (at half the step when `half`).
+/// The run of case `key` ([`Config::key`]) in `mode` (at half the step when `half`).
 pub(super) fn find<'r>(
     runs: &'r [RunRecord],
-    case: &str,
+    key: &str,
     mode: ImpedanceMode,
     half: bool,
 ) -> Option<&'r RunRecord> {
     runs.iter()
-        .find(|r| r.case == case && r.mode == mode && r.half_step == half)
+        .find(|r| r.case == key && r.mode == mode && r.half_step == half)
 }
 
-/// A row of `spec` for `case` with no number yet: verdict `verdict`.
-fn blank_row(spec: &RowSpec, case: &str, verdict: Verdict, reason: Option<String>) -> Row {
+/// A row of `spec` for `case` in `config` with no number yet: verdict `verdict`.
+fn blank_row(
+    spec: &RowSpec,
+    config: Config,
+    case: &str,
+    verdict: Verdict,
+    reason: Option<String>,
+) -> Row {
     Row {
         notes_row: spec.notes_row,
         case: case.to_string(),
+        config,
         mode: spec.mode,
         quantity: spec.quantity.to_string(),
         channel: spec.channel.to_string(),
-        measure: spec.measure.describe().to_string(),
+        window: spec.measure.describe().to_string(),
         unit: spec.unit.to_string(),
         paper: spec.paper,
         paper_text: spec.paper_text.to_string(),
         ours: None,
         at_s: None,
-        whole_run_max: None,
+        whole_run_peak: None,
         verdict,
         reason,
+        spikes: Vec::new(),
     }
 }
 
 /// The row of `spec` for a case that was not run.
-pub(super) fn unmeasured_row(spec: &RowSpec, case: &str) -> Row {
+pub(super) fn unmeasured_row(spec: &RowSpec, config: Config, case: &str) -> Row {
     blank_row(
         spec,
+        config,
         case,
         Verdict::Failed,
         Some("the case was not run".into()),
     )
 }
 
-/// Our number of one row in one run.
-pub(super) fn measure_row(spec: &RowSpec, record: &RunRecord) -> Row {
-    let mut row = blank_row(spec, &record.case, Verdict::Failed, None);
+/// What a row's measurement found: our number, when it occurs, the spikes
+/// left out.
+struct Measured {
+    value: f64,
+    at_s: Option<f64>,
+    spikes: Vec<Spike>,
+}
+
+/// Our number of one row in one run of case `stem` in `config`.
+pub(super) fn measure_row(spec: &RowSpec, config: Config, stem: &str, record: &RunRecord) -> Row {
+    let mut row = blank_row(spec, config, stem, Verdict::Failed, None);
     let output = match &record.result {
         Ok(o) => o,
         Err(e) => {
@@ -397,29 +404,32 @@ pub(super) fn measure_row(spec: &RowSpec, record: &RunRecord) -> Row {
     };
     let s = &output.summary;
     let m = &record.scenario.file.metrics;
-    let transient_end = s.first_contact_s.unwrap_or(0.0) + m.transient_s;
-    let whole = |statistic: Statistic| stat(s, spec.channel, statistic);
-    let missing = |statistic: Statistic| {
-        format!(
-            "summary.json has no {} for {}",
-            statistic.key(),
-            spec.channel
-        )
+    let channel = spec.channel;
+    // Percentages are of |reference| at the end, as `summary.json`'s `_pct`.
+    let scale = if spec.measure.is_pct() {
+        output
+            .trace
+            .column(&format!("{channel}_ref"))
+            .and_then(|r| r.last().copied())
+            .filter(|r| *r != 0.0)
+            .map(|r| 100.0 / r.abs())
+    } else {
+        Some(1.0)
     };
-    // After the transient: the statistic, and the whole run's max beside it.
-    let mut after_transient = |statistic: Statistic, whole_max: Statistic, timed: bool| {
-        row.whole_run_max = whole(whole_max);
-        whole(statistic)
-            .map(|v| {
-                let at = timed
-                    .then(|| time_of_max_error(output, spec.channel, transient_end, f64::INFINITY))
-                    .flatten();
-                (v, at)
-            })
-            .ok_or_else(|| missing(statistic))
+    let whole = |statistic: Statistic| stat(s, channel, statistic);
+    row.whole_run_peak = if matches!(
+        spec.measure,
+        Measure::PeakAboveReference | Measure::PeakAboveReferencePct
+    ) {
+        peak_above_reference(output, channel).map(|(_, e)| e * scale.unwrap_or(f64::NAN))
+    } else if spec.measure.is_pct() {
+        whole(Statistic::MaxAbsErrorPct)
+    } else {
+        whole(Statistic::MaxAbsError)
     };
-    let measured: Result<(f64, Option<f64>), String> = match spec.measure {
-        Measure::FinalPctOfReference => {
+    let no_trace = || format!("the trace has no {channel} column");
+    let measured: Result<Measured, String> = match spec.measure {
+        Measure::FinalPctOfReference | Measure::FinalNotComparable => {
             if (s.sim_time_s - PAPER_END_S).abs() > 1e-9 {
                 Err(format!(
                     "the run ends at {} s, not at the paper's {PAPER_END_S} s",
@@ -434,20 +444,33 @@ pub(super) fn measure_row(spec: &RowSpec, record: &RunRecord) -> Row {
                     .translation;
                 let idx = ["x", "y", "z"]
                     .iter()
-                    .position(|c| *c == spec.channel)
+                    .position(|c| *c == channel)
                     .expect("a position channel");
                 let e = whole(Statistic::FinalError).unwrap_or(f64::NAN);
-                Ok((e.abs() / reference[idx].abs() * 100.0, Some(s.sim_time_s)))
+                Ok(Measured {
+                    value: e.abs() / reference[idx].abs() * 100.0,
+                    at_s: Some(s.sim_time_s),
+                    spikes: Vec::new(),
+                })
             }
         }
-        Measure::MaxAfterTransient => {
-            after_transient(Statistic::MaxAfterTransient, Statistic::MaxAbsError, true)
+        Measure::MaxWholeRun | Measure::MaxWholeRunPct => {
+            let key = if spec.measure.is_pct() {
+                Statistic::MaxAbsErrorPct
+            } else {
+                Statistic::MaxAbsError
+            };
+            whole(key)
+                .map(|value| Measured {
+                    value,
+                    at_s: s
+                        .metrics
+                        .get(Channel::from_name(channel).expect("a known channel"))
+                        .map(|c| c.t_of_max_abs_error),
+                    spikes: Vec::new(),
+                })
+                .ok_or_else(|| format!("summary.json has no {} for {channel}", key.key()))
         }
-        Measure::MaxAfterTransientPct => after_transient(
-            Statistic::MaxAfterTransientPct,
-            Statistic::MaxAbsErrorPct,
-            true,
-        ),
         Measure::LateMaxPct => {
             if s.sim_time_s + 1e-9 < m.late_window_s[1] {
                 Err(format!(
@@ -456,37 +479,57 @@ pub(super) fn measure_row(spec: &RowSpec, record: &RunRecord) -> Row {
                 ))
             } else {
                 whole(Statistic::MaxLatePct)
-                    .map(|v| {
-                        (
-                            v,
-                            time_of_max_error(
-                                output,
-                                spec.channel,
-                                m.late_window_s[0],
-                                m.late_window_s[1],
-                            ),
-                        )
+                    .map(|value| Measured {
+                        value,
+                        at_s: None,
+                        spikes: Vec::new(),
                     })
-                    .ok_or_else(|| format!("{} has no target for a percentage", spec.channel))
+                    .ok_or_else(|| format!("{channel} has no target for a percentage"))
             }
         }
-        Measure::P99AfterTransient => {
-            after_transient(Statistic::P99AfterTransient, Statistic::MaxAbsError, false)
+        Measure::MaxExcludingSpikes | Measure::MaxExcludingSpikesPct => {
+            let k = scale.unwrap_or(f64::NAN);
+            match error_series(output, channel) {
+                None => Err(no_trace()),
+                Some((t, e)) => excluding_spikes(&t, &e)
+                    .map(|r| Measured {
+                        value: r.max_abs * k,
+                        at_s: None,
+                        spikes: r
+                            .spikes
+                            .into_iter()
+                            .map(|sp| Spike {
+                                height: sp.height * k,
+                                ..sp
+                            })
+                            .collect(),
+                    })
+                    .ok_or_else(|| format!("the {channel} error is not finite or too short")),
+            }
         }
-        Measure::P99AfterTransientPct => after_transient(
-            Statistic::P99AfterTransientPct,
-            Statistic::MaxAbsErrorPct,
-            false,
-        ),
-        Measure::Peak => peak(output, spec.channel)
-            .map(|(t, v)| (v, Some(t)))
-            .ok_or_else(|| format!("the trace has no {} column", spec.channel)),
+        Measure::PeakAboveReference | Measure::PeakAboveReferencePct => {
+            peak_above_reference(output, channel)
+                .map(|(t, e)| Measured {
+                    value: e * scale.unwrap_or(f64::NAN),
+                    at_s: Some(t),
+                    spikes: Vec::new(),
+                })
+                .ok_or_else(no_trace)
+        }
     };
     match measured {
-        Ok((v, at)) => {
-            row.ours = Some(v);
-            row.at_s = at;
-            row.verdict = verdict(v, spec.paper);
+        Ok(found) => {
+            row.ours = Some(found.value);
+            row.at_s = found.at_s;
+            row.spikes = found.spikes;
+            row.verdict = if spec.measure == Measure::FinalNotComparable {
+                row.reason = Some(
+                    "ours is the wall's compression F/K_w on the force-controlled axis; the paper's is not".into(),
+                );
+                Verdict::NotComparable
+            } else {
+                verdict(found.value, spec.paper)
+            };
         }
         Err(reason) => {
             row.verdict = Verdict::Failed;
@@ -501,7 +544,8 @@ pub(super) fn run_line(r: &RunRecord) -> RunLine {
     let s = r.summary();
     let g = |c: &str, k: Statistic| s.and_then(|s| stat(s, c, k));
     RunLine {
-        case: r.case.clone(),
+        case: r.stem.to_string(),
+        config: r.config,
         mode: if r.half_step {
             format!("{} (dt/2)", r.mode)
         } else {

@@ -34,9 +34,11 @@
 //! assembled) and [`write`] (Markdown and the output folder).
 
 pub mod cases;
+pub mod claims;
 pub mod document;
 pub mod measure;
 pub mod prose;
+pub mod spikes;
 pub mod write;
 
 use crate::control::impedance::{ImpedanceMode, ImpedanceParams};
@@ -45,7 +47,10 @@ use crate::sim::{RunOutput, RunSummary};
 
 use super::batch::{self, BatchOptions, RunSpec};
 
-pub use cases::{Case, CaseSpec, MODES, N_PAPER_ROWS, PAPER_CASES, PaperFigure, load_cases};
+pub use cases::{
+    Case, CaseSpec, Config, MODES, N_PAPER_ROWS, PAPER_CASES, PaperFigure, load_cases,
+};
+pub use claims::{BEATS_RATIO, Claim};
 pub use document::{CaseDifference, CaseText, FigureLink, Parameter, Reading, Report};
 pub use measure::{Convergence, ConvergenceRow, Row, RunLine, RunStatus, Verdict, verdict};
 pub use write::write_reproduction;
@@ -67,8 +72,12 @@ pub struct ReproduceOptions<'a> {
 /// One run of the reproduction.
 #[derive(Debug, Clone)]
 pub struct RunRecord {
-    /// The case's stem.
+    /// The case's key ([`Config::key`]: `wipe_dynamic`, `tuned/wipe_dynamic`).
     pub case: String,
+    /// The case's stem.
+    pub stem: &'static str,
+    /// The configuration.
+    pub config: Config,
     /// The impedance mode.
     pub mode: ImpedanceMode,
     /// Whether this is the convergence run at half the step.
@@ -137,6 +146,8 @@ fn with_half_step(file: &ScenarioFile) -> ScenarioFile {
 /// A planned run: what it is in the reproduction, and its scenario.
 struct Planned {
     case: String,
+    stem: &'static str,
+    config: Config,
     mode: ImpedanceMode,
     half_step: bool,
     scenario: Scenario,
@@ -155,7 +166,7 @@ fn plan(cases: &[Case], horizon_s: Option<f64>) -> Result<Vec<Planned>, Scenario
             .iter()
             .map(|&m| (m, false, with_mode(&base, m)))
             .collect();
-        if case.spec.stem == PAPER_CASES[0].stem {
+        if case.spec.stem == PAPER_CASES[0].stem && case.config == Config::Paper {
             variants.push((
                 ImpedanceMode::Dynamic,
                 true,
@@ -166,7 +177,9 @@ fn plan(cases: &[Case], horizon_s: Option<f64>) -> Result<Vec<Planned>, Scenario
             let scenario =
                 Scenario::from_file(file, case.scenario.name.clone(), &case.scenario.path)?;
             plan.push(Planned {
-                case: case.spec.stem.to_string(),
+                case: case.key(),
+                stem: case.spec.stem,
+                config: case.config,
                 mode,
                 half_step,
                 scenario,
@@ -197,11 +210,11 @@ pub fn reproduce(
     let (labels, specs): (Vec<_>, Vec<_>) = plan
         .into_iter()
         .map(|p| {
-            let label = (p.case, p.mode, p.half_step);
             let spec = RunSpec {
-                name: format!("{}/{}", label.0, label.1),
+                name: format!("{}/{}", p.case, p.mode),
                 scenario: p.scenario,
             };
+            let label = (p.case, p.stem, p.config, p.mode, p.half_step);
             (label, spec)
         })
         .unzip();
@@ -215,8 +228,10 @@ pub fn reproduce(
     let runs: Vec<RunRecord> = labels
         .into_iter()
         .zip(batch.runs)
-        .map(|((case, mode, half_step), run)| RunRecord {
+        .map(|((case, stem, config, mode, half_step), run)| RunRecord {
             case,
+            stem,
+            config,
             mode,
             half_step,
             scenario: run.spec.scenario,

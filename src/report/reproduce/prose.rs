@@ -5,9 +5,9 @@
 use crate::control::impedance::{ImpedanceMode, ImpedanceParams, ScheduleParams, TASK_AXIS_NAMES};
 
 use super::super::fmt_number;
-use super::cases::{Case, CaseSpec, MODES, PAPER_CASES, TILTS, VIBRATIONS};
+use super::cases::{Case, MODES, PAPER_CASES, TILTS, VIBRATIONS};
 use super::document::Reading;
-use super::measure::{RULE, Row, Statistic, find, peak, stat};
+use super::measure::{RULE, Row, Statistic, find, peak_above_reference, stat};
 use super::{RunRecord, with_mode};
 /// A number for the prose: four significant digits.
 fn num(v: f64) -> String {
@@ -15,11 +15,12 @@ fn num(v: f64) -> String {
 }
 
 /// The paragraph of one case, from its runs' numbers and its rows.
-pub(super) fn case_paragraph(spec: &CaseSpec, runs: &[RunRecord], rows: &[Row]) -> String {
+pub(super) fn case_paragraph(case: &Case, runs: &[RunRecord], rows: &[Row]) -> String {
     let mut p = Vec::new();
+    let key = case.key();
     let by_mode: Vec<(ImpedanceMode, Option<&RunRecord>)> = MODES
         .iter()
-        .map(|&m| (m, find(runs, spec.stem, m, false)))
+        .map(|&m| (m, find(runs, &key, m, false)))
         .collect();
     for (mode, r) in &by_mode {
         if let Some(RunRecord { result: Err(e), .. }) = r {
@@ -37,7 +38,7 @@ pub(super) fn case_paragraph(spec: &CaseSpec, runs: &[RunRecord], rows: &[Row]) 
         result: Ok(out),
         scenario,
         ..
-    }) = find(runs, spec.stem, ImpedanceMode::Dynamic, false)
+    }) = find(runs, &key, ImpedanceMode::Dynamic, false)
     {
         let s = &out.summary;
         let target = scenario.file.task.force_n[1];
@@ -45,8 +46,12 @@ pub(super) fn case_paragraph(spec: &CaseSpec, runs: &[RunRecord], rows: &[Row]) 
             "With dynamic impedance the pad touches the wall at t = {} s",
             num(s.first_contact_s.unwrap_or(f64::NAN))
         );
-        if let Some((t, v)) = peak(out, "Fy") {
-            text += &format!("; Fy peaks at {} N at t = {} s", num(v), num(t));
+        if let Some((t, e)) = peak_above_reference(out, "Fy") {
+            text += &format!(
+                "; Fy peaks {} N above its reference at t = {} s",
+                num(e),
+                num(t)
+            );
         }
         if let (Some(max), Some(p99)) = (
             stat(s, "Fy", Statistic::MaxAfterTransientPct),
@@ -100,11 +105,11 @@ pub(super) fn case_paragraph(spec: &CaseSpec, runs: &[RunRecord], rows: &[Row]) 
             ));
         }
     }
-    // The modes against each other.
-    let key = Statistic::MaxAfterTransientPct;
+    // The modes against each other, on the claims' basis.
+    let late = Statistic::MaxLatePct;
     let values: Vec<(ImpedanceMode, f64)> = MODES
         .iter()
-        .filter_map(|&m| fy(m, key).map(|v| (m, v)))
+        .filter_map(|&m| fy(m, late).map(|v| (m, v)))
         .collect();
     if values.len() > 1 {
         let best = values
@@ -116,31 +121,16 @@ pub(super) fn case_paragraph(spec: &CaseSpec, runs: &[RunRecord], rows: &[Row]) 
             .map(|(m, v)| format!("{m} {} %", num(*v)))
             .collect();
         p.push(format!(
-            "Fy max error after the transient by impedance mode: {}; the lowest is {}.",
+            "Fy max error over the late window by impedance mode: {}; the lowest is {}.",
             list.join(", "),
             best.0
         ));
     }
-    let late = Statistic::MaxLatePct;
-    if let (Some(f), Some(d)) = (
-        fy(ImpedanceMode::Fixed, late),
-        fy(ImpedanceMode::Dynamic, late),
-    ) {
-        let cmp = if d < f {
-            "lower than"
-        } else if d > f {
-            "higher than"
-        } else {
-            "equal to"
-        };
-        p.push(format!(
-            "In the late window the Fy error is {} % with dynamic impedance, {cmp} the {} % of fixed impedance (the paper reports dynamic improving on fixed).",
-            num(d),
-            num(f)
-        ));
-    }
     // Against the paper.
-    let mine: Vec<&Row> = rows.iter().filter(|r| r.case == spec.stem).collect();
+    let mine: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.case == case.spec.stem && r.config == case.config)
+        .collect();
     if !mine.is_empty() {
         let met = mine.iter().filter(|r| r.verdict.reaches()).count();
         let misses: Vec<String> = mine

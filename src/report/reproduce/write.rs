@@ -8,9 +8,10 @@ use crate::sim::RunOutput;
 
 use super::super::figures::{self, FigureKind, PlotRun};
 use super::super::{Provenance, fmt_number, summary_json};
-use super::cases::MODES;
+use super::cases::{Config, MODES};
+use super::claims::BEATS_RATIO;
 use super::document::Report;
-use super::measure::{Verdict, find};
+use super::measure::find;
 use super::{Reproduction, RunRecord};
 
 /// Text for a Markdown table cell: `|` escaped.
@@ -18,45 +19,123 @@ fn md_cell(text: &str) -> String {
     text.replace('|', "\\|")
 }
 
+/// A spike list for a table cell: `t s: height` each, at most a few.
+fn spikes_cell(row: &super::measure::Row) -> String {
+    /// Spikes listed in the cell; the rest are counted (all are in report.json).
+    const LISTED: usize = 3;
+    let mut parts: Vec<String> = row
+        .spikes
+        .iter()
+        .take(LISTED)
+        .map(|sp| {
+            format!(
+                "{} s: {}",
+                fmt_number(Some(sp.t_s)),
+                fmt_number(Some(sp.height))
+            )
+        })
+        .collect();
+    if row.spikes.len() > LISTED {
+        parts.push(format!("{} more", row.spikes.len() - LISTED));
+    }
+    parts.join("; ")
+}
+
 impl Report {
+    /// The claims table, as Markdown.
+    pub fn claims_markdown(&self) -> String {
+        let o = |v: Option<f64>| fmt_number(v);
+        let mut s = String::new();
+        s += &format!(
+            "Each claim is judged on the late-window (0.5-0.8 s) Fy max error; \"beats\" means at least {} % smaller.\n\n",
+            fmt_number(Some(100.0 * (1.0 - BEATS_RATIO)))
+        );
+        s += "| config | case | claim | holds | dynamic (%) | other (%) | ratio |\n| --- | --- | --- | --- | ---: | ---: | ---: |\n";
+        for c in &self.claims {
+            s += &format!(
+                "| {} | {} | {} | **{}** | {} | {} | {} |\n",
+                c.config,
+                c.case,
+                c.claim,
+                if c.holds { "yes" } else { "no" },
+                o(c.numbers.dynamic_pct),
+                o(c.numbers.other_pct),
+                o(c.numbers.ratio)
+            );
+        }
+        s += "\n";
+        for config in Config::ALL {
+            let mine: Vec<_> = self.claims.iter().filter(|c| c.config == config).collect();
+            let mut names: Vec<&str> = Vec::new();
+            for c in &mine {
+                if !names.contains(&c.claim.as_str()) {
+                    names.push(&c.claim);
+                }
+            }
+            let parts: Vec<String> = names
+                .iter()
+                .map(|name| {
+                    let of: Vec<_> = mine.iter().filter(|c| c.claim == *name).collect();
+                    let held = of.iter().filter(|c| c.holds).count();
+                    let fails: Vec<&str> = of
+                        .iter()
+                        .filter(|c| !c.holds)
+                        .map(|c| c.case.as_str())
+                        .collect();
+                    let mut t = format!("{name}: holds in {held} of {} cases", of.len());
+                    if !fails.is_empty() {
+                        t += &format!(" (not in {})", fails.join(", "));
+                    }
+                    t
+                })
+                .collect();
+            if !parts.is_empty() {
+                s += &format!("- **{config} configuration**: {}.\n", parts.join("; "));
+            }
+        }
+        s
+    }
+
+    /// The verdict counts per configuration, as Markdown.
+    pub fn counts_markdown(&self) -> String {
+        let mut s = String::new();
+        for c in &self.counts {
+            s += &format!(
+                "- **{} configuration**: {} rows: {} reproduced, {} better, {} worse, {} failed, {} not comparable.\n",
+                c.config, c.rows, c.reproduced, c.better, c.worse, c.failed, c.not_comparable
+            );
+        }
+        s
+    }
+
     /// The table of the paper's figures against ours, as Markdown.
     pub fn rows_markdown(&self) -> String {
         let o = |v: Option<f64>| fmt_number(v);
         let mut s = String::new();
-        // The first column is `notes_row`: the row of the paper's Section 6
-        // results table (the header is kept as the report has always had it).
-        s += "| paper row | case | mode | quantity | channel | paper | ours | unit | at t (s) | whole-run max | verdict |\n";
-        s += "| ---: | --- | --- | --- | --- | ---: | ---: | --- | ---: | ---: | --- |\n";
+        s += "| config | paper row | case | mode | quantity | channel | window | paper | ours | unit | at t (s) | whole-run peak | spikes left out (t: height) | verdict |\n";
+        s += "| --- | ---: | --- | --- | --- | --- | --- | ---: | ---: | --- | ---: | ---: | --- | --- |\n";
         for r in &self.rows {
             let verdict = match &r.reason {
                 Some(why) => format!("{} ({})", r.verdict, md_cell(why)),
                 None => r.verdict.to_string(),
             };
             s += &format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | **{verdict}** |\n",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | **{verdict}** |\n",
+                r.config,
                 r.notes_row,
                 r.case,
                 r.mode,
                 r.quantity,
                 r.channel,
+                md_cell(&r.window),
                 r.paper_text,
                 o(r.ours),
                 r.unit,
                 o(r.at_s),
-                o(r.whole_run_max)
+                o(r.whole_run_peak),
+                spikes_cell(r)
             );
         }
-        let met = self.rows.iter().filter(|r| r.verdict.reaches()).count();
-        let count = |v: Verdict| self.rows.iter().filter(|r| r.verdict == v).count();
-        s += &format!(
-            "\n{met} of {} figures reproduced or better: {} reproduced, {} better, {} worse, {} failed, {} not comparable.\n",
-            self.rows.len(),
-            count(Verdict::Reproduced),
-            count(Verdict::Better),
-            count(Verdict::Worse),
-            count(Verdict::Failed),
-            count(Verdict::NotComparable)
-        );
         s
     }
 
@@ -77,7 +156,11 @@ impl Report {
                 None => String::new(),
             }
         );
-        s += "## The paper's figures against ours\n\n";
+        s += "## Does dynamic impedance beat the others? (the paper's claim)\n\n";
+        s += &self.claims_markdown();
+        s += "\n## Verdict counts\n\n";
+        s += &self.counts_markdown();
+        s += "\n## The paper's figures against ours\n\n";
         s += &self.rule;
         s += "\n\n";
         s += &self.rows_markdown();
@@ -100,15 +183,16 @@ impl Report {
             );
         }
 
-        s += "\n## Every run\n\n| case | mode | dt (s) | status | health | Fy max after transient (%) | Fy p99 (%) | Fy late max (%) | Mx max (N m) | Mz max (N m) | x final error (m) | contact loss | torque saturation | wall time (s) |\n";
-        s += "| --- | --- | ---: | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+        s += "\n## Every run\n\n| config | case | mode | dt (s) | status | health | Fy max after transient (%) | Fy p99 (%) | Fy late max (%) | Mx max (N m) | Mz max (N m) | x final error (m) | contact loss | torque saturation | wall time (s) |\n";
+        s += "| --- | --- | --- | ---: | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
         for r in &self.runs {
             let status = match &r.error {
                 Some(e) => format!("failed: {}", md_cell(e)),
                 None => r.status.to_string(),
             };
             s += &format!(
-                "| {} | {} | {} | {status} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                "| {} | {} | {} | {} | {status} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                r.config,
                 r.case,
                 r.mode,
                 o(Some(r.dt)),
