@@ -1,20 +1,26 @@
 //! `reproduce` (on a shortened horizon, to keep the suite fast) runs every
-//! paper case in every impedance mode, writes a `report.json` that parses
-//! back to the same report and holds a row for every figure of the paper's
-//! results table (docs/paper-readings.md, 'Paper results table'), each row's
-//! verdict follows from the two numbers beside it, and a failing run is
-//! reported as such without stopping the others.
+//! paper case in every impedance mode in both configurations, writes a
+//! `report.json` that parses back to the same report and holds a row for
+//! every figure of the paper's results table (docs/paper-readings.md,
+//! 'Paper results table') per configuration, each row's verdict follows
+//! from the two numbers beside it, each claim from its two numbers, and a
+//! failing run is reported as such without stopping the others.
 
 use std::path::{Path, PathBuf};
 
 use dynimp::report::reproduce::{
-    self, Case, MODES, N_PAPER_ROWS, PAPER_CASES, Report, ReproduceOptions,
+    self, BEATS_RATIO, Case, Config, MODES, N_PAPER_ROWS, PAPER_CASES, Report, ReproduceOptions,
 };
 use dynimp::scenario::Scenario;
 
 /// Long enough to pass the transient window and the force spikes, short
 /// enough for the suite.
 const HORIZON_S: f64 = 0.25;
+
+/// Rows per configuration: one per scalar quantity per case (issue 9).
+const ROWS_PER_CONFIG: usize = 21;
+/// Claims per case: dynamic against fixed, none and matched.
+const CLAIMS_PER_CASE: usize = 3;
 
 /// The (case, channel) pairs of the paper's results table
 /// (docs/paper-readings.md, 'Paper results table'), row by row.
@@ -53,10 +59,21 @@ fn options() -> ReproduceOptions<'static> {
 fn check_verdicts(report: &Report) {
     let mut numbers = 0;
     for r in &report.rows {
-        let what = format!("{} {} {}", r.case, r.channel, r.quantity);
+        let what = format!("{} {} {} {}", r.config, r.case, r.channel, r.quantity);
         match r.ours {
             Some(ours) => {
                 numbers += 1;
+                // Spikes left out stick out above the spike-free maximum,
+                // which the whole-run peak bounds.
+                for sp in &r.spikes {
+                    assert!(sp.height.abs() > ours.abs(), "{what}: spike {sp:?}");
+                }
+                if let (false, Some(peak)) = (r.spikes.is_empty(), r.whole_run_peak) {
+                    assert!(
+                        ours.abs() <= peak.abs(),
+                        "{what}: {ours} above the peak {peak}"
+                    );
+                }
                 let ratio = ours.abs() / r.paper.abs();
                 let band_holds = match r.verdict.as_str() {
                     "reproduced" => (1.0 / 3.0..=3.0).contains(&ratio),
@@ -79,6 +96,15 @@ fn check_verdicts(report: &Report) {
         }
     }
     assert!(numbers > 0, "every row failed: no run gave a number");
+    // Each claim holds exactly when dynamic's number is at most 80 % of the
+    // other's, and needs both numbers.
+    for c in &report.claims {
+        let expected = match (c.numbers.dynamic_pct, c.numbers.other_pct) {
+            (Some(d), Some(o)) => d <= BEATS_RATIO * o,
+            _ => false,
+        };
+        assert_eq!(c.holds, expected, "{} {} {}", c.config, c.case, c.claim);
+    }
 }
 
 #[test]
@@ -89,8 +115,11 @@ fn the_report_holds_every_row_and_parses_back() {
     let result = reproduce::reproduce(&cases, &options()).unwrap();
     reproduce::write_reproduction(&dir, &result).unwrap();
 
-    // 6 cases x 3 modes + the half-step run.
-    assert_eq!(result.runs.len(), PAPER_CASES.len() * MODES.len() + 1);
+    // 2 configurations x 6 cases x 4 modes + the half-step run.
+    assert_eq!(
+        result.runs.len(),
+        Config::ALL.len() * PAPER_CASES.len() * MODES.len() + 1
+    );
     assert!(
         result.runs.iter().any(|r| r.result.is_ok()),
         "every run failed"
@@ -100,24 +129,44 @@ fn the_report_holds_every_row_and_parses_back() {
     assert_eq!(report, result.report, "report.json round-trips");
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
 
-    for (notes_row, cases, channels) in EXPECTED {
-        for case in cases {
-            for channel in channels {
-                let row = report
-                    .rows
-                    .iter()
-                    .find(|r| r.notes_row == notes_row && r.case == *case && r.channel == *channel)
-                    .unwrap_or_else(|| panic!("no row {notes_row} for {case} {channel}"));
-                assert!(
-                    md.contains(&format!(
-                        "| {notes_row} | {case} | {} | {} | {channel} |",
-                        row.mode, row.quantity
-                    )),
-                    "report.md lacks row {notes_row} {case} {channel}"
-                );
+    for config in Config::ALL {
+        let mine = report.rows.iter().filter(|r| r.config == config).count();
+        assert_eq!(mine, ROWS_PER_CONFIG, "{config} rows");
+        for (notes_row, cases, channels) in EXPECTED {
+            for case in cases {
+                for channel in channels {
+                    let row = report
+                        .rows
+                        .iter()
+                        .find(|r| {
+                            r.config == config
+                                && r.notes_row == notes_row
+                                && r.case == *case
+                                && r.channel == *channel
+                        })
+                        .unwrap_or_else(|| {
+                            panic!("no {config} row {notes_row} for {case} {channel}")
+                        });
+                    assert!(
+                        md.contains(&format!(
+                            "| {config} | {notes_row} | {case} | {} | {} | {channel} |",
+                            row.mode, row.quantity
+                        )),
+                        "report.md lacks {config} row {notes_row} {case} {channel}"
+                    );
+                }
             }
         }
     }
+    assert_eq!(
+        report.claims.len(),
+        Config::ALL.len() * PAPER_CASES.len() * CLAIMS_PER_CASE
+    );
+    // report.md opens with the claims, then the counts.
+    let claims_at = md.find("the paper's claim").expect("a claims section");
+    let counts_at = md.find("## Verdict counts").expect("a counts section");
+    let rows_at = md.find("## The paper's figures against ours").unwrap();
+    assert!(claims_at < counts_at && counts_at < rows_at);
     check_verdicts(&report);
     // The rows that need the full 0.8 s say so on the short horizon.
     for r in report.rows.iter().filter(|r| [1, 4].contains(&r.notes_row)) {
@@ -156,7 +205,7 @@ fn the_report_holds_every_row_and_parses_back() {
         }
     }
     // A paragraph per case; the parameters and the ambiguous readings.
-    assert_eq!(report.cases.len(), PAPER_CASES.len());
+    assert_eq!(report.cases.len(), Config::ALL.len() * PAPER_CASES.len());
     assert!(report.cases.iter().all(|c| !c.paragraph.is_empty()));
     for key in [
         "controller.kp",
@@ -228,7 +277,7 @@ fn a_failing_run_is_reported_and_the_others_carry_on() {
         .report
         .rows
         .iter()
-        .find(|r| r.notes_row == 8)
+        .find(|r| r.notes_row == 8 && r.config == Config::Paper)
         .unwrap();
     assert_eq!(row.verdict, "failed");
     assert!(row.reason.as_deref().unwrap().starts_with("run failed: "));
@@ -237,7 +286,7 @@ fn a_failing_run_is_reported_and_the_others_carry_on() {
         .report
         .runs
         .iter()
-        .find(|r| r.case == "stiffer_wall_5pct" && r.mode == "dynamic")
+        .find(|r| r.case == "stiffer_wall_5pct" && r.config == Config::Paper && r.mode == "dynamic")
         .unwrap();
     assert_eq!(line.status, "failed");
     check_verdicts(&result.report);
