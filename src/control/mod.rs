@@ -160,6 +160,9 @@ pub enum ControllerSpec {
         /// Mode `matched`: the dynamic twin's mean |K_i| per task axis, which
         /// `sim::build` measures before the run (None otherwise).
         matched_stiffness: Option<[f64; TASK_AXES]>,
+        /// Start holding the wrench felt at the first update
+        /// ([`HybridController::hold_start_wrench`]; `task.start = "pressed"`).
+        hold_start_wrench: bool,
     },
 }
 
@@ -172,14 +175,19 @@ pub fn build(model: &Arm, spec: &ControllerSpec, gravity_w: Vec3) -> Box<dyn Con
             impedance,
             axes,
             matched_stiffness,
-        } => Box::new(HybridController::new(
-            model,
-            params.clone(),
-            impedance.clone(),
-            *axes,
-            gravity_w,
-            *matched_stiffness,
-        )),
+            hold_start_wrench,
+        } => {
+            let mut c = HybridController::new(
+                model,
+                params.clone(),
+                impedance.clone(),
+                *axes,
+                gravity_w,
+                *matched_stiffness,
+            );
+            c.hold_start_wrench = *hold_start_wrench;
+            Box::new(c)
+        }
     }
 }
 
@@ -306,6 +314,12 @@ pub struct HybridController {
     gravity_w: Vec3,
     dt: f64,
     impedance: Impedance,
+    /// At the first update, preload the joint integral with the torque that
+    /// holds the wrench felt then (a pressed start at rest): with e = 0 and
+    /// q' = 0 the first command is then the static balance
+    /// `g(q) + J^T [R F; R M]`, so the controller starts in equilibrium
+    /// (bumpless transfer). Joints with ki = 0 get no preload.
+    pub hold_start_wrench: bool,
     // State.
     q_hat: Option<JointVec<6>>,
     prev_target_position: Option<Vec3>,
@@ -350,6 +364,7 @@ impl HybridController {
             gravity_w,
             dt: control_dt,
             impedance: Impedance::new(impedance, active, matched_stiffness),
+            hold_start_wrench: false,
             q_hat: None,
             prev_target_position: None,
             joint_integral: JointVec::zeros(),
@@ -437,6 +452,15 @@ impl Controller for HybridController {
         let q = &sensors.q;
         let jacobian = tool_jacobian_from(poses);
         let (p, r) = (poses.tool.translation, poses.tool.rotation);
+        if self.hold_start_wrench && self.updates == 1 {
+            let w = &sensors.wrench_tool;
+            let hold = jacobian.fixed_rows::<3>(0).transpose() * (r * w.force)
+                + jacobian.fixed_rows::<3>(3).transpose() * (r * w.moment);
+            self.joint_integral = JointVec::<6>::from_fn(|i, _| {
+                let ki = self.params.ki[i];
+                if ki > 0.0 { hold[i] / ki } else { 0.0 }
+            });
+        }
         let r_ref: Mat3 = target.pose.rotation;
 
         // Force and moment errors (tool axes), Section 3.3.

@@ -44,6 +44,21 @@ pub struct TaskParams {
     /// nominal posture the pad's edge-first start on a 30 degree wall is not
     /// yet held by either configuration (docs/paper-config.md).
     pub rpy_ref_follows_wall: bool,
+    /// How the run starts (default `pressed`, what the paper's figures imply).
+    pub start: StartMode,
+}
+
+/// How a run starts: `task.start`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StartMode {
+    /// At rest in the reference posture, the pad pressing the surface with
+    /// the reference force along its normal at t = 0 (edge-first on a
+    /// tilted wall), the controller initialised to hold it.
+    #[default]
+    Pressed,
+    /// At rest, the pad's deepest point just touching: zero force at t = 0.
+    Touching,
 }
 
 impl Default for TaskParams {
@@ -60,6 +75,7 @@ impl Default for TaskParams {
             start_seed_rad: [0.0, 0.2, -0.85, 0.0, -0.95, 0.0],
             rpy_ref_deg: [0.0; 3],
             rpy_ref_follows_wall: false,
+            start: StartMode::Pressed,
         }
     }
 }

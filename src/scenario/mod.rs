@@ -34,7 +34,7 @@ use crate::params::{ParamError, check_all_finite, check_nonneg, check_positive, 
 use crate::physics::{Surface, Wall, WallParams, pad_points_tool};
 use crate::task::StraightPath;
 
-pub use file::{ScenarioFile, TaskParams, WallFile};
+pub use file::{ScenarioFile, StartMode, TaskParams, WallFile};
 pub use overrides::{Override, OverrideError};
 
 /// The file name of the URDF in a run folder, which its
@@ -222,6 +222,7 @@ impl Scenario {
             impedance: self.file.impedance.clone(),
             axes: self.axes,
             matched_stiffness: None,
+            hold_start_wrench: self.file.task.start == StartMode::Pressed,
         }
     }
 
@@ -533,7 +534,13 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
         .iter()
         .map(|c| -(task_rotation * c).dot(&n_tilted))
         .fold(0.0_f64, f64::max);
-    let shift = -n_tilted * depth;
+    let press = match t.start {
+        StartMode::Touching => 0.0,
+        StartMode::Pressed => {
+            press_depth(&task_rotation, &n_tilted, w.stiffness_n_per_m, t.force_n[1])
+        }
+    };
+    let shift = -n_tilted * (depth - press);
     let surface_point = start - normal * w.offset_m + shift;
     let wall = WallParams {
         point_m: surface_point.into(),
@@ -556,6 +563,47 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
         normal,
         task_rotation,
     })
+}
+
+/// The depth (m) the pad's deepest point must press into a wall of outward
+/// normal `n` (unit, world) and total stiffness `stiffness_n_per_m`, in the
+/// posture `rotation`, for the static contact force along the pad's normal
+/// (tool y) to be `force_n` (N): each of the pad's points carries the
+/// stiffness split equally ([`crate::physics::ContactMaterial::per_point`]),
+/// at rest there is no damping or friction, and the force grows piecewise
+/// linearly with the depth as more points touch, so bisection finds it.
+fn press_depth(rotation: &Mat3, n: &Vec3, stiffness_n_per_m: f64, force_n: f64) -> f64 {
+    /// Bisection steps: 2^-80 of the bracket, far below f64 resolution of it.
+    const STEPS: usize = 80;
+    let points = pad_points_tool();
+    let k = stiffness_n_per_m / points.len() as f64;
+    // Height of each point above the deepest one, along the normal.
+    let h: Vec<f64> = points.iter().map(|c| -(rotation * c).dot(n)).collect();
+    let top = h.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let along_normal = (rotation * Vec3::y()).dot(n).abs();
+    let force = |d: f64| {
+        h.iter()
+            .map(|&hi| k * (d - (top - hi)).max(0.0))
+            .sum::<f64>()
+            * along_normal
+    };
+    if force_n <= 0.0 || along_normal == 0.0 {
+        return 0.0;
+    }
+    let spread = top - h.iter().copied().fold(f64::INFINITY, f64::min);
+    let (mut lo, mut hi) = (
+        0.0,
+        spread + force_n / (k * points.len() as f64 * along_normal),
+    );
+    for _ in 0..STEPS {
+        let mid = 0.5 * (lo + hi);
+        if force(mid) < force_n {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
 }
 
 /// IK along the whole path, warm-started along it, and of the wall's
