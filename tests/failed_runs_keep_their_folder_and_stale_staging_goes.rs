@@ -45,8 +45,13 @@ fn hidden(dir: &Path) -> Vec<String> {
 #[test]
 fn a_run_failing_at_run_time_keeps_its_trace_and_says_failed() {
     let dir = tempfile::tempdir().unwrap();
-    // A penetration bound the first contact already breaks.
-    let text = format!("{}\n[contact]\nmax_penetration_m = 1e-5\n", nominal_short());
+    // A penetration bound the run breaks soon after its pressed start
+    // (10 N on the 1e5 N/m wall is 1e-4 m at t = 0; the wipe's start pushes
+    // the force above 10.5 N within a millisecond).
+    let text = format!(
+        "{}\n[contact]\nmax_penetration_m = 1.05e-4\n",
+        nominal_short()
+    );
     let (code, stderr) = run(dir.path(), &text);
     assert_eq!(code, 1, "{stderr}");
     assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");

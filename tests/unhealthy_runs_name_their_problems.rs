@@ -48,6 +48,9 @@ fn a_stiff_wall_loses_contact() {
 fn a_huge_natural_frequency_makes_ik_fail() {
     let (kinds, h) = kinds_of(|f| {
         f.impedance = toml::from_str("mode = \"dynamic\"\nomega_n = 1e5").unwrap();
+        // From the zero-force start the arm never moves (IK fails on every
+        // update); pressed, the preloaded hold drives it through the wall.
+        f.task.start = dynimp::scenario::StartMode::Touching;
     });
     assert!(kinds.contains(&ProblemKind::IkFailing), "{h:?}");
 }

@@ -2,7 +2,9 @@
 //! case and the readings the project adopted for the paper's ambiguous
 //! points.
 
-use crate::control::impedance::{ImpedanceMode, ImpedanceParams, ScheduleParams, TASK_AXIS_NAMES};
+use crate::control::impedance::{
+    ImpedanceMode, ImpedanceParams, ScheduleMap, ScheduleParams, ScheduleSource, TASK_AXIS_NAMES,
+};
 
 use super::super::fmt_number;
 use super::cases::{Case, MODES, PAPER_CASES, TILTS, VIBRATIONS};
@@ -173,15 +175,42 @@ pub(super) fn readings(cases: &[Case], runs: &[RunRecord]) -> Vec<Reading> {
     let mut out = Vec::new();
     if let Some(nominal) = cases.first().map(|c| &c.scenario) {
         let d: Vec<String> = nominal.arm.joints.iter().map(|j| num(j.damping)).collect();
+        let schedule = with_mode(&nominal.file, ImpedanceMode::Dynamic)
+            .impedance
+            .schedule()
+            .copied()
+            .unwrap_or_default();
+        let source = match schedule.s_source {
+            ScheduleSource::Velocity => {
+                "the measured joint rates q' (the ramp of the final-value derivation)"
+            }
+            ScheduleSource::Acceleration => {
+                "the joint accelerations estimated by a backward difference of the measured rates, low-passed at controller.accel_filter_hz"
+            }
+        };
+        let map = match schedule.s_map {
+            ScheduleMap::InverseTranspose => {
+                "s = J^-T D u, the joint viscous torque seen at the tool, one component per axis of the tool frame"
+            }
+            ScheduleMap::Literal => "s = D J^T u read literally, component i driving task axis i",
+        };
         out.push(Reading {
-            point: "D J^T a mapped to task axes (Section 4.2)".into(),
+            point: "The schedule variable, D J^T a in Section 4.2, mapped to task axes".into(),
             reading: format!(
-                "s = D J^T a, read literally: component i of the joint-indexed vector drives task axis i (x, y, z, roll, pitch, yaw). \
-                 D = diag({}) N m s/rad is the URDF's viscous joint damping, J the tool Jacobian in world axes, and a the joint \
-                 accelerations estimated by a backward difference of the measured joint rates at the control period, low-passed at \
-                 controller.accel_filter_hz = {} Hz (src/control/mod.rs).",
-                d.join(", "),
-                num(nominal.file.controller.accel_filter_hz)
+                "In the nominal case (impedance.s_source = {:?}, impedance.s_map = {:?}): u is {source}, and {map}. \
+                 D = diag({}) N m s/rad is the URDF's viscous joint damping and J the tool Jacobian (docs/paper-config.md, \
+                 docs/paper-readings.md 'Dynamic impedance').",
+                schedule.s_source,
+                schedule.s_map,
+                d.join(", ")
+            ),
+        });
+        out.push(Reading {
+            point: "The start (Section 6, Figures 14 and 20)".into(),
+            reading: format!(
+                "task.start = {:?}: pressed is at rest with the reference force along the pad's normal and the joint integral \
+                 holding it, as the paper's figures imply (docs/paper-readings.md 'Paper results table').",
+                nominal.file.task.start
             ),
         });
         let imp = with_mode(&nominal.file, ImpedanceMode::Dynamic).impedance;

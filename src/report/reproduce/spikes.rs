@@ -97,9 +97,13 @@ pub fn excluding_spikes(t: &[f64], e: &[f64]) -> Option<SpikeFree> {
     let spikes = excursions(e, level)
         .into_iter()
         .map(|(s, end)| {
-            let peak = (s..end)
-                .max_by(|&a, &b| e[a].abs().total_cmp(&e[b].abs()))
-                .expect("an excursion has a sample");
+            // The first sample of the largest |e|.
+            let peak = (s..end).fold(
+                s,
+                |best, i| {
+                    if e[i].abs() > e[best].abs() { i } else { best }
+                },
+            );
             Spike {
                 t_s: t[peak],
                 duration_s: (end - s) as f64 * h,
@@ -146,14 +150,14 @@ mod tests {
 
     #[test]
     fn spikes_may_take_at_most_five_percent_in_total() {
-        // Ten 10 ms spikes: 10 % of the run, too much; the level rises until
+        // Eleven 10 ms spikes: 11 % of the run, too much; the level rises until
         // what sticks out fits (here: nothing, the spikes are flat).
-        let (t, e) = signal(|t| if (t * 10.0).fract() < 0.01 { 2.0 } else { 0.1 });
+        let (t, e) = signal(|t| if (t * 10.0).fract() < 0.1 { 2.0 } else { 0.1 });
         let r = excluding_spikes(&t, &e).unwrap();
         assert_eq!(r.max_abs, 2.0);
         // Four of them (4 %) fit.
         let (t, e) = signal(|t| {
-            if t < 0.4 && (t * 10.0).fract() < 0.01 {
+            if t < 0.35 && (t * 10.0).fract() < 0.1 {
                 2.0
             } else {
                 0.1
