@@ -27,6 +27,7 @@ pub mod provenance;
 pub mod report;
 pub mod scenario;
 pub mod sim;
+pub mod sweep;
 pub mod task;
 
 pub use provenance::PROVENANCE;

@@ -24,6 +24,7 @@ use dynimp::report::reproduce::{self, Case, PAPER_CASES, ReproduceOptions};
 use dynimp::report::{self, Provenance, RunFiles, compare};
 use dynimp::scenario::{Override, Scenario};
 use dynimp::sim::{self, RunOptions};
+use dynimp::sweep::{self, Shard};
 
 #[derive(Parser)]
 #[command(
@@ -109,6 +110,28 @@ enum Command {
         /// `--set wall.stiffness_n_per_m=2e5 --set 'task.force_n=[0,20,0]'`.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<Override>,
+    },
+    /// Run a parameter sweep (grid and/or Monte Carlo) of a sweep file: every run not yet
+    /// finished in DIR, then DIR/results.csv, results.jsonl, maps/ and summary.md.
+    Sweep {
+        /// The sweep file (TOML: `base` or `bases`, `[grid]`, `[random]`).
+        file: PathBuf,
+        /// Output folder; default `runs/<sweep file stem>/`.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Runs at the same time; default the number of cores.
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Run only shard I of N (`I/N`: the runs k with k mod N = I - 1); default from
+        /// SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_COUNT when set.
+        #[arg(long)]
+        shard: Option<String>,
+        /// Print nothing but errors (no progress bar).
+        #[arg(long)]
+        quiet: bool,
+        /// Write each run's figures (.svg) too (a run's replay: `dynimp replay DIR/runs/ID`).
+        #[arg(long)]
+        figures: bool,
     },
     /// List the built-in scenarios with their descriptions, or print one.
     Scenarios {
@@ -277,6 +300,14 @@ fn main() -> ExitCode {
             scenarios,
             set,
         } => cmd_reproduce(scenarios, &set, out, quiet),
+        Command::Sweep {
+            file,
+            out,
+            jobs,
+            shard,
+            quiet,
+            figures,
+        } => cmd_sweep(&file, out, jobs, shard.as_deref(), quiet, figures),
         Command::Scenarios { action } => cmd_scenarios(action),
         Command::Init { file, from } => cmd_init(&file, &from),
         Command::Completions { shell } => cmd_completions(shell),
@@ -702,6 +733,111 @@ fn cmd_reproduce(
             "{failed} of {} runs failed (see {})",
             result.report.runs.len(),
             dir.join("report.md").display()
+        )));
+    }
+    Ok(())
+}
+
+fn cmd_sweep(
+    file: &Path,
+    out: Option<PathBuf>,
+    jobs: Option<usize>,
+    shard: Option<&str>,
+    quiet: bool,
+    figures: bool,
+) -> Result<(), Failure> {
+    let input = |m: String| Failure::input(anyhow!(m));
+    let shard = match shard {
+        Some(s) => Some(
+            s.parse::<Shard>()
+                .map_err(|m| input(format!("--shard {m}")))?,
+        ),
+        None => Shard::from_slurm(|name| std::env::var(name).ok()).map_err(input)?,
+    };
+    let jobs = match jobs {
+        Some(0) => return Err(input("--jobs 0: must be at least 1".into())),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let plan = sweep::load(file).map_err(|e| Failure::input(e.into()))?;
+    let stem = file.file_stem().unwrap_or_default().to_string_lossy();
+    let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(stem.as_ref()));
+    report::check_output_dir(&dir).map_err(input)?;
+    report::check_writable(&dir).map_err(input)?;
+    let bar = (!quiet).then(|| {
+        let bar = indicatif::ProgressBar::new(PROGRESS_STEPS);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{prefix} [{bar:40}] {percent:>3}% {elapsed_precise} ETA {eta_precise}",
+            )
+            .expect("a valid progress template")
+            .progress_chars("#>-"),
+        );
+        bar.set_prefix(format!("sweep {stem}"));
+        bar
+    });
+    let update = bar.as_ref().map(progress_update);
+    let options = sweep::SweepOptions {
+        out: &dir,
+        jobs,
+        shard,
+        figures,
+        progress: update.as_ref().map(|u| u as &(dyn Fn(f64) + Sync)),
+    };
+    let outcome = sweep::run_sweep(&plan, &options)
+        .with_context(|| format!("writing {}", dir.display()))
+        .map_err(Failure::run)?;
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    for e in &outcome.write_errors {
+        eprintln!("error: {e}");
+    }
+    let shard_text = shard.map_or(String::new(), |s| {
+        format!(" (shard {s}: {} runs)", outcome.in_shard)
+    });
+    if !quiet {
+        println!(
+            "{}: {} runs{shard_text}; ran {}, {} already finished",
+            file.display(),
+            outcome.total,
+            outcome.ran,
+            outcome.skipped
+        );
+    }
+    let Some(rows) = &outcome.rows else {
+        if !quiet {
+            println!(
+                "other shards' runs are not finished yet; `dynimp sweep {} --out {}` writes the table once they are",
+                file.display(),
+                dir.display()
+            );
+        }
+        return if outcome.write_errors.is_empty() {
+            Ok(())
+        } else {
+            Err(Failure::run(anyhow!(
+                "{} runs could not be written",
+                outcome.write_errors.len()
+            )))
+        };
+    };
+    let failed = rows.iter().filter(|r| r.status != "ok").count();
+    let unhealthy = rows
+        .iter()
+        .filter(|r| r.status == "ok" && !r.is_good())
+        .count();
+    if !quiet {
+        println!(
+            "{failed} failed, {unhealthy} unhealthy -> {}",
+            dir.join("results.csv").display()
+        );
+    }
+    if failed > 0 || !outcome.write_errors.is_empty() {
+        return Err(Failure::run(anyhow!(
+            "{failed} of {} runs failed (see {})",
+            rows.len(),
+            dir.join("summary.md").display()
         )));
     }
     Ok(())

@@ -59,22 +59,11 @@ pub struct Batch {
 /// Runs every scenario of `plan` with the default [`RunOptions`] and
 /// returns the results in plan order.
 pub fn run_batch(plan: Vec<RunSpec>, options: &BatchOptions) -> Batch {
-    let total = plan.len();
-    let done = AtomicUsize::new(0);
     let started = Instant::now();
-    let run_one = |spec: RunSpec| {
+    let runs = run_each(plan, options, |spec| {
         let result = sim::run(&spec.scenario, &RunOptions::default());
-        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-        if let Some(progress) = options.progress {
-            progress(n as f64 / total as f64);
-        }
         RunResult { spec, result }
-    };
-    let runs: Vec<RunResult> = if options.sequential {
-        plan.into_iter().map(run_one).collect()
-    } else {
-        plan.into_par_iter().map(run_one).collect()
-    };
+    });
     let wall_time_s = started.elapsed().as_secs_f64();
     let threads = if options.sequential {
         1
@@ -85,5 +74,32 @@ pub fn run_batch(plan: Vec<RunSpec>, options: &BatchOptions) -> Batch {
         runs,
         wall_time_s,
         threads,
+    }
+}
+
+/// The engine under [`run_batch`]: calls `run` on every item of `plan`, one
+/// after another or in parallel on the current rayon pool, reports the
+/// fraction done as items finish, and returns what `run` returned in plan
+/// order. A caller that writes each run out as it finishes and returns a
+/// small record (a sweep) keeps no run's trace in memory past its item.
+pub fn run_each<S: Send, T: Send>(
+    plan: Vec<S>,
+    options: &BatchOptions,
+    run: impl Fn(S) -> T + Sync,
+) -> Vec<T> {
+    let total = plan.len();
+    let done = AtomicUsize::new(0);
+    let run_one = |item: S| {
+        let out = run(item);
+        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+        if let Some(progress) = options.progress {
+            progress(n as f64 / total as f64);
+        }
+        out
+    };
+    if options.sequential {
+        plan.into_iter().map(run_one).collect()
+    } else {
+        plan.into_par_iter().map(run_one).collect()
     }
 }

@@ -1,0 +1,248 @@
+//! `dynimp sweep FILE`: a grid and/or Monte Carlo study over scenario keys
+//! ([`file`]), expanded into runs in a canonical order ([`plan`]), each
+//! identified by a hash of what determines it ([`run_id`]), split into
+//! array-job shards ([`shard`]), run in parallel on the batch engine
+//! ([`crate::report::batch::run_each`]) and written one folder per run
+//! under `DIR/runs/<run_id>/`, then tabulated ([`results`]), mapped
+//! ([`maps`]) and summarised ([`summary_md`]).
+//!
+//! Resuming is the normal path: a run whose folder is in place (staged and
+//! renamed by [`crate::report::write_atomically`], so a folder is there
+//! only when complete) is never rerun; a run killed half-way left only a
+//! staging folder, which is removed and redone. Shards write into the same
+//! `DIR` at the same time; the table, the maps and `summary.md` are written
+//! (each staged and renamed) by whichever process finds every run finished.
+
+pub mod file;
+pub mod heatmap;
+pub mod maps;
+pub mod plan;
+pub mod results;
+pub mod run_id;
+pub mod shard;
+pub mod summary_md;
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use crate::report::batch::{self, BatchOptions};
+use crate::report::{self, OUTPUT_MARKER, Provenance, RunFiles};
+use crate::sim::{self, RunOptions};
+
+pub use file::SweepFile;
+pub use plan::{Plan, PlannedRun, plan};
+pub use results::Row;
+pub use shard::Shard;
+
+/// A bad sweep: names the file (or the run), the key and the value.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}: {key} = {value}: {message}")]
+pub struct SweepError {
+    /// The sweep file, or `FILE: run N (...)` for one run.
+    pub file: String,
+    /// The dotted key.
+    pub key: String,
+    /// The value, as text.
+    pub value: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl SweepError {
+    /// An error of `file` at `key` = `value`.
+    pub fn new(file: &str, key: &str, value: &str, message: String) -> Self {
+        Self {
+            file: file.to_string(),
+            key: key.to_string(),
+            value: value.to_string(),
+            message,
+        }
+    }
+}
+
+/// Loads, expands and validates the sweep file at `path`; every run is
+/// checked before anything runs, and the first bad one is named.
+pub fn load(path: &Path) -> Result<Plan, SweepError> {
+    let file = SweepFile::load(path)?;
+    plan::plan(&file).map_err(|mut e| {
+        if !e.file.starts_with(&file.path.display().to_string()) {
+            e.file = format!("{}: {}", file.path.display(), e.file);
+        }
+        e
+    })
+}
+
+/// Options of [`run_sweep`].
+#[derive(Clone, Copy)]
+pub struct SweepOptions<'a> {
+    /// The output folder `DIR`.
+    pub out: &'a Path,
+    /// Threads (>= 1).
+    pub jobs: usize,
+    /// This process's shard; `None` runs every run.
+    pub shard: Option<Shard>,
+    /// Write each run's figures too.
+    pub figures: bool,
+    /// Called with the fraction of this process's runs done (0..1).
+    pub progress: Option<&'a (dyn Fn(f64) + Sync)>,
+}
+
+/// What a sweep did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepOutcome {
+    /// Runs of the sweep.
+    pub total: usize,
+    /// Runs of this shard (all without a shard).
+    pub in_shard: usize,
+    /// Runs this process made.
+    pub ran: usize,
+    /// Runs of this shard found finished and skipped.
+    pub skipped: usize,
+    /// Errors writing a run's folder (the run is then not finished).
+    pub write_errors: Vec<String>,
+    /// The table, when every run of the sweep is finished (else `None`:
+    /// other shards still have runs to do).
+    pub rows: Option<Vec<Row>>,
+}
+
+/// The folder of `run` under `dir`.
+pub fn run_dir(dir: &Path, run: &PlannedRun) -> PathBuf {
+    dir.join("runs").join(&run.run_id)
+}
+
+/// The parsed `summary.json` of a finished run in `folder`: the folder was
+/// renamed into place (it holds the marker written last before the rename)
+/// and its summary parses.
+pub fn finished_summary(folder: &Path) -> Option<serde_json::Value> {
+    if !folder.join(OUTPUT_MARKER).is_file() {
+        return None;
+    }
+    let text = fs::read_to_string(folder.join("summary.json")).ok()?;
+    serde_json::from_str::<serde_json::Value>(&text)
+        .ok()
+        .filter(serde_json::Value::is_object)
+}
+
+/// Runs every run of `plan` in `options.shard` that `options.out` does not
+/// hold finished, then, if every run of the sweep is finished, writes
+/// `results.csv`, `results.jsonl`, `maps/` and `summary.md`. An `Err` is a
+/// failure to create `DIR` or to write the table.
+pub fn run_sweep(plan: &Plan, options: &SweepOptions) -> std::io::Result<SweepOutcome> {
+    let dir = options.out;
+    report::check_output_dir(dir).map_err(std::io::Error::other)?;
+    fs::create_dir_all(dir.join("runs"))?;
+    let marker = dir.join(OUTPUT_MARKER);
+    if !marker.is_file() {
+        fs::write(&marker, "written by dynimp sweep\n")?;
+    }
+    let mine: Vec<&PlannedRun> = plan
+        .runs
+        .iter()
+        .filter(|r| options.shard.is_none_or(|s| s.has(r.index)))
+        .collect();
+    let todo: Vec<&PlannedRun> = mine
+        .iter()
+        .copied()
+        .filter(|r| finished_summary(&run_dir(dir, r)).is_none())
+        .collect();
+    let ran = todo.len();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.jobs.max(1))
+        .build()
+        .map_err(std::io::Error::other)?;
+    let batch_options = BatchOptions {
+        sequential: false,
+        progress: options.progress,
+    };
+    let outcomes = pool.install(|| {
+        batch::run_each(todo, &batch_options, |run| {
+            execute(plan, run, &run_dir(dir, run), options.figures)
+                .map_err(|e| format!("{}: writing {}: {e}", plan.describe(run), run.run_id))
+        })
+    });
+    let write_errors: Vec<String> = outcomes.into_iter().filter_map(Result::err).collect();
+    let rows = plan
+        .runs
+        .iter()
+        .map(|r| finished_summary(&run_dir(dir, r)).map(|s| Row::new(plan, r, &s)))
+        .collect::<Option<Vec<Row>>>();
+    if let Some(rows) = &rows {
+        write_study(dir, plan, rows)?;
+    }
+    Ok(SweepOutcome {
+        total: plan.runs.len(),
+        in_shard: mine.len(),
+        ran,
+        skipped: mine.len() - ran,
+        write_errors,
+        rows,
+    })
+}
+
+/// Makes one run and writes its folder as `dynimp run` does (without the
+/// figures unless `figures`); a run-time failure is written as a failed
+/// run.
+fn execute(plan: &Plan, run: &PlannedRun, folder: &Path, figures: bool) -> std::io::Result<()> {
+    let scenario = plan.scenario(run).map_err(std::io::Error::other)?;
+    let provenance = Provenance::current(&scenario.name);
+    match sim::run_attempt(&scenario, &RunOptions::default(), &mut []) {
+        Ok(attempt) => match attempt.error {
+            None => report::write_run(
+                folder,
+                &scenario,
+                &attempt.output,
+                &provenance,
+                RunFiles {
+                    trace: true,
+                    plots: figures,
+                },
+            ),
+            Some(e) => report::write_failed_run(
+                folder,
+                &scenario,
+                &attempt.output,
+                &provenance,
+                &e.to_string(),
+            ),
+        },
+        Err(e) => report::write_atomically(folder, |tmp| {
+            scenario.write_run_folder_files(tmp)?;
+            let summary = serde_json::json!({"status": "failed", "error": e.to_string()});
+            fs::write(tmp.join("summary.json"), format!("{summary:#}\n"))
+        }),
+    }
+}
+
+/// Writes the study's files into `dir`: the table, the maps, `summary.md`.
+fn write_study(dir: &Path, plan: &Plan, rows: &[Row]) -> std::io::Result<()> {
+    let csv = results::to_csv(plan, rows).map_err(std::io::Error::other)?;
+    write_file_atomically(&dir.join("results.csv"), &csv)?;
+    write_file_atomically(
+        &dir.join("results.jsonl"),
+        results::to_jsonl(plan, rows).as_bytes(),
+    )?;
+    report::write_atomically(&dir.join("maps"), |tmp| maps::write_maps(tmp, plan, rows))?;
+    write_file_atomically(
+        &dir.join("summary.md"),
+        summary_md::summary_md(plan, rows).as_bytes(),
+    )
+}
+
+/// Writes `bytes` to `path` through a staging file beside it
+/// (`.NAME.tmp-HOST-PID`) renamed onto `path`, so a reader sees the old
+/// file or the new one, never a part.
+pub fn write_file_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(
+        ".{name}.tmp-{}-{}",
+        report::host_name(),
+        std::process::id()
+    ));
+    fs::write(&tmp, bytes)?;
+    fs::rename(&tmp, path).inspect_err(|_| {
+        let _ = fs::remove_file(&tmp);
+    })
+}

@@ -1,0 +1,142 @@
+//! `DIR/summary.md`: the worst runs per headline metric, the failed or
+//! unhealthy runs, and per swept key the values at which every run was
+//! healthy.
+
+use std::fmt::Write;
+
+use super::maps::{as_number, dimensions};
+use super::plan::Plan;
+use super::results::{HEADLINE, Row, Worse, value_text};
+use crate::report::fmt_number;
+
+/// Worst runs listed per metric.
+pub const WORST_LISTED: usize = 3;
+/// Most failed or unhealthy runs listed one by one (the rest are counted).
+pub const BAD_LISTED: usize = 50;
+
+/// The run's swept values as `KEY=VALUE, ...` (with its base when there are several).
+fn label(plan: &Plan, row: &Row) -> String {
+    let mut parts = Vec::new();
+    if plan.bases.len() > 1 {
+        parts.push(format!("base={}", row.base));
+    }
+    parts.extend(
+        plan.keys
+            .iter()
+            .zip(&row.values)
+            .map(|(k, v)| format!("{k}={}", value_text(v))),
+    );
+    parts.join(", ")
+}
+
+/// The text of `summary.md`.
+pub fn summary_md(plan: &Plan, rows: &[Row]) -> String {
+    let mut s = String::new();
+    let failed = rows.iter().filter(|r| r.status != "ok").count();
+    let unhealthy = rows
+        .iter()
+        .filter(|r| r.status == "ok" && !r.is_good())
+        .count();
+    let _ = writeln!(
+        s,
+        "# Sweep summary\n\n{} runs over {}: {failed} failed, {unhealthy} unhealthy, {} healthy.\n",
+        rows.len(),
+        plan.base_names.join(", "),
+        rows.len() - failed - unhealthy
+    );
+    s.push_str(
+        "## Worst runs\n\n| metric | value | run_id | values |\n| --- | --- | --- | --- |\n",
+    );
+    for (m, (metric, worse)) in HEADLINE.iter().enumerate() {
+        let mut ranked: Vec<(f64, &Row)> = rows
+            .iter()
+            .filter_map(|r| Some((r.metrics[m].filter(|v| v.is_finite())?, r)))
+            .collect();
+        ranked.sort_by(|a, b| match worse {
+            Worse::Higher => b.0.total_cmp(&a.0),
+            Worse::Lower => a.0.total_cmp(&b.0),
+        });
+        for (v, r) in ranked.iter().take(WORST_LISTED) {
+            let _ = writeln!(
+                s,
+                "| `{metric}` | {} | `{}` | {} |",
+                fmt_number(Some(*v)),
+                r.run_id,
+                label(plan, r)
+            );
+        }
+    }
+    s.push_str("\n## Failed or unhealthy runs\n\n");
+    let bad: Vec<&Row> = rows.iter().filter(|r| !r.is_good()).collect();
+    if bad.is_empty() {
+        s.push_str("None: every run completed with a healthy verdict.\n");
+    } else {
+        s.push_str("| run_id | status | problems | values |\n| --- | --- | --- | --- |\n");
+        for r in bad.iter().take(BAD_LISTED) {
+            let _ = writeln!(
+                s,
+                "| `{}` | {} | {} | {} |",
+                r.run_id,
+                r.status,
+                r.problems.join(", "),
+                label(plan, r)
+            );
+        }
+        if bad.len() > BAD_LISTED {
+            let _ = writeln!(
+                s,
+                "\nand {} more (see results.csv).",
+                bad.len() - BAD_LISTED
+            );
+        }
+    }
+    s.push_str(
+        "\n## Healthy range per key\n\n\
+         A value is healthy when every run with it completed with a healthy verdict.\n\n\
+         | key | healthy values | unhealthy values |\n| --- | --- | --- |\n",
+    );
+    for dim in dimensions(plan, rows) {
+        let (mut good, mut bad): (Vec<&toml::Value>, Vec<&toml::Value>) = (Vec::new(), Vec::new());
+        for v in dim.distinct() {
+            let all_good = rows
+                .iter()
+                .zip(&dim.values)
+                .filter(|(_, dv)| *dv == v)
+                .all(|(r, _)| r.is_good());
+            if all_good { &mut good } else { &mut bad }.push(v);
+        }
+        let _ = writeln!(
+            s,
+            "| `{}` | {} | {} |",
+            dim.name,
+            describe_values(&good),
+            describe_values(&bad)
+        );
+    }
+    s
+}
+
+/// Values as a range `lo .. hi (n values)` when numeric, else a list.
+fn describe_values(values: &[&toml::Value]) -> String {
+    if values.is_empty() {
+        return "none".into();
+    }
+    let numbers: Option<Vec<f64>> = values.iter().map(|v| as_number(v)).collect();
+    match numbers {
+        Some(n) if n.len() > 4 => {
+            let lo = n.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = n.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            format!(
+                "{} .. {} ({} values)",
+                fmt_number(Some(lo)),
+                fmt_number(Some(hi)),
+                n.len()
+            )
+        }
+        _ => values
+            .iter()
+            .map(|v| value_text(v))
+            .collect::<Vec<_>>()
+            .join(", "),
+    }
+}
