@@ -2,7 +2,9 @@
 //! computation lives in the library.
 //!
 //! Exit codes: 0 success, 2 invalid input or usage, 1 a failure during a run,
-//! 3 a completed but unhealthy run under `run --strict`.
+//! 3 a completed but unhealthy run under `run --strict`. A sweep records its
+//! runs that stop at a run-time error or are unhealthy as results (exit 0);
+//! it exits 1 only when it cannot write a run or its table.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -829,15 +831,14 @@ fn cmd_sweep(
         .count();
     if !quiet {
         println!(
-            "{failed} failed, {unhealthy} unhealthy -> {}",
+            "{failed} stopped at a run-time error, {unhealthy} unhealthy (both recorded as results) -> {}",
             dir.join("results.csv").display()
         );
     }
-    if failed > 0 || !outcome.write_errors.is_empty() {
+    if !outcome.write_errors.is_empty() {
         return Err(Failure::run(anyhow!(
-            "{failed} of {} runs failed (see {})",
-            rows.len(),
-            dir.join("summary.md").display()
+            "{} runs could not be written",
+            outcome.write_errors.len()
         )));
     }
     Ok(())

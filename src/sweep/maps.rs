@@ -88,7 +88,7 @@ fn aggregate(rows: &[Row], members: &[usize], m: usize) -> (Option<f64>, bool) {
 
 /// `worst case over KEYS` for a map over `shown`, or nothing when no other
 /// dimension varies.
-fn aggregation_note(dims: &[Dimension], shown: &[usize]) -> Option<String> {
+fn aggregation_note(dims: &[Dimension], shown: &[usize], each: &str) -> Option<String> {
     let others: Vec<&str> = dims
         .iter()
         .enumerate()
@@ -150,7 +150,7 @@ fn line_plot(dims: &[Dimension], d: usize, rows: &[Row], m: usize) -> Option<Fig
         }
     }
     let metric = HEADLINE[m].0;
-    let mut notes: Vec<String> = aggregation_note(dims, &[d]).into_iter().collect();
+    let mut notes: Vec<String> = aggregation_note(dims, &[d], "point").into_iter().collect();
     if bad.x.is_empty() {
         notes.push("every run healthy".into());
     }
@@ -195,7 +195,9 @@ fn heatmap(dims: &[Dimension], dy: usize, dx: usize, rows: &[Row], m: usize) -> 
         values.push(vrow);
         marked.push(mrow);
     }
-    let mut notes: Vec<String> = aggregation_note(dims, &[dy, dx]).into_iter().collect();
+    let mut notes: Vec<String> = aggregation_note(dims, &[dy, dx], "cell")
+        .into_iter()
+        .collect();
     notes.push("a crossed cell holds a failed or unhealthy run; grey: no value".into());
     Heatmap {
         title: format!(
