@@ -95,7 +95,7 @@ fn aggregation_note(dims: &[Dimension], shown: &[usize], each: &str) -> Option<S
         .filter(|(i, d)| !shown.contains(i) && d.distinct().len() > 1)
         .map(|(_, d)| d.name.as_str())
         .collect();
-    (!others.is_empty()).then(|| format!("each point: the worst case over {}", others.join(", ")))
+    (!others.is_empty()).then(|| format!("each {each}: the worst case over {}", others.join(", ")))
 }
 
 const LINE: Style = Style {
