@@ -1,22 +1,31 @@
 //! The run figures, in the spirit of the paper's Figures 12-18: position,
-//! posture, force, moment and the impedance K_i, C_i, M_i, for one run or
-//! several overlaid (compare, reproduce).
+//! posture, force, moment and the impedance K_i, C_i, M_i, plus the joint
+//! angles, the joint torques and the contact, for one run or several
+//! overlaid (compare, reproduce).
 //!
-//! Each figure has one panel per axis against time, the references drawn
-//! dotted, the transient window (the first `metrics.transient_s` seconds of
-//! contact) shaded, and the scenario's name in the title. When a spike
-//! inside the transient would flatten everything after it, the y range is
-//! fitted to the data after the transient and the clipped extremes are
-//! written in the panel.
+//! Each channel gets two panels side by side: the start (from just before
+//! the first contact to [`START_SPAN_S`] after it), so start spikes are
+//! visible in full, and the whole run. A reference is drawn dotted only
+//! where the run's switch matrices control the channel (the position of a
+//! force-controlled axis, or the force along a position-controlled one
+//! such as the wiping direction x, has no reference). With a non-ideal F/T
+//! sensor the sensor's reading is drawn (light) beside the true wrench.
+//! The transient window (the first `[metrics] transient_s` seconds of
+//! contact) is shaded. When a spike inside the transient would flatten the
+//! whole-run panel, its y range is fitted to the data outside the
+//! transient (so the approach and the settled run both show) and the
+//! clipped extremes are written below the panel.
 
 use std::path::Path;
 
+use crate::control::HybridAxes;
 use crate::control::impedance::TASK_AXIS_NAMES;
+use crate::physics::sensor::SensorParams;
 use crate::scenario::Scenario;
 use crate::sim::RunOutput;
 
 use super::fmt_number;
-use super::plot::{Figure, Panel, Series, Shade, Style, data_range};
+use super::plot::{self, Figure, Panel, Series, Shade, Style, data_range};
 
 /// One run to draw, with the label its lines carry in the legend.
 #[derive(Debug, Clone, Copy)]
@@ -44,16 +53,25 @@ pub enum FigureKind {
     Moment,
     /// K_i, C_i, M_i of every force- and moment-controlled axis.
     Impedance,
+    /// q1..q6 (rad).
+    Joints,
+    /// Commanded and applied joint torques (N m) with the effort limits.
+    Torques,
+    /// Pad points in contact and the deepest penetration (mm).
+    Contact,
 }
 
 impl FigureKind {
     /// Every figure, in file order.
-    pub const ALL: [FigureKind; 5] = [
+    pub const ALL: [FigureKind; 8] = [
         FigureKind::Position,
         FigureKind::Posture,
         FigureKind::Force,
         FigureKind::Moment,
         FigureKind::Impedance,
+        FigureKind::Joints,
+        FigureKind::Torques,
+        FigureKind::Contact,
     ];
 
     /// The figure's name: also its file stem.
@@ -64,10 +82,13 @@ impl FigureKind {
             FigureKind::Force => "force",
             FigureKind::Moment => "moment",
             FigureKind::Impedance => "impedance",
+            FigureKind::Joints => "joints",
+            FigureKind::Torques => "torques",
+            FigureKind::Contact => "contact",
         }
     }
 
-    /// The file name, `<name>.svg`.
+    /// The SVG file's name, `<name>.svg` (the PNG is `<name>.png`).
     pub fn file_name(self) -> String {
         format!("{}.svg", self.name())
     }
@@ -92,6 +113,26 @@ const RUN_STYLES: [Style; 3] = [
     },
 ];
 
+/// Light solid lines of the runs' second signal (the sensor's reading, the
+/// torque before the clip), drawn under the run's own line.
+const LIGHT_STYLES: [Style; 3] = [
+    Style {
+        color: "#9ecae1",
+        dash: "",
+        width: 1.0,
+    },
+    Style {
+        color: "#f4a6a6",
+        dash: "",
+        width: 1.0,
+    },
+    Style {
+        color: "#a1d99b",
+        dash: "",
+        width: 1.0,
+    },
+];
+
 /// Line style of the references.
 const REFERENCE_STYLE: Style = Style {
     color: "#000000",
@@ -99,12 +140,29 @@ const REFERENCE_STYLE: Style = Style {
     width: 1.2,
 };
 
-/// A panel's y range is fitted to the data after the transient when the
-/// whole run's range is more than this many times wider.
+/// Line style of the effort limits.
+const LIMIT_STYLE: Style = Style {
+    color: "#7f7f7f",
+    dash: "5 3",
+    width: 1.0,
+};
+
+/// A whole-run panel's y range is fitted to the data outside the transient
+/// when the whole run's range is more than this many times wider.
 const CLIP_SPAN_RATIO: f64 = 4.0;
 
+/// The start panel shows this long after the first contact (s): the paper's
+/// start spikes settle within its 0.05 s transient.
+const START_SPAN_S: f64 = 0.1;
+
+/// ... and this long before it (s), to show the approach reaching the wall.
+const START_LEAD_S: f64 = 0.02;
+
+/// Millimetres per metre (the penetration is plotted in mm).
+const MM_PER_M: f64 = 1e3;
+
 /// The transient window `[start, end]` (s): from the earliest first contact
-/// over the runs to the latest end of its `metrics.transient_s`.
+/// over the runs to the latest end of its transient.
 fn transient_window(runs: &[PlotRun]) -> Option<[f64; 2]> {
     let windows: Vec<[f64; 2]> = runs
         .iter()
@@ -127,87 +185,203 @@ fn transient_window(runs: &[PlotRun]) -> Option<[f64; 2]> {
     ])
 }
 
-/// A trace column (empty if the trace lacks it).
-fn column(run: &PlotRun, name: &str) -> Vec<f64> {
-    run.output.trace.column(name).unwrap_or_default()
+/// The legend label of the shaded transient, in words.
+fn transient_label(runs: &[PlotRun]) -> String {
+    let lengths: Vec<f64> = runs
+        .iter()
+        .map(|r| r.scenario.file.metrics.transient_s)
+        .collect();
+    match lengths.first() {
+        Some(&t) if lengths.iter().all(|&u| u == t) => {
+            format!(
+                "transient: the first {} s after first contact",
+                fmt_number(Some(t))
+            )
+        }
+        _ => "transient after first contact".into(),
+    }
 }
 
-/// A panel of channel `name` (unit `unit`) for every run, with its
-/// reference column `<name>_ref` when `reference` is set.
-fn channel_panel(runs: &[PlotRun], name: &str, unit: &str, reference: bool, after: f64) -> Panel {
-    let mut series: Vec<Series> = Vec::new();
-    for run in runs {
-        series.push(Series {
-            label: run.label.to_string(),
-            style: RUN_STYLES[run.style % RUN_STYLES.len()].clone(),
-            x: column(run, "t"),
-            y: column(run, name),
-        });
+/// The start panels' time window (s): around the earliest first contact,
+/// or the run's first [`START_SPAN_S`] without contact.
+fn start_window(runs: &[PlotRun]) -> [f64; 2] {
+    let first = runs
+        .iter()
+        .filter_map(|r| r.output.summary.first_contact_s)
+        .fold(f64::INFINITY, f64::min);
+    if first.is_finite() {
+        [(first - START_LEAD_S).max(0.0), first + START_SPAN_S]
+    } else {
+        [0.0, START_SPAN_S]
     }
-    if reference {
-        let refs: Vec<Vec<f64>> = runs
-            .iter()
-            .map(|r| column(r, &format!("{name}_ref")))
-            .collect();
-        let all_equal = refs.windows(2).all(|w| w[0] == w[1]);
-        for (k, run) in runs.iter().enumerate() {
-            if all_equal && k > 0 {
-                break;
-            }
-            let label = if all_equal {
+}
+
+/// A trace column times `scale` (empty if the trace lacks it).
+fn column(run: &PlotRun, name: &str, scale: f64) -> Vec<f64> {
+    let mut v = run.output.trace.column(name).unwrap_or_default();
+    if scale != 1.0 {
+        v.iter_mut().for_each(|x| *x *= scale);
+    }
+    v
+}
+
+/// A series of trace column `name` of `run`.
+fn series(run: &PlotRun, name: &str, label: String, style: &Style) -> Series {
+    Series {
+        label,
+        style: style.clone(),
+        x: column(run, "t", 1.0),
+        y: column(run, name, 1.0),
+    }
+}
+
+/// The run's own line style.
+fn run_style(run: &PlotRun) -> &'static Style {
+    &RUN_STYLES[run.style % RUN_STYLES.len()]
+}
+
+/// The run's light line style.
+fn light_style(run: &PlotRun) -> &'static Style {
+    &LIGHT_STYLES[run.style % LIGHT_STYLES.len()]
+}
+
+/// The reference series `<name>_ref` of the runs that control `name`
+/// (`controls`): one shared "reference" when they all have the same.
+fn references(runs: &[PlotRun], name: &str, controls: &dyn Fn(&HybridAxes) -> bool) -> Vec<Series> {
+    let ref_name = format!("{name}_ref");
+    let controlled: Vec<&PlotRun> = runs.iter().filter(|r| controls(&r.scenario.axes)).collect();
+    let refs: Vec<Vec<f64>> = controlled
+        .iter()
+        .map(|r| column(r, &ref_name, 1.0))
+        .collect();
+    let shared = refs.windows(2).all(|w| w[0] == w[1]);
+    controlled
+        .iter()
+        .take(if shared { 1 } else { controlled.len() })
+        .map(|r| {
+            let label = if shared {
                 "reference".to_string()
             } else {
-                format!("reference ({})", run.label)
+                format!("reference ({})", r.label)
             };
-            series.push(Series {
-                label,
-                style: REFERENCE_STYLE.clone(),
-                x: column(run, "t"),
-                y: refs[k].clone(),
-            });
-        }
-    }
+            series(r, &ref_name, label, &REFERENCE_STYLE)
+        })
+        .collect()
+}
+
+/// Whether a sensor model differs from the ideal sensor.
+fn sensor_is_ideal(p: &SensorParams) -> bool {
+    p.noise_force_std_n == 0.0
+        && p.noise_moment_std_n_m == 0.0
+        && p.bias_force_n == [0.0; 3]
+        && p.bias_moment_n_m == [0.0; 3]
+        && p.lowpass_cutoff_hz == 0.0
+}
+
+/// A whole-run panel of `series` for channel `title` (y label with `unit`),
+/// its y range fitted outside the transient `window` when a spike would
+/// flatten it.
+fn panel(title: &str, unit: &str, series: Vec<Series>, window: Option<[f64; 2]>) -> Panel {
     let mut panel = Panel {
-        title: name.to_string(),
+        title: title.to_string(),
         x_label: "t (s)".into(),
-        y_label: format!("{name} ({unit})"),
+        y_label: format!("{title} ({unit})"),
         series,
         y_range: None,
         notes: Vec::new(),
     };
-    fit_after_transient(&mut panel, after, unit);
+    if let Some(w) = window {
+        fit_outside_transient(&mut panel, w, unit);
+    }
     panel
 }
 
-/// Fits the y range to the data from time `after` on when the whole run's
-/// range is much wider, noting the clipped extremes.
-fn fit_after_transient(panel: &mut Panel, after: f64, unit: &str) {
+/// The panel of one channel (unit `unit`): every run's line, the sensor's
+/// reading where `measured` and the sensor is not ideal, the references of
+/// the runs whose switch matrices control it (`controls`).
+fn channel_panel(
+    runs: &[PlotRun],
+    name: &str,
+    unit: &str,
+    controls: &dyn Fn(&HybridAxes) -> bool,
+    measured: bool,
+    window: Option<[f64; 2]>,
+) -> Panel {
+    let mut lines = Vec::new();
+    if measured {
+        for run in runs {
+            if !sensor_is_ideal(&run.scenario.file.contact.sensor) {
+                let label = format!("{}, sensor reading", run.label);
+                lines.push(series(
+                    run,
+                    &format!("{name}_meas"),
+                    label,
+                    light_style(run),
+                ));
+            }
+        }
+    }
+    for run in runs {
+        lines.push(series(run, name, run.label.to_string(), run_style(run)));
+    }
+    lines.extend(references(runs, name, controls));
+    panel(name, unit, lines, window)
+}
+
+/// Fits the y range to the data outside `window` (before the first contact
+/// and after the transient) when the whole run's range is much wider,
+/// noting the clipped extremes.
+fn fit_outside_transient(panel: &mut Panel, window: [f64; 2], unit: &str) {
     let Some(full) = data_range(panel.series.iter().map(|s| s.y.as_slice())) else {
         return;
     };
-    let late: Vec<Vec<f64>> = panel
+    let outside: Vec<Vec<f64>> = panel
         .series
         .iter()
         .map(|s| {
             s.x.iter()
                 .zip(&s.y)
-                .filter(|(t, _)| **t >= after)
+                .filter(|(t, _)| **t < window[0] || **t > window[1])
                 .map(|(_, y)| *y)
                 .collect()
         })
         .collect();
-    let Some(late_range) = data_range(late.iter().map(Vec::as_slice)) else {
+    let Some(kept) = data_range(outside.iter().map(Vec::as_slice)) else {
         return;
     };
-    let (full_span, late_span) = (full[1] - full[0], late_range[1] - late_range[0]);
-    if late_span > 0.0 && full_span > CLIP_SPAN_RATIO * late_span {
-        let pad = 0.08 * late_span;
-        panel.y_range = Some([late_range[0] - pad, late_range[1] + pad]);
+    let (full_span, kept_span) = (full[1] - full[0], kept[1] - kept[0]);
+    if kept_span > 0.0 && full_span > CLIP_SPAN_RATIO * kept_span {
+        let pad = 0.08 * kept_span;
+        panel.y_range = Some([kept[0] - pad, kept[1] + pad]);
         panel.notes.push(format!(
-            "clipped; whole run {} .. {} {unit}",
+            "clipped in the transient; whole run {} .. {} {unit}",
             fmt_number(Some(full[0])),
             fmt_number(Some(full[1]))
         ));
+    }
+}
+
+/// The start panel of a whole-run panel: its data inside `window` (s),
+/// never clipped, so the start spikes show in full.
+fn start_panel(whole: &Panel, window: [f64; 2]) -> Panel {
+    let series = whole
+        .series
+        .iter()
+        .map(|s| {
+            let (x, y) =
+                s.x.iter()
+                    .zip(&s.y)
+                    .filter(|(t, _)| (window[0]..=window[1]).contains(*t))
+                    .unzip();
+            Series { x, y, ..s.clone() }
+        })
+        .collect();
+    Panel {
+        title: format!("{}: start", whole.title),
+        series,
+        y_range: None,
+        notes: Vec::new(),
+        ..whole.clone()
     }
 }
 
@@ -223,43 +397,77 @@ fn impedance_unit(quantity: char, axis: usize) -> &'static str {
     }
 }
 
-/// Builds one figure of `runs` titled `<title>: <figure name>`.
-pub fn figure(kind: FigureKind, runs: &[PlotRun], title: &str) -> Figure {
-    let window = transient_window(runs);
-    let after = window.map_or(f64::NEG_INFINITY, |w| w[1]);
-    let shade = window.map(|x| Shade {
-        x,
-        label: "transient (first contact + metrics.transient_s)".into(),
-    });
-    let (panels, columns) = match kind {
-        FigureKind::Position => (
-            ["x", "y", "z"]
-                .iter()
-                .map(|n| channel_panel(runs, n, "m", true, after))
-                .collect(),
-            1,
-        ),
-        FigureKind::Posture => (
-            ["roll", "pitch", "yaw"]
-                .iter()
-                .map(|n| channel_panel(runs, n, "deg", true, after))
-                .collect(),
-            1,
-        ),
-        FigureKind::Force => (
-            ["Fx", "Fy", "Fz"]
-                .iter()
-                .map(|n| channel_panel(runs, n, "N", true, after))
-                .collect(),
-            1,
-        ),
-        FigureKind::Moment => (
-            ["Mx", "My", "Mz"]
-                .iter()
-                .map(|n| channel_panel(runs, n, "N m", true, after))
-                .collect(),
-            1,
-        ),
+/// The torque panel of joint `j` (0-based): commanded (light) and applied
+/// torques of every run and the +- effort-limit lines of the first run's arm.
+fn torque_panel(runs: &[PlotRun], j: usize, window: Option<[f64; 2]>) -> Panel {
+    let mut lines = Vec::new();
+    for run in runs {
+        let label = format!("{}, commanded", run.label);
+        lines.push(series(
+            run,
+            &format!("tau{}", j + 1),
+            label,
+            light_style(run),
+        ));
+    }
+    for run in runs {
+        let label = format!("{}, applied", run.label);
+        lines.push(series(
+            run,
+            &format!("tau_applied{}", j + 1),
+            label,
+            run_style(run),
+        ));
+    }
+    if let Some(run) = runs.first() {
+        let limit = run.scenario.arm.joints[j].effort_limit;
+        let t = column(run, "t", 1.0);
+        if let (Some(&t0), Some(&t1)) = (t.first(), t.last()) {
+            for sign in [1.0, -1.0] {
+                lines.push(Series {
+                    label: "effort limit".into(),
+                    style: LIMIT_STYLE,
+                    x: vec![t0, t1],
+                    y: vec![sign * limit; 2],
+                });
+            }
+        }
+    }
+    panel(&format!("joint {} torque", j + 1), "N m", lines, window)
+}
+
+/// The whole-run panels of figure `kind`.
+fn whole_panels(kind: FigureKind, runs: &[PlotRun], window: Option<[f64; 2]>) -> Vec<Panel> {
+    let never = |_: &HybridAxes| false;
+    match kind {
+        FigureKind::Position => (0..3)
+            .map(|i| {
+                let free = move |a: &HybridAxes| !a.force[i];
+                channel_panel(runs, TASK_AXIS_NAMES[i], "m", &free, false, window)
+            })
+            .collect(),
+        FigureKind::Posture => (0..3)
+            .map(|i| {
+                let free = move |a: &HybridAxes| !a.moment[i];
+                channel_panel(runs, TASK_AXIS_NAMES[3 + i], "deg", &free, false, window)
+            })
+            .collect(),
+        FigureKind::Force => ["Fx", "Fy", "Fz"]
+            .iter()
+            .enumerate()
+            .map(|(i, n)| {
+                let on = move |a: &HybridAxes| a.force[i];
+                channel_panel(runs, n, "N", &on, true, window)
+            })
+            .collect(),
+        FigureKind::Moment => ["Mx", "My", "Mz"]
+            .iter()
+            .enumerate()
+            .map(|(i, n)| {
+                let on = move |a: &HybridAxes| a.moment[i];
+                channel_panel(runs, n, "N m", &on, true, window)
+            })
+            .collect(),
         FigureKind::Impedance => {
             let axes = runs.first().map(|r| r.scenario.axes);
             let active: Vec<usize> = (0..TASK_AXIS_NAMES.len())
@@ -269,33 +477,74 @@ pub fn figure(kind: FigureKind, runs: &[PlotRun], title: &str) -> Figure {
             for q in ['K', 'C', 'M'] {
                 for &i in &active {
                     let name = format!("{q}_{}", TASK_AXIS_NAMES[i]);
-                    panels.push(channel_panel(
-                        runs,
-                        &name,
-                        impedance_unit(q, i),
-                        false,
-                        after,
-                    ));
+                    let unit = impedance_unit(q, i);
+                    panels.push(channel_panel(runs, &name, unit, &never, false, window));
                 }
             }
-            (panels, active.len().max(1))
+            panels
         }
-    };
+        FigureKind::Joints => (1..=6)
+            .map(|j| channel_panel(runs, &format!("q{j}"), "rad", &never, false, window))
+            .collect(),
+        FigureKind::Torques => (0..6).map(|j| torque_panel(runs, j, window)).collect(),
+        FigureKind::Contact => {
+            let points = runs
+                .iter()
+                .map(|r| series(r, "n_contact", r.label.to_string(), run_style(r)))
+                .collect();
+            let depth = runs
+                .iter()
+                .map(|r| Series {
+                    y: column(r, "max_penetration", MM_PER_M),
+                    ..series(r, "t", r.label.to_string(), run_style(r))
+                })
+                .collect();
+            vec![
+                Panel {
+                    y_label: "pad points in contact (of 35)".into(),
+                    ..panel("points in contact", "", points, window)
+                },
+                panel("max penetration", "mm", depth, window),
+            ]
+        }
+    }
+}
+
+/// Builds one figure of `runs` titled `<title>: <figure name>`: one row per
+/// channel, its start on the left and the whole run on the right.
+pub fn figure(kind: FigureKind, runs: &[PlotRun], title: &str) -> Figure {
+    let window = transient_window(runs);
+    let shade = window.map(|x| Shade {
+        x,
+        label: transient_label(runs),
+    });
+    let start = start_window(runs);
+    let panels = whole_panels(kind, runs, window)
+        .into_iter()
+        .flat_map(|whole| [start_panel(&whole, start), whole])
+        .collect();
     Figure {
         title: format!("{title}: {}", kind.name()),
         shade,
         panels,
-        columns,
+        columns: 2,
     }
 }
 
-/// Writes every figure of `runs` into `dir` as `<name>.svg`.
+/// Writes figure `kind` of `runs` into `dir` as `<name>.svg` and `<name>.png`.
+pub fn write_figure(
+    dir: &Path,
+    kind: FigureKind,
+    runs: &[PlotRun],
+    title: &str,
+) -> std::io::Result<()> {
+    plot::write_figure(&figure(kind, runs, title), dir, kind.name())
+}
+
+/// Writes every figure of `runs` into `dir` ([`write_figure`]).
 pub fn write_figures(dir: &Path, runs: &[PlotRun], title: &str) -> std::io::Result<()> {
     for kind in FigureKind::ALL {
-        std::fs::write(
-            dir.join(kind.file_name()),
-            figure(kind, runs, title).to_svg(),
-        )?;
+        write_figure(dir, kind, runs, title)?;
     }
     Ok(())
 }

@@ -12,6 +12,7 @@ pub mod batch;
 pub mod compare;
 pub mod figures;
 pub mod plot;
+pub mod raster;
 pub mod replay;
 pub mod reproduce;
 pub mod trace_csv;
@@ -89,8 +90,8 @@ pub use trace_csv::{write_columns_json, write_trace_csv};
 pub struct RunFiles {
     /// `trace.csv` and `trace.columns.json`.
     pub trace: bool,
-    /// The figures (`position.svg`, `posture.svg`, `force.svg`,
-    /// `moment.svg`, `impedance.svg`).
+    /// The figures ([`figures::FigureKind::ALL`]), each as `<name>.svg`
+    /// and `<name>.png`.
     pub plots: bool,
 }
 

@@ -1,16 +1,20 @@
 //! A small SVG line-plot writer for the run figures.
 //!
-//! Hand-written SVG rather than a plotting crate so that nothing depends on
-//! fonts at build or run time: every label is an SVG `<text>` element that
-//! the viewer (a browser, an image viewer, an editor) renders with its own
-//! fonts, so the figures read the same on a machine with no system fonts.
+//! Hand-written SVG: every label is an SVG `<text>` element that a viewer
+//! renders with its own fonts, and [`write_figure`] rasterises the same
+//! document to PNG with a font shipped inside a crate
+//! ([`super::raster`]), so both read the same on a machine with no system
+//! fonts.
 //!
 //! A [`Figure`] is a title, a legend and a grid of [`Panel`]s sharing an
 //! optional shaded x window (the transient). Each panel draws its
 //! [`Series`] as polylines, min/max-decimated to one bucket per horizontal
-//! pixel so that spikes survive and files stay small.
+//! pixel so that spikes survive and files stay small. Nothing is written
+//! inside a plot area but the data: titles, legend, tick labels, axis labels
+//! and notes all lie outside it.
 
 use std::fmt::Write;
+use std::path::Path;
 
 /// How a series is drawn.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,7 +53,7 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// The y range shown; `None` fits all data. Data outside is clipped.
     pub y_range: Option<[f64; 2]>,
-    /// Short notes written inside the plot area, top right.
+    /// Short notes written below the panel's x-axis label, outside the plot area.
     pub notes: Vec<String>,
 }
 
@@ -82,6 +86,9 @@ const PANEL_TITLE_H: f64 = 22.0;
 const AXIS_H: f64 = 42.0;
 const FIGURE_TITLE_H: f64 = 34.0;
 const LEGEND_ROW_H: f64 = 20.0;
+const NOTE_ROW_H: f64 = 14.0;
+/// Legend text width per character (em): DejaVu Sans averages about 0.6.
+const LEGEND_CHAR_EM: f64 = 0.65;
 const TARGET_TICKS: f64 = 5.0;
 const FONT: &str = "DejaVu Sans, Helvetica, Arial, sans-serif";
 
@@ -115,7 +122,8 @@ impl Figure {
         let rows = self.panels.len().div_ceil(columns).max(1);
         let (pw, ph) = self.plot_size();
         let cell_w = MARGIN_LEFT + pw + MARGIN_RIGHT;
-        let cell_h = PANEL_TITLE_H + ph + AXIS_H;
+        let note_rows = self.panels.iter().map(|p| p.notes.len()).max().unwrap_or(0);
+        let cell_h = PANEL_TITLE_H + ph + AXIS_H + NOTE_ROW_H * note_rows as f64;
         let width = cell_w * columns as f64;
 
         // Legend entries laid out left to right, wrapping.
@@ -130,7 +138,7 @@ impl Figure {
         let mut legend_pos = Vec::new();
         let (mut lx, mut ly) = (MARGIN_LEFT, FIGURE_TITLE_H);
         for (label, _) in &legend_items {
-            let w = 34.0 + 6.5 * label.chars().count() as f64 + 18.0;
+            let w = 34.0 + LEGEND_CHAR_EM * 12.0 * label.chars().count() as f64 + 18.0;
             if lx + w > width - MARGIN_RIGHT && lx > MARGIN_LEFT {
                 lx = MARGIN_LEFT;
                 ly += LEGEND_ROW_H;
@@ -303,21 +311,23 @@ impl Figure {
         }
         s.push_str("</g>\n");
         for (k, note) in panel.notes.iter().enumerate() {
-            let w = 5.6 * note.chars().count() as f64 + 8.0;
-            let (x, y) = (ox + pw - w - 2.0, oy + 2.0 + 13.0 * k as f64);
             let _ = writeln!(
                 s,
-                r#"<rect x="{x:.1}" y="{y:.1}" width="{w:.1}" height="13" fill="white" fill-opacity="0.85"/>"#
-            );
-            let _ = writeln!(
-                s,
-                r##"<text x="{:.1}" y="{:.1}" font-size="10" fill="#444444">{}</text>"##,
-                x + 4.0,
-                y + 10.0,
+                r##"<text x="{ox:.1}" y="{:.1}" font-size="10" fill="#444444">{}</text>"##,
+                oy + ph + AXIS_H + NOTE_ROW_H * k as f64 + 8.0,
                 escape(note)
             );
         }
     }
+}
+
+/// Writes `figure` into `dir` as `NAME.svg` and `NAME.png` (the same
+/// document rasterised, at least [`super::raster::MIN_PNG_SIZE_PX`]).
+pub fn write_figure(figure: &Figure, dir: &Path, name: &str) -> std::io::Result<()> {
+    let svg = figure.to_svg();
+    let png = super::raster::svg_to_png(&svg).map_err(std::io::Error::other)?;
+    std::fs::write(dir.join(format!("{name}.svg")), svg)?;
+    std::fs::write(dir.join(format!("{name}.png")), png)
 }
 
 enum LegendMark {

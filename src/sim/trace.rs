@@ -109,6 +109,15 @@ pub fn base_groups() -> Vec<(ColumnGroup, Fill)> {
                 out.extend(w.force.iter().chain(w.moment.iter()));
             },
         ),
+        (
+            ColumnGroup::new(
+                ["max_penetration"],
+                "m",
+                "-",
+                "deepest penetration of a pad point into a surface (0 with no contact)",
+            ),
+            |v, out| out.push(v.world.contact().max_penetration_m),
+        ),
     ]
 }
 

@@ -173,7 +173,7 @@ impl Report {
 }
 
 /// Writes `report.md`, `report.json`, each case's overlaid figures
-/// (`<case>/<figure>.svg`) and each run's `scenario.resolved.toml` and
+/// (`<case>/<figure>.svg` and `.png`) and each run's `scenario.resolved.toml` and
 /// `summary.json` (or `error.txt`) under `<case>/<mode>/`, atomically.
 pub fn write_reproduction(dir: &Path, reproduction: &Reproduction) -> std::io::Result<()> {
     super::super::write_atomically(dir, |tmp| {
@@ -223,10 +223,7 @@ pub fn write_reproduction(dir: &Path, reproduction: &Reproduction) -> std::io::R
                         output: o,
                     })
                     .collect();
-                std::fs::write(
-                    tmp.join(stem).join(kind.file_name()),
-                    figures::figure(kind, &plot_runs, &title).to_svg(),
-                )?;
+                figures::write_figure(&tmp.join(stem), kind, &plot_runs, &title)?;
             }
         }
         Ok(())

@@ -1,0 +1,56 @@
+//! PNG from the figures' SVG, with a font shipped inside a crate.
+//!
+//! The SVG written by [`super::plot`] is rasterised by `resvg` (pure Rust,
+//! single-threaded, so the bytes are the same on every run). Its text is
+//! laid out with DejaVu Sans from the `dejavu` crate, loaded from bytes: no
+//! system font is looked up, nothing needs installing, and the PNG shows
+//! exactly the layout the SVG describes.
+
+use std::sync::{Arc, LazyLock};
+
+use resvg::tiny_skia::{Pixmap, Transform};
+use resvg::usvg::{self, fontdb};
+
+/// The smallest PNG written (width, height; px): a figure whose SVG is
+/// smaller is scaled up to reach both.
+pub const MIN_PNG_SIZE_PX: (u32, u32) = (800, 600);
+
+/// Pixels per SVG px of the PNG (before the scale-up to [`MIN_PNG_SIZE_PX`]):
+/// 1.5 makes the 10 px tick labels 15 px tall, readable on any screen.
+const PNG_SCALE: f32 = 1.5;
+
+/// The only fonts the rasteriser knows: DejaVu Sans regular and bold, also
+/// the SVG's first `font-family` and the generic `sans-serif`.
+static FONTS: LazyLock<Arc<fontdb::Database>> = LazyLock::new(|| {
+    let mut db = fontdb::Database::new();
+    db.load_font_data(dejavu::sans::regular().to_vec());
+    db.load_font_data(dejavu::sans::bold().to_vec());
+    db.set_sans_serif_family("DejaVu Sans");
+    Arc::new(db)
+});
+
+/// Renders an SVG document to PNG bytes, at least [`MIN_PNG_SIZE_PX`].
+pub fn svg_to_png(svg: &str) -> Result<Vec<u8>, String> {
+    let options = usvg::Options {
+        font_family: "DejaVu Sans".into(),
+        fontdb: FONTS.clone(),
+        ..usvg::Options::default()
+    };
+    let tree = usvg::Tree::from_str(svg, &options).map_err(|e| format!("figure SVG: {e}"))?;
+    let size = tree.size();
+    let scale = PNG_SCALE
+        .max(MIN_PNG_SIZE_PX.0 as f32 / size.width())
+        .max(MIN_PNG_SIZE_PX.1 as f32 / size.height());
+    let (w, h) = (
+        (size.width() * scale).ceil() as u32,
+        (size.height() * scale).ceil() as u32,
+    );
+    let mut pixmap =
+        Pixmap::new(w, h).ok_or_else(|| format!("figure PNG: cannot allocate {w} x {h} px"))?;
+    resvg::render(
+        &tree,
+        Transform::from_scale(scale, scale),
+        &mut pixmap.as_mut(),
+    );
+    pixmap.encode_png().map_err(|e| format!("figure PNG: {e}"))
+}
