@@ -18,6 +18,8 @@
 
 use std::path::Path;
 
+use rayon::prelude::*;
+
 use crate::control::HybridAxes;
 use crate::control::impedance::TASK_AXIS_NAMES;
 use crate::physics::sensor::SensorParams;
@@ -193,10 +195,7 @@ fn transient_label(runs: &[PlotRun]) -> String {
         .collect();
     match lengths.first() {
         Some(&t) if lengths.iter().all(|&u| u == t) => {
-            format!(
-                "transient: the first {} s after first contact",
-                fmt_number(Some(t))
-            )
+            format!("transient: the first {t} s after first contact")
         }
         _ => "transient after first contact".into(),
     }
@@ -501,7 +500,7 @@ fn whole_panels(kind: FigureKind, runs: &[PlotRun], window: Option<[f64; 2]>) ->
                 .collect();
             vec![
                 Panel {
-                    y_label: "pad points in contact (of 35)".into(),
+                    y_label: "points (of 35)".into(),
                     ..panel("points in contact", "", points, window)
                 },
                 panel("max penetration", "mm", depth, window),
@@ -541,10 +540,10 @@ pub fn write_figure(
     plot::write_figure(&figure(kind, runs, title), dir, kind.name())
 }
 
-/// Writes every figure of `runs` into `dir` ([`write_figure`]).
+/// Writes every figure of `runs` into `dir` ([`write_figure`]), in
+/// parallel (each is its own file, so the bytes do not depend on the order).
 pub fn write_figures(dir: &Path, runs: &[PlotRun], title: &str) -> std::io::Result<()> {
-    for kind in FigureKind::ALL {
-        write_figure(dir, kind, runs, title)?;
-    }
-    Ok(())
+    FigureKind::ALL
+        .par_iter()
+        .try_for_each(|&kind| write_figure(dir, kind, runs, title))
 }

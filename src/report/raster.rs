@@ -54,3 +54,45 @@ pub fn svg_to_png(svg: &str) -> Result<Vec<u8>, String> {
     );
     pixmap.encode_png().map_err(|e| format!("figure PNG: {e}"))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Pixels darker than this (of 255, red channel) count as ink.
+    const INK_BELOW: u8 = 128;
+
+    fn ink(svg: &str) -> (u32, u32, usize) {
+        let pixmap = Pixmap::decode_png(&svg_to_png(svg).unwrap()).unwrap();
+        let dark = pixmap
+            .pixels()
+            .iter()
+            .filter(|p| p.red() < INK_BELOW)
+            .count();
+        (pixmap.width(), pixmap.height(), dark)
+    }
+
+    #[test]
+    fn text_is_drawn_with_the_shipped_font_at_the_minimum_size() {
+        let page = |body: &str| {
+            format!(
+                r#"<svg xmlns="http://www.w3.org/2000/svg" width="100" height="40" font-family="DejaVu Sans, Arial, sans-serif"><rect width="100" height="40" fill="white"/>{body}</svg>"#
+            )
+        };
+        // No system font is ever loaded: the ink comes from DejaVu's bytes.
+        let (w, h, dark) = ink(&page(r#"<text x="5" y="25" font-size="16">Fy (N)</text>"#));
+        assert!(
+            w >= MIN_PNG_SIZE_PX.0 && h >= MIN_PNG_SIZE_PX.1,
+            "{w} x {h}"
+        );
+        assert!(dark > 0, "the text left no ink");
+        let (_, _, blank) = ink(&page(""));
+        assert_eq!(blank, 0);
+    }
+
+    #[test]
+    fn rendering_is_deterministic() {
+        let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="900" height="700"><path d="M0,0 L900,700" stroke="black"/><text x="50" y="50" font-size="12">t (s)</text></svg>"#;
+        assert_eq!(svg_to_png(svg).unwrap(), svg_to_png(svg).unwrap());
+    }
+}

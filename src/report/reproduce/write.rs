@@ -3,15 +3,16 @@
 
 use std::path::Path;
 
+use rayon::prelude::*;
+
 use crate::control::impedance::ImpedanceMode;
-use crate::sim::RunOutput;
 
 use super::super::figures::{self, FigureKind, PlotRun};
 use super::super::{Provenance, fmt_number, summary_json};
+use super::Reproduction;
 use super::cases::MODES;
 use super::document::Report;
 use super::measure::{Verdict, find};
-use super::{Reproduction, RunRecord};
 
 /// Text for a Markdown table cell: `|` escaped.
 fn md_cell(text: &str) -> String {
@@ -200,32 +201,32 @@ pub fn write_reproduction(dir: &Path, reproduction: &Reproduction) -> std::io::R
                 Err(e) => std::fs::write(run_dir.join("error.txt"), format!("{e}\n"))?,
             }
         }
-        for stem in stems {
-            let ok: Vec<(ImpedanceMode, &RunRecord, &RunOutput)> = MODES
+        // Figures in parallel (PNG encoding dominates); each is its own file,
+        // so the bytes do not depend on the order.
+        let jobs: Vec<(&str, FigureKind)> = stems
+            .iter()
+            .flat_map(|&stem| FigureKind::ALL.map(|kind| (stem, kind)))
+            .collect();
+        jobs.par_iter().try_for_each(|&(stem, kind)| {
+            let plot_runs: Vec<PlotRun> = MODES
                 .iter()
+                .filter(|&&m| kind != FigureKind::Impedance || m != ImpedanceMode::None)
                 .filter_map(|&m| {
                     let r = find(&reproduction.runs, stem, m, false)?;
-                    r.result.as_ref().ok().map(|o| (m, r, o))
+                    r.result.as_ref().ok().map(|o| PlotRun {
+                        label: m.as_str(),
+                        style: MODES.iter().position(|x| *x == m).unwrap_or(0),
+                        scenario: &r.scenario,
+                        output: o,
+                    })
                 })
                 .collect();
             let title = format!(
                 "{stem}, impedance {}",
                 MODES.map(ImpedanceMode::as_str).join(" / ")
             );
-            for kind in FigureKind::ALL {
-                let plot_runs: Vec<PlotRun> = ok
-                    .iter()
-                    .filter(|(m, _, _)| kind != FigureKind::Impedance || *m != ImpedanceMode::None)
-                    .map(|(m, r, o)| PlotRun {
-                        label: m.as_str(),
-                        style: MODES.iter().position(|x| x == m).unwrap_or(0),
-                        scenario: &r.scenario,
-                        output: o,
-                    })
-                    .collect();
-                figures::write_figure(&tmp.join(stem), kind, &plot_runs, &title)?;
-            }
-        }
+            figures::write_figure(&tmp.join(stem), kind, &plot_runs, &title)
+        })?;
         Ok(())
     })
 }
