@@ -296,9 +296,9 @@ fn compare_figures_keep_text_off_the_data() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
-/// Horizon of the shortened reproduction (s): past every case's first
-/// contact and transient.
-const REPRODUCE_HORIZON_S: f64 = 1.5;
+/// Horizon of the shortened reproduction (s): past the cases' 0.05 s
+/// transient, within every case's duration.
+const REPRODUCE_HORIZON_S: f64 = 0.25;
 
 #[test]
 fn reproduce_figures_keep_text_off_the_data_and_runs_write_none() {
