@@ -3,16 +3,17 @@
 
 use std::path::Path;
 
+use rayon::prelude::*;
+
 use crate::control::impedance::ImpedanceMode;
-use crate::sim::RunOutput;
 
 use super::super::figures::{self, FigureKind, PlotRun};
 use super::super::{Provenance, fmt_number, summary_json};
-use super::cases::{Config, MODES};
+use super::Reproduction;
+use super::cases::{Config, MODES, PAPER_CASES};
 use super::claims::BEATS_RATIO;
 use super::document::Report;
 use super::measure::find;
-use super::{Reproduction, RunRecord};
 
 /// Text for a Markdown table cell: `|` escaped.
 fn md_cell(text: &str) -> String {
@@ -257,7 +258,7 @@ impl Report {
 }
 
 /// Writes `report.md`, `report.json`, each case's overlaid figures
-/// (`<case>/<figure>.svg`) and each run's `scenario.resolved.toml` and
+/// (`<case>/<figure>.svg` and `.png`) and each run's `scenario.resolved.toml` and
 /// `summary.json` (or `error.txt`) under `<case>/<mode>/`, atomically.
 pub fn write_reproduction(dir: &Path, reproduction: &Reproduction) -> std::io::Result<()> {
     super::super::write_atomically(dir, |tmp| {
@@ -265,10 +266,11 @@ pub fn write_reproduction(dir: &Path, reproduction: &Reproduction) -> std::io::R
         std::fs::write(tmp.join("report.md"), report.to_markdown())?;
         let json = serde_json::to_string_pretty(report).map_err(std::io::Error::other)?;
         std::fs::write(tmp.join("report.json"), json + "\n")?;
-        let mut stems: Vec<&str> = Vec::new();
+        // Each case's folder (its key) and the paper's figure kinds of it.
+        let mut cases: Vec<(&str, &'static str)> = Vec::new();
         for r in &reproduction.runs {
-            if !stems.contains(&r.case.as_str()) {
-                stems.push(&r.case);
+            if !cases.iter().any(|(key, _)| *key == r.case) {
+                cases.push((&r.case, r.stem));
             }
             let run_dir = tmp.join(&r.case).join(r.folder());
             std::fs::create_dir_all(&run_dir)?;
@@ -284,35 +286,42 @@ pub fn write_reproduction(dir: &Path, reproduction: &Reproduction) -> std::io::R
                 Err(e) => std::fs::write(run_dir.join("error.txt"), format!("{e}\n"))?,
             }
         }
-        for stem in stems {
-            let ok: Vec<(ImpedanceMode, &RunRecord, &RunOutput)> = MODES
+        // Figures in parallel (PNG encoding dominates); each is its own file,
+        // so the bytes do not depend on the order.
+        // Only the kinds the paper shows for the case (the report links
+        // them), which keeps reproduce's PNG encoding bounded.
+        let jobs: Vec<(&str, FigureKind)> = cases
+            .iter()
+            .flat_map(|&(key, stem)| {
+                let mut kinds: Vec<FigureKind> = PAPER_CASES
+                    .iter()
+                    .filter(|c| c.stem == stem)
+                    .flat_map(|c| c.figures.iter().map(|f| f.kind))
+                    .collect();
+                kinds.dedup();
+                kinds.into_iter().map(move |kind| (key, kind))
+            })
+            .collect();
+        jobs.par_iter().try_for_each(|&(stem, kind)| {
+            let plot_runs: Vec<PlotRun> = MODES
                 .iter()
+                .filter(|&&m| kind != FigureKind::Impedance || m != ImpedanceMode::None)
                 .filter_map(|&m| {
                     let r = find(&reproduction.runs, stem, m, false)?;
-                    r.result.as_ref().ok().map(|o| (m, r, o))
+                    r.result.as_ref().ok().map(|o| PlotRun {
+                        label: m.as_str(),
+                        style: MODES.iter().position(|x| *x == m).unwrap_or(0),
+                        scenario: &r.scenario,
+                        output: o,
+                    })
                 })
                 .collect();
             let title = format!(
                 "{stem}, impedance {}",
                 MODES.map(ImpedanceMode::as_str).join(" / ")
             );
-            for kind in FigureKind::ALL {
-                let plot_runs: Vec<PlotRun> = ok
-                    .iter()
-                    .filter(|(m, _, _)| kind != FigureKind::Impedance || *m != ImpedanceMode::None)
-                    .map(|(m, r, o)| PlotRun {
-                        label: m.as_str(),
-                        style: MODES.iter().position(|x| x == m).unwrap_or(0),
-                        scenario: &r.scenario,
-                        output: o,
-                    })
-                    .collect();
-                std::fs::write(
-                    tmp.join(stem).join(kind.file_name()),
-                    figures::figure(kind, &plot_runs, &title).to_svg(),
-                )?;
-            }
-        }
+            figures::write_figure(&tmp.join(stem), kind, &plot_runs, &title)
+        })?;
         Ok(())
     })
 }
