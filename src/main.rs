@@ -2,10 +2,12 @@
 //! computation lives in the library.
 //!
 //! Exit codes: 0 success, 2 invalid input or usage, 1 a failure during a run,
-//! 3 a completed but unhealthy run under `run --strict`.
+//! 3 a completed but unhealthy run under `run --strict`, 130 a run stopped
+//! by Ctrl-C (SIGINT) or SIGTERM.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, anyhow};
 use clap::{CommandFactory, Parser, Subcommand, ValueEnum};
@@ -20,8 +22,8 @@ use dynimp::math::{Pose, SplitMix64, Vec3, rpy_to_rot};
 use dynimp::metrics::Channel;
 use dynimp::model::{Arm, JointVec};
 use dynimp::report::replay::{self, ReplayError, ReplayRecorder};
-use dynimp::report::reproduce::{self, Case, PAPER_CASES, ReproduceOptions};
-use dynimp::report::{self, Provenance, RunFiles, compare};
+use dynimp::report::reproduce::{self, Case, PAPER_CASES, ReproduceError, ReproduceOptions};
+use dynimp::report::{self, Provenance, RunDirError, RunFiles, RunWritten, compare};
 use dynimp::scenario::{Override, Scenario};
 use dynimp::sim::{self, RunOptions};
 
@@ -214,6 +216,23 @@ enum CompletionTarget {
 /// Exit code of `run --strict` when the run completed but is unhealthy.
 const EXIT_UNHEALTHY: u8 = 3;
 
+/// Exit code of a run stopped by SIGINT or SIGTERM (128 + SIGINT, the
+/// shell's convention for Ctrl-C).
+const EXIT_INTERRUPTED: u8 = 130;
+
+/// The flag set on SIGINT or SIGTERM (the `ctrlc` crate's handler, installed
+/// on the first call): runs check it between steps and stop.
+fn interrupt_flag() -> &'static AtomicBool {
+    static FLAG: AtomicBool = AtomicBool::new(false);
+    static INSTALL: std::sync::Once = std::sync::Once::new();
+    INSTALL.call_once(|| {
+        // Without a handler (one already installed by the host process), a
+        // signal ends the process the default way; the run itself is fine.
+        let _ = ctrlc::set_handler(|| FLAG.store(true, Ordering::Relaxed));
+    });
+    &FLAG
+}
+
 /// A failure with its exit code.
 struct Failure {
     code: u8,
@@ -227,6 +246,13 @@ impl Failure {
 
     fn run(error: anyhow::Error) -> Self {
         Self { code: 1, error }
+    }
+
+    fn interrupted(error: anyhow::Error) -> Self {
+        Self {
+            code: EXIT_INTERRUPTED,
+            error,
+        }
     }
 
     fn unhealthy(error: anyhow::Error) -> Self {
@@ -529,6 +555,7 @@ fn cmd_run(
     let options = RunOptions {
         trace_every,
         progress: update.as_ref().map(|u| u as &dyn Fn(f64)),
+        stop: Some(interrupt_flag()),
     };
     let mut recorder = (!no_replay)
         .then(|| ReplayRecorder::new(&scenario, replay::DISPLAY_RATE_HZ))
@@ -538,32 +565,35 @@ fn cmd_run(
     if let Some(r) = recorder.as_mut() {
         extra.push(r);
     }
-    let result = sim::run_attempt(&scenario, &options, &mut extra);
-    drop(extra);
-    if let Some(bar) = &bar {
-        bar.finish();
-    }
-    let attempt =
-        result.map_err(|e| Failure::run(anyhow!("{}: the run failed: {e}", scenario.name)))?;
     let provenance = Provenance::current(&scenario.name);
-    let output = attempt.output;
-    if let Some(e) = attempt.error {
-        let message = format!("{}: the run failed: {e}", scenario.name);
-        report::write_failed_run(&dir, &scenario, &output, &provenance, &message)
-            .with_context(|| format!("{message}; and writing {} failed", dir.display()))
-            .map_err(Failure::run)?;
-        return Err(Failure::run(anyhow!(
-            "{message} (trace and summary up to it in {})",
-            dir.display()
-        )));
-    }
     let files = RunFiles {
         trace: true,
         plots: !no_plots,
     };
-    report::write_run(&dir, &scenario, &output, &provenance, files)
-        .with_context(|| format!("writing {}", dir.display()))
-        .map_err(Failure::run)?;
+    let result = report::run_into(&dir, &scenario, &options, &mut extra, &provenance, files);
+    drop(extra);
+    if let Some(bar) = &bar {
+        bar.finish();
+    }
+    let output = match result {
+        Ok(RunWritten::Completed(output)) => output,
+        Ok(RunWritten::Failed { message, .. }) => {
+            return Err(Failure::run(anyhow!(
+                "{message} (trace and summary up to it in {})",
+                dir.display()
+            )));
+        }
+        Err(e @ RunDirError::Interrupted(_)) => {
+            return Err(Failure::interrupted(anyhow!("{}: {e}", scenario.name)));
+        }
+        Err(e) => {
+            return Err(Failure::run(anyhow!(e).context(format!(
+                "{}: writing {}",
+                scenario.name,
+                dir.display()
+            ))));
+        }
+    };
     if let Some(r) = recorder {
         let (scene, frames) = r.finish();
         let page = dir.join(replay::REPLAY_FILE);
@@ -633,13 +663,22 @@ fn cmd_compare(
     let dir =
         out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{}_vs_{}", sa.name, sb.name)));
     report::check_output_dir(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
-    let result = compare::compare(&sa, &sb).map_err(|e| Failure::run(e.into()))?;
+    let result = compare::compare(&sa, &sb, Some(interrupt_flag())).map_err(|e| {
+        if e.interrupted() {
+            Failure::interrupted(anyhow!("{e}; nothing written"))
+        } else {
+            Failure::run(e.into())
+        }
+    })?;
     compare::write_compare(&dir, &sa, &sb, &result)
         .with_context(|| format!("writing {}", dir.display()))
         .map_err(Failure::run)?;
     if !quiet {
         print!("{}", result.comparison.to_markdown());
         println!("-> {}", dir.display());
+    }
+    if let Some(e) = result.comparison.errors.iter().flatten().next() {
+        return Err(Failure::run(anyhow!("{e} (recorded in {})", dir.display())));
     }
     Ok(())
 }
@@ -668,9 +707,13 @@ fn cmd_reproduce(
     let update = bar.as_ref().map(progress_update);
     let options = ReproduceOptions {
         progress: update.as_ref().map(|u| u as &(dyn Fn(f64) + Sync)),
+        stop: Some(interrupt_flag()),
         ..ReproduceOptions::default()
     };
-    let result = reproduce::reproduce(&cases, &options).map_err(|e| Failure::input(e.into()))?;
+    let result = reproduce::reproduce(&cases, &options).map_err(|e| match e {
+        ReproduceError::Interrupted => Failure::interrupted(anyhow!("reproduce: {e}")),
+        ReproduceError::Scenario(_) => Failure::input(e.into()),
+    })?;
     if let Some(bar) = &bar {
         bar.finish();
     }

@@ -28,6 +28,7 @@ fn parallel_and_sequential_runs_are_identical() {
                 horizon_s: Some(HORIZON_S),
                 sequential,
                 progress: None,
+                stop: None,
             },
         )
         .unwrap()

@@ -6,16 +6,17 @@
 //! parallel gives bit for bit the results of running them one by one, and
 //! the results come back in the order of the plan whatever order the runs
 //! finish in. A run that fails (divergence, quarantine) is recorded with its
-//! error and the others carry on.
+//! error and its output up to the failure, and the others carry on.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::physics::PhysicsError;
+use std::sync::atomic::AtomicBool;
+
 use crate::scenario::Scenario;
-use crate::sim::{self, RunOptions, RunOutput};
+use crate::sim::{self, RunOptions, RunOutput, RunStop};
 
 /// One run of a plan: a validated scenario and a name for it.
 #[derive(Debug, Clone)]
@@ -34,6 +35,27 @@ pub struct BatchOptions<'a> {
     pub sequential: bool,
     /// Called with the fraction of runs done (0..1) as runs finish.
     pub progress: Option<&'a (dyn Fn(f64) + Sync)>,
+    /// When set (Ctrl-C), every run stops before its next step with
+    /// [`RunStop::Interrupted`] and the runs not started yet are not run.
+    pub stop: Option<&'a AtomicBool>,
+}
+
+/// A run of a batch that did not reach its end.
+#[derive(Debug, thiserror::Error)]
+#[error("{error}")]
+pub struct RunFailure {
+    /// Why it stopped.
+    pub error: RunStop,
+    /// Its output up to the stop (None when the simulation could not even
+    /// be built).
+    pub partial: Option<RunOutput>,
+}
+
+impl RunFailure {
+    /// Whether the run was stopped by [`BatchOptions::stop`].
+    pub fn interrupted(&self) -> bool {
+        matches!(self.error, RunStop::Interrupted { .. })
+    }
 }
 
 /// One finished run.
@@ -41,8 +63,8 @@ pub struct BatchOptions<'a> {
 pub struct RunResult {
     /// The run as planned.
     pub spec: RunSpec,
-    /// Its output, or why it stopped.
-    pub result: Result<RunOutput, PhysicsError>,
+    /// Its output, or why it stopped (with its output up to there).
+    pub result: Result<RunOutput, RunFailure>,
 }
 
 /// Every run of a batch, in plan order.
@@ -56,6 +78,34 @@ pub struct Batch {
     pub threads: usize,
 }
 
+/// One run with the default [`RunOptions`] and `stop`.
+fn run_one_attempt(
+    scenario: &Scenario,
+    stop: Option<&AtomicBool>,
+) -> Result<RunOutput, RunFailure> {
+    let options = RunOptions {
+        stop,
+        ..RunOptions::default()
+    };
+    match sim::run_attempt(scenario, &options, &mut [], None) {
+        Ok(sim::RunAttempt {
+            output,
+            error: None,
+        }) => Ok(output),
+        Ok(sim::RunAttempt {
+            output,
+            error: Some(error),
+        }) => Err(RunFailure {
+            error,
+            partial: Some(output),
+        }),
+        Err(e) => Err(RunFailure {
+            error: e.into(),
+            partial: None,
+        }),
+    }
+}
+
 /// Runs every scenario of `plan` with the default [`RunOptions`] and
 /// returns the results in plan order.
 pub fn run_batch(plan: Vec<RunSpec>, options: &BatchOptions) -> Batch {
@@ -63,7 +113,7 @@ pub fn run_batch(plan: Vec<RunSpec>, options: &BatchOptions) -> Batch {
     let done = AtomicUsize::new(0);
     let started = Instant::now();
     let run_one = |spec: RunSpec| {
-        let result = sim::run(&spec.scenario, &RunOptions::default());
+        let result = run_one_attempt(&spec.scenario, options.stop);
         let n = done.fetch_add(1, Ordering::Relaxed) + 1;
         if let Some(progress) = options.progress {
             progress(n as f64 / total as f64);

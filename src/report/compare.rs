@@ -13,9 +13,10 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::control::impedance::TASK_AXIS_NAMES;
-use crate::physics::PhysicsError;
+use std::sync::atomic::AtomicBool;
+
 use crate::scenario::Scenario;
-use crate::sim::{self, RunOptions, RunOutput, RunSummary};
+use crate::sim::{self, RunOptions, RunOutput, RunStop, RunSummary};
 
 use super::figures::{self, PlotRun};
 use super::{Provenance, fmt_number};
@@ -63,9 +64,14 @@ pub struct Comparison {
     /// The resolved scenario keys whose values differ between A and B.
     #[serde(default)]
     pub differences: Vec<KeyDifference>,
-    /// The health verdicts of A and B (`ok` or the problem kinds).
+    /// The health verdicts of A and B (`ok` or the problem kinds; `failed`
+    /// for a run that failed at run time, whose numbers are those up to the
+    /// failure).
     #[serde(default)]
     pub health: [String; 2],
+    /// The run-time errors of A and B (null for a run that reached its end).
+    #[serde(default)]
+    pub errors: [Option<String>; 2],
     /// The table.
     pub rows: Vec<CompareRow>,
 }
@@ -327,6 +333,7 @@ impl Comparison {
             git_commit: provenance.git_commit,
             differences: Vec::new(),
             health: [sa.health.verdict(), sb.health.verdict()],
+            errors: [None, None],
             rows,
         }
     }
@@ -375,6 +382,13 @@ impl Comparison {
                 fmt_number(r.b_over_a)
             ));
         }
+        for (side, e) in ["A", "B"].iter().zip(&self.errors) {
+            if let Some(e) = e {
+                s.push_str(&format!(
+                    "\n{side} failed at run time (its numbers are up to the failure): {e}\n"
+                ));
+            }
+        }
         s
     }
 }
@@ -390,22 +404,47 @@ pub struct CompareOutput {
     pub comparison: Comparison,
 }
 
-/// Runs `a` and `b` (in parallel) and tabulates them.
-pub fn compare(a: &Scenario, b: &Scenario) -> Result<CompareOutput, CompareError> {
+/// Runs `a` and `b` (in parallel) and tabulates them. A run that fails at
+/// run time is tabulated up to its failure, its health `failed` and its
+/// error in [`Comparison::errors`]; one that cannot start, or a `stop`
+/// (Ctrl-C), is an error.
+pub fn compare(
+    a: &Scenario,
+    b: &Scenario,
+    stop: Option<&AtomicBool>,
+) -> Result<CompareOutput, CompareError> {
     let run = |s: &Scenario| {
-        sim::run(s, &RunOptions::default()).map_err(|error| CompareError {
+        let options = RunOptions {
+            stop,
+            ..RunOptions::default()
+        };
+        let failed = |error: RunStop| CompareError {
             scenario: s.name.clone(),
             error,
-        })
+        };
+        let attempt = sim::run_attempt(s, &options, &mut [], None).map_err(|e| failed(e.into()))?;
+        match attempt.error {
+            Some(stop @ RunStop::Interrupted { .. }) => Err(failed(stop)),
+            e => Ok((
+                attempt.output,
+                e.map(|e| super::run_dir::failure_message(s, &e)),
+            )),
+        }
     };
     let (ra, rb) = rayon::join(|| run(a), || run(b));
-    let (ra, rb) = (ra?, rb?);
+    let ((ra, ea), (rb, eb)) = (ra?, rb?);
     let side = |s: &Scenario| CompareSide {
         label: s.name.clone(),
         file: s.path.display().to_string(),
     };
     let mut comparison = Comparison::new(side(a), &ra.summary, side(b), &rb.summary);
     comparison.differences = resolved_differences(a, b);
+    for (i, e) in [&ea, &eb].into_iter().enumerate() {
+        if e.is_some() {
+            comparison.health[i] = "failed".into();
+        }
+    }
+    comparison.errors = [ea, eb];
     Ok(CompareOutput {
         a: ra,
         b: rb,
@@ -413,18 +452,26 @@ pub fn compare(a: &Scenario, b: &Scenario) -> Result<CompareOutput, CompareError
     })
 }
 
-/// One of the two runs of a comparison failed.
+/// One of the two runs of a comparison could not start, or was stopped.
 #[derive(Debug, thiserror::Error)]
-#[error("{scenario}: the run failed: {error}")]
+#[error("{scenario}: {error}")]
 pub struct CompareError {
-    /// The failed scenario's name.
+    /// The scenario's name.
     pub scenario: String,
-    /// Why it failed.
-    pub error: PhysicsError,
+    /// Why it stopped.
+    pub error: RunStop,
 }
 
-/// Writes `compare.md`, `compare.json` and the overlaid figures into `dir`,
-/// atomically.
+impl CompareError {
+    /// Whether the comparison was stopped (Ctrl-C).
+    pub fn interrupted(&self) -> bool {
+        matches!(self.error, RunStop::Interrupted { .. })
+    }
+}
+
+/// Writes `compare.md`, `compare.json`, the overlaid figures and each
+/// run's `a/summary.json` and `b/summary.json` (with `status: "failed"`
+/// and the error for a run that failed at run time) into `dir`, atomically.
 pub fn write_compare(
     dir: &Path,
     a: &Scenario,
@@ -433,6 +480,17 @@ pub fn write_compare(
 ) -> std::io::Result<()> {
     super::write_atomically(dir, |tmp| {
         std::fs::write(tmp.join("compare.md"), out.comparison.to_markdown())?;
+        for ((folder, s), (o, e)) in [("a", a), ("b", b)].into_iter().zip([
+            (&out.a, &out.comparison.errors[0]),
+            (&out.b, &out.comparison.errors[1]),
+        ]) {
+            let dir = tmp.join(folder);
+            std::fs::create_dir_all(&dir)?;
+            std::fs::write(
+                dir.join("summary.json"),
+                super::summary_json_with_error(o, &Provenance::current(&s.name), e.as_deref()),
+            )?;
+        }
         let json = serde_json::to_string_pretty(&out.comparison).map_err(std::io::Error::other)?;
         std::fs::write(tmp.join("compare.json"), json + "\n")?;
         let runs = [

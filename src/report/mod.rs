@@ -6,7 +6,8 @@
 //!
 //! Everything is written into a temporary sibling folder that is renamed
 //! onto the output folder only when complete, so a failure never leaves a
-//! half-written output behind.
+//! half-written output behind; a run ([`run_dir`]) streams its trace into
+//! that folder as it goes.
 
 pub mod batch;
 pub mod compare;
@@ -14,6 +15,7 @@ pub mod figures;
 pub mod plot;
 pub mod replay;
 pub mod reproduce;
+pub mod run_dir;
 pub mod trace_csv;
 
 use std::fs;
@@ -21,7 +23,6 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::scenario::Scenario;
 use crate::sim::{RunOutput, RunSummary};
 
 /// Provenance of a run, added to `summary.json`.
@@ -81,9 +82,9 @@ pub struct Summary<'a> {
     pub run: &'a RunSummary,
 }
 
-pub use trace_csv::{write_columns_json, write_trace_csv};
+pub use run_dir::{RunDirError, RunWritten, run_into};
 
-/// Which of a run's files [`write_run`] writes besides
+/// Which of a run's files [`run_into`] writes besides
 /// `scenario.resolved.toml` and `summary.json`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RunFiles {
@@ -122,67 +123,6 @@ pub fn summary_json_with_error(
         run: &output.summary,
     };
     serde_json::to_string_pretty(&summary).expect("a summary serialises") + "\n"
-}
-
-/// Writes the folder of a run that failed at run time, atomically like a
-/// good run: `scenario.resolved.toml`, the trace up to the failure and
-/// `summary.json` with `status: "failed"` and the `error` (no figures).
-pub fn write_failed_run(
-    dir: &Path,
-    scenario: &Scenario,
-    output: &RunOutput,
-    provenance: &Provenance,
-    error: &str,
-) -> std::io::Result<()> {
-    write_atomically(dir, |tmp| {
-        fs::create_dir_all(tmp)?;
-        fs::write(tmp.join("scenario.resolved.toml"), scenario.resolved_toml())?;
-        write_trace_csv(output, &tmp.join("trace.csv"))?;
-        fs::write(
-            tmp.join("summary.json"),
-            summary_json_with_error(output, provenance, Some(error)),
-        )
-    })
-}
-
-/// Writes a run's files into `dir` (staged in `tmp` by [`write_atomically`]).
-fn write_run_files(
-    dir: &Path,
-    scenario: &Scenario,
-    output: &RunOutput,
-    provenance: &Provenance,
-    files: RunFiles,
-) -> std::io::Result<()> {
-    fs::create_dir_all(dir)?;
-    scenario.write_run_folder_files(dir)?;
-    if files.trace {
-        write_trace_csv(output, &dir.join("trace.csv"))?;
-        write_columns_json(output, &dir.join("trace.columns.json"))?;
-    }
-    fs::write(dir.join("summary.json"), summary_json(output, provenance))?;
-    if files.plots {
-        let run = figures::PlotRun {
-            label: &scenario.name,
-            style: 0,
-            scenario,
-            output,
-        };
-        figures::write_figures(dir, &[run], &scenario.name)?;
-    }
-    Ok(())
-}
-
-/// Writes a run's files into `dir` atomically (replacing an existing `dir`).
-pub fn write_run(
-    dir: &Path,
-    scenario: &Scenario,
-    output: &RunOutput,
-    provenance: &Provenance,
-    files: RunFiles,
-) -> std::io::Result<()> {
-    write_atomically(dir, |tmp| {
-        write_run_files(tmp, scenario, output, provenance, files)
-    })
 }
 
 /// Name of the marker file in every folder dynimp writes: only a folder

@@ -25,7 +25,7 @@ use crate::builtins::ARM_URDF;
 use crate::math::{Pose, Vec3, rpy_to_rot};
 use crate::params::ParamError;
 use crate::physics::pad::{PAD_LENGTH_M, PAD_WIDTH_M};
-use crate::physics::{N_PAD_POINTS, PhysicsError, pad_points_tool};
+use crate::physics::{N_PAD_POINTS, pad_points_tool};
 use crate::sim::{Recorder, StepView};
 
 use crate::scenario::Scenario;
@@ -96,7 +96,7 @@ pub enum ReplayError {
     Scenario(#[from] crate::scenario::ScenarioError),
     /// The re-run failed.
     #[error("replay: the re-run failed: {0}")]
-    Run(#[from] PhysicsError),
+    Run(#[from] crate::sim::RunStop),
     /// The page could not be written.
     #[error("replay: {0}")]
     Io(#[from] std::io::Error),

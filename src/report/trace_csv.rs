@@ -8,13 +8,13 @@
 //! negative zero is written as `0`.
 
 use std::fs;
-use std::io::Write;
+use std::io::{BufWriter, Write};
 use std::path::Path;
 
 use serde::Serialize;
 
 use crate::columns::Column;
-use crate::sim::{RunOutput, Trace};
+use crate::sim::{Trace, TraceSink};
 
 /// What `roll pitch yaw` (and their `_ref`) are, as `trace.columns.json` says.
 pub const POSTURE_NOTE: &str = "roll, pitch, yaw (and roll_ref, pitch_ref, yaw_ref) are the components of the rotation vector of R_ref^T R in degrees (tool axes x, y = pad normal, z; R_ref = the task frame, the flush posture): axis times angle of the tool's rotation away from the reference. They are NOT roll-pitch-yaw (Euler) angles; `dynimp ik --rpy` keeps its URDF RPY convention (R = Rz(yaw) Ry(pitch) Rx(roll), rad).";
@@ -28,30 +28,68 @@ pub fn number_text(v: f64) -> String {
     }
 }
 
-/// Writes `trace` as CSV to `out`: the header row, then one row per kept step.
-pub fn write_trace<W: Write>(trace: &Trace, out: W) -> csv::Result<()> {
-    let mut w = csv::WriterBuilder::new()
-        .terminator(csv::Terminator::Any(b'\n'))
-        .from_writer(out);
-    w.write_record(trace.names())?;
-    let mut record =
-        csv::StringRecord::with_capacity(trace.columns.len() * 12, trace.columns.len());
-    for row in trace.rows() {
-        record.clear();
-        for &v in row {
-            record.push_field(&number_text(v));
-        }
-        w.write_record(&record)?;
-    }
-    w.flush()?;
-    Ok(())
+/// A [`TraceSink`] writing CSV to `W`: the header row, then one row per
+/// kept step, through the `csv` crate's fixed-size buffer (8 KB) and
+/// whatever buffer `W` has, so memory does not grow with the run.
+pub struct CsvTraceSink<W: Write> {
+    writer: csv::Writer<W>,
+    record: csv::StringRecord,
 }
 
-/// Writes the run's trace as CSV to `path`.
-pub fn write_trace_csv(output: &RunOutput, path: &Path) -> std::io::Result<()> {
-    let file = std::io::BufWriter::new(fs::File::create(path)?);
-    write_trace(&output.trace, file).map_err(std::io::Error::other)
+impl<W: Write> CsvTraceSink<W> {
+    /// A sink writing to `out`.
+    pub fn new(out: W) -> Self {
+        Self {
+            writer: csv::WriterBuilder::new()
+                .terminator(csv::Terminator::Any(b'\n'))
+                .from_writer(out),
+            record: csv::StringRecord::new(),
+        }
+    }
 }
+
+impl<W: Write> TraceSink for CsvTraceSink<W> {
+    fn begin(&mut self, columns: &[Column]) -> std::io::Result<()> {
+        self.writer
+            .write_record(columns.iter().map(|c| c.name.as_str()))
+            .map_err(std::io::Error::other)
+    }
+
+    fn row(&mut self, values: &[f64]) -> std::io::Result<()> {
+        self.record.clear();
+        for &v in values {
+            self.record.push_field(&number_text(v));
+        }
+        self.writer
+            .write_record(&self.record)
+            .map_err(std::io::Error::other)
+    }
+
+    fn finish(&mut self) -> std::io::Result<()> {
+        self.writer.flush()
+    }
+}
+
+/// Writes an in-memory `trace` as CSV to `out` (the same text as the
+/// [`CsvTraceSink`] a run streams to).
+pub fn write_trace<W: Write>(trace: &Trace, out: W) -> std::io::Result<()> {
+    let mut sink = CsvTraceSink::new(out);
+    sink.begin(&trace.columns)?;
+    for row in trace.rows() {
+        sink.row(row)?;
+    }
+    sink.finish()
+}
+
+/// The `trace.csv` of a run folder `dir`, opened for streaming.
+pub fn create_trace_csv(dir: &Path) -> std::io::Result<CsvTraceSink<BufWriter<fs::File>>> {
+    Ok(CsvTraceSink::new(BufWriter::new(fs::File::create(
+        dir.join(TRACE_FILE),
+    )?)))
+}
+
+/// The trace's file name in a run folder.
+pub const TRACE_FILE: &str = "trace.csv";
 
 /// The document `trace.columns.json`.
 #[derive(Debug, Clone, Serialize)]
@@ -72,9 +110,4 @@ pub fn columns_json(trace: &Trace) -> String {
         columns: &trace.columns,
     };
     serde_json::to_string_pretty(&doc).expect("the column table serialises") + "\n"
-}
-
-/// Writes `trace.columns.json` for the run's trace to `path`.
-pub fn write_columns_json(output: &RunOutput, path: &Path) -> std::io::Result<()> {
-    fs::write(path, columns_json(&output.trace))
 }

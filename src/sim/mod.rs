@@ -14,6 +14,7 @@ pub mod health;
 pub mod summary;
 pub mod trace;
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use crate::control::{self, Controller, JointTorques, Sensors};
@@ -25,7 +26,7 @@ use crate::scenario::Scenario;
 use crate::task::{Reference, TaskTarget};
 
 pub use summary::{ChannelTable, MetricsRecorder, RunSummary};
-pub use trace::{Trace, TraceRecorder};
+pub use trace::{Trace, TraceRecorder, TraceSink};
 
 /// The twelve channels of one state (order of [`crate::metrics::Channel::ALL`]):
 /// position (m, world), posture (deg, rotation vector of `R_ref^T R`),
@@ -108,6 +109,12 @@ pub trait Recorder {
     /// Called once per physics step, after control and before integration,
     /// and once more for the final state.
     fn record(&mut self, view: &StepView);
+
+    /// Whether the recorder can no longer do its job (its output failed):
+    /// the run then stops before the next step.
+    fn failed(&self) -> bool {
+        false
+    }
 }
 
 /// The simulation: a world, a controller and a reference, stepped together.
@@ -197,6 +204,9 @@ pub struct RunOptions<'a> {
     pub trace_every: usize,
     /// Called with the fraction done (0..1) now and then.
     pub progress: Option<&'a dyn Fn(f64)>,
+    /// When set (by a Ctrl-C handler, say), the run stops before its next
+    /// step with [`RunStop::Interrupted`].
+    pub stop: Option<&'a AtomicBool>,
 }
 
 impl Default for RunOptions<'_> {
@@ -204,8 +214,28 @@ impl Default for RunOptions<'_> {
         Self {
             trace_every: 1,
             progress: None,
+            stop: None,
         }
     }
+}
+
+/// Why a run stopped before its end.
+#[derive(Debug, thiserror::Error)]
+pub enum RunStop {
+    /// The physics failed (divergence, quarantine, penetration).
+    #[error(transparent)]
+    Failed(#[from] PhysicsError),
+    /// [`RunOptions::stop`] was set.
+    #[error("interrupted at t = {t_s} s (step {step})")]
+    Interrupted {
+        /// Simulated time reached (s).
+        t_s: f64,
+        /// Steps made.
+        step: u64,
+    },
+    /// The trace sink failed (a full disk, say).
+    #[error("writing the trace failed: {0}")]
+    Trace(std::io::Error),
 }
 
 /// A finished run.
@@ -244,16 +274,16 @@ pub fn build(scenario: &Scenario) -> Result<Simulation, PhysicsError> {
 
 /// A run that may have stopped early: the output up to the end or up to
 /// the failure, and the failure.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct RunAttempt {
-    /// The trace and the summary of the steps made.
+    /// The trace (its in-memory copy) and the summary of the steps made.
     pub output: RunOutput,
     /// Why the run stopped before its end, if it did.
-    pub error: Option<PhysicsError>,
+    pub error: Option<RunStop>,
 }
 
 /// Runs a validated scenario to its end, with the trace and metrics recorders.
-pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, PhysicsError> {
+pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, RunStop> {
     run_with(scenario, options, &mut [])
 }
 
@@ -263,27 +293,33 @@ pub fn run_with(
     scenario: &Scenario,
     options: &RunOptions,
     extra: &mut [&mut dyn Recorder],
-) -> Result<RunOutput, PhysicsError> {
-    let attempt = run_attempt(scenario, options, extra)?;
+) -> Result<RunOutput, RunStop> {
+    let attempt = run_attempt(scenario, options, extra, None)?;
     match attempt.error {
         Some(e) => Err(e),
         None => Ok(attempt.output),
     }
 }
 
-/// Runs a validated scenario to its end or to its first run-time failure,
-/// keeping the trace and the summary up to it (an error only when the
-/// simulation cannot even be built); `extra` recorders watch beside the
-/// trace and the metrics.
+/// Runs a validated scenario to its end or to its first run-time failure
+/// (or [`RunOptions::stop`]), keeping the summary and the in-memory trace
+/// up to it (an error only when the simulation cannot even be built);
+/// every kept trace row also goes to `sink` as it is recorded, and `extra`
+/// recorders watch beside the trace and the metrics.
 pub fn run_attempt(
     scenario: &Scenario,
     options: &RunOptions,
     extra: &mut [&mut dyn Recorder],
+    sink: Option<&mut dyn TraceSink>,
 ) -> Result<RunAttempt, PhysicsError> {
     let mut sim = build(scenario)?;
     let dt = scenario.file.physics.dt;
     let steps = (scenario.file.task.duration_s / dt).round() as u64;
-    let mut trace = TraceRecorder::new(sim.controller(), options.trace_every, steps);
+    let trace = TraceRecorder::new(sim.controller(), options.trace_every, steps);
+    let mut trace = match sink {
+        Some(sink) => trace.with_sink(sink),
+        None => trace,
+    };
     let mut metrics = MetricsRecorder::new(steps);
     let progress_every = (steps / 50).max(1);
 
@@ -292,8 +328,19 @@ pub fn run_attempt(
     recorders.extend(extra.iter_mut().map(|r| &mut **r as &mut dyn Recorder));
     let mut error = None;
     for step in 0..steps {
+        if options.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+            error = Some(RunStop::Interrupted {
+                t_s: sim.world().time(),
+                step,
+            });
+            break;
+        }
         if let Err(e) = sim.step(&mut recorders) {
-            error = Some(e);
+            error = Some(e.into());
+            break;
+        }
+        if recorders.iter().any(|r| r.failed()) {
+            // The trace's sink failed: its error is reported below.
             break;
         }
         if let Some(progress) = options.progress
@@ -309,11 +356,12 @@ pub fn run_attempt(
     drop(recorders);
 
     let summary = metrics.finish(&sim, scenario, wall_time_s);
+    let (trace, error) = match trace.finish() {
+        Ok(trace) => (trace, error),
+        Err(e) => (Trace::default(), Some(RunStop::Trace(e))),
+    };
     Ok(RunAttempt {
-        output: RunOutput {
-            trace: trace.finish(),
-            summary,
-        },
+        output: RunOutput { trace, summary },
         error,
     })
 }

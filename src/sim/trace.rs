@@ -149,20 +149,47 @@ impl Trace {
     }
 }
 
-/// Records every N-th step into a [`Trace`].
-pub struct TraceRecorder {
-    fills: Vec<Fill>,
-    every: u64,
-    trace: Trace,
+/// Where a run's kept trace rows go as they are recorded, so that the
+/// whole trace never has to be held in memory (the run folder's
+/// `trace.csv`: [`crate::report::trace_csv::CsvTraceSink`]).
+pub trait TraceSink {
+    /// Called once, before any row, with the trace's columns.
+    fn begin(&mut self, columns: &[Column]) -> std::io::Result<()>;
+    /// One kept row: one value per column, in column order.
+    fn row(&mut self, values: &[f64]) -> std::io::Result<()>;
+    /// Called once after the last row: flushes what is buffered.
+    fn finish(&mut self) -> std::io::Result<()>;
 }
 
-/// Most trace values preallocated (2^24 values, 128 MB): the 10 s paper
-/// runs fit, longer ones grow their buffer as they go.
-pub const MAX_PREALLOCATED_TRACE_VALUES: usize = 1 << 24;
+/// Most rows the in-memory copy of a trace holds (2^15 rows, ~20 MB at
+/// the nominal run's 80 columns); the rest of the rows only go to the
+/// [`TraceSink`].
+///
+/// The rule, fixed up front from the run's known step count: of the
+/// `R = steps / every + 1` kept rows, the copy holds every `k`-th,
+/// `k = ceil(R / MAX_MEMORY_ROWS)`, i.e. the steps that are multiples of
+/// `every * k`. Every run of up to `MAX_MEMORY_ROWS` rows (3.2 s at
+/// dt = 1e-4 s, so every shipped scenario, 0.8 s) keeps all of its rows;
+/// a longer one keeps an evenly thinned copy of at most `MAX_MEMORY_ROWS`
+/// rows for the figures and the reproduction's peak times.
+pub const MAX_MEMORY_ROWS: u64 = 1 << 15;
 
-impl TraceRecorder {
+/// Records every N-th step: streams each kept row to a [`TraceSink`] (if
+/// any) and keeps a bounded copy ([`MAX_MEMORY_ROWS`]) as a [`Trace`].
+pub struct TraceRecorder<'s> {
+    fills: Vec<Fill>,
+    every: u64,
+    memory_every: u64,
+    row: Vec<f64>,
+    trace: Trace,
+    sink: Option<&'s mut dyn TraceSink>,
+    error: Option<std::io::Error>,
+}
+
+impl<'s> TraceRecorder<'s> {
     /// A recorder of every `every`-th step (0 counts as 1) of a run of
-    /// `steps` physics steps with `controller`.
+    /// `steps` physics steps with `controller`, keeping the in-memory copy
+    /// only (no sink).
     pub fn new(controller: &dyn Controller, every: usize, steps: u64) -> Self {
         let every = every.max(1) as u64;
         let (groups, fills): (Vec<ColumnGroup>, Vec<Fill>) = base_groups().into_iter().unzip();
@@ -171,42 +198,85 @@ impl TraceRecorder {
             .chain(controller.trace_columns().iter())
             .flat_map(|g| g.columns().collect::<Vec<_>>())
             .collect();
-        // Preallocate at most MAX_PREALLOCATED_TRACE_VALUES: a huge request
-        // grows as it runs instead of reserving its memory up front.
-        let rows = (steps / every).saturating_add(1);
-        let values = rows
-            .saturating_mul(columns.len() as u64)
-            .min(MAX_PREALLOCATED_TRACE_VALUES as u64) as usize;
+        let rows = u128::from(steps / every) + 1;
+        let thin = rows.div_ceil(u128::from(MAX_MEMORY_ROWS));
+        let memory_every = every.saturating_mul(u64::try_from(thin).unwrap_or(u64::MAX));
+        let memory_rows = (steps / memory_every).saturating_add(1);
+        let values = memory_rows.min(MAX_MEMORY_ROWS) as usize * columns.len();
         Self {
             fills,
             every,
+            memory_every,
+            row: Vec::with_capacity(columns.len()),
             trace: Trace {
                 values: Vec::with_capacity(values),
                 columns,
             },
+            sink: None,
+            error: None,
         }
     }
 
-    /// The trace recorded so far.
-    pub fn finish(self) -> Trace {
-        self.trace
+    /// This recorder, also streaming every kept row to `sink` (whose
+    /// [`TraceSink::begin`] is called now).
+    pub fn with_sink<'t>(self, sink: &'t mut dyn TraceSink) -> TraceRecorder<'t> {
+        let error = sink.begin(&self.trace.columns).err();
+        TraceRecorder {
+            fills: self.fills,
+            every: self.every,
+            memory_every: self.memory_every,
+            row: self.row,
+            trace: self.trace,
+            sink: Some(sink),
+            error,
+        }
+    }
+
+    /// Physics steps between two rows of the in-memory copy (a multiple of
+    /// the trace's own `every`; see [`MAX_MEMORY_ROWS`]).
+    pub fn memory_every(&self) -> u64 {
+        self.memory_every
+    }
+
+    /// The in-memory copy of the trace recorded so far, once the sink (if
+    /// any) is finished; the sink's first error otherwise.
+    pub fn finish(mut self) -> std::io::Result<Trace> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        if let Some(sink) = self.sink.as_mut() {
+            sink.finish()?;
+        }
+        Ok(self.trace)
     }
 }
 
-impl Recorder for TraceRecorder {
+impl Recorder for TraceRecorder<'_> {
     fn record(&mut self, view: &StepView) {
-        if view.step % self.every != 0 {
+        if view.step % self.every != 0 || self.error.is_some() {
             return;
         }
-        let start = self.trace.values.len();
+        self.row.clear();
         for fill in &self.fills {
-            fill(view, &mut self.trace.values);
+            fill(view, &mut self.row);
         }
-        view.controller.trace_values(&mut self.trace.values);
+        view.controller.trace_values(&mut self.row);
         debug_assert_eq!(
-            self.trace.values.len() - start,
+            self.row.len(),
             self.trace.columns.len(),
             "a trace group filled a different number of values than it names"
         );
+        if let Some(sink) = self.sink.as_mut()
+            && let Err(e) = sink.row(&self.row)
+        {
+            self.error = Some(e);
+        }
+        if view.step % self.memory_every == 0 {
+            self.trace.values.extend_from_slice(&self.row);
+        }
+    }
+
+    fn failed(&self) -> bool {
+        self.error.is_some()
     }
 }

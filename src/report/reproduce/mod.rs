@@ -43,7 +43,9 @@ use crate::control::impedance::{ImpedanceMode, ImpedanceParams};
 use crate::scenario::{Scenario, ScenarioError, ScenarioFile};
 use crate::sim::{RunOutput, RunSummary};
 
-use super::batch::{self, BatchOptions, RunSpec};
+use std::sync::atomic::AtomicBool;
+
+use super::batch::{self, BatchOptions, RunFailure, RunSpec};
 
 pub use cases::{Case, CaseSpec, MODES, N_PAPER_ROWS, PAPER_CASES, PaperFigure, load_cases};
 pub use document::{CaseDifference, CaseText, FigureLink, Parameter, Reading, Report};
@@ -62,6 +64,20 @@ pub struct ReproduceOptions<'a> {
     pub sequential: bool,
     /// Called with the fraction of runs done (0..1) as runs finish.
     pub progress: Option<&'a (dyn Fn(f64) + Sync)>,
+    /// When set (Ctrl-C), the runs stop and [`reproduce`] returns
+    /// [`ReproduceError::Interrupted`].
+    pub stop: Option<&'a AtomicBool>,
+}
+
+/// Why [`reproduce`] gave no reproduction.
+#[derive(Debug, thiserror::Error)]
+pub enum ReproduceError {
+    /// A case's scenario does not validate after the overrides.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// [`ReproduceOptions::stop`] was set: the runs were stopped.
+    #[error("interrupted; nothing written")]
+    Interrupted,
 }
 
 /// One run of the reproduction.
@@ -77,6 +93,8 @@ pub struct RunRecord {
     pub scenario: Scenario,
     /// The output, or the run's error message.
     pub result: Result<RunOutput, String>,
+    /// The output up to the failure of a run that failed at run time.
+    pub partial: Option<RunOutput>,
 }
 
 impl RunRecord {
@@ -187,12 +205,12 @@ pub struct Reproduction {
 }
 
 /// Runs every case in every mode and builds the report. Fails only on a
-/// scenario that does not validate after the overrides; a failing run is
-/// recorded in the report.
+/// scenario that does not validate after the overrides, or when stopped; a
+/// run failing at run time is recorded in the report.
 pub fn reproduce(
     cases: &[Case],
     options: &ReproduceOptions,
-) -> Result<Reproduction, ScenarioError> {
+) -> Result<Reproduction, ReproduceError> {
     let plan = plan(cases, options.horizon_s)?;
     let (labels, specs): (Vec<_>, Vec<_>) = plan
         .into_iter()
@@ -210,19 +228,35 @@ pub fn reproduce(
         &BatchOptions {
             sequential: options.sequential,
             progress: options.progress,
+            stop: options.stop,
         },
     );
+    if batch
+        .runs
+        .iter()
+        .any(|r| r.result.as_ref().is_err_and(RunFailure::interrupted))
+    {
+        return Err(ReproduceError::Interrupted);
+    }
     let runs: Vec<RunRecord> = labels
         .into_iter()
         .zip(batch.runs)
-        .map(|((case, mode, half_step), run)| RunRecord {
-            case,
-            mode,
-            half_step,
-            scenario: run.spec.scenario,
-            result: run.result.map_err(|e| e.to_string()),
+        .map(|((case, mode, half_step), run)| {
+            let (result, partial) = match run.result {
+                Ok(output) => (Ok(output), None),
+                Err(failure) => (Err(failure.error.to_string()), failure.partial),
+            };
+            RunRecord {
+                case,
+                mode,
+                half_step,
+                scenario: run.spec.scenario,
+                result,
+                partial,
+            }
         })
         .collect();
+
     let report = Report::build(
         cases,
         &runs,

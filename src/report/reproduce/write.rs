@@ -7,7 +7,7 @@ use crate::control::impedance::ImpedanceMode;
 use crate::sim::RunOutput;
 
 use super::super::figures::{self, FigureKind, PlotRun};
-use super::super::{Provenance, fmt_number, summary_json};
+use super::super::{Provenance, fmt_number, summary_json, summary_json_with_error};
 use super::cases::MODES;
 use super::document::Report;
 use super::measure::{Verdict, find};
@@ -174,7 +174,9 @@ impl Report {
 
 /// Writes `report.md`, `report.json`, each case's overlaid figures
 /// (`<case>/<figure>.svg`) and each run's `scenario.resolved.toml` and
-/// `summary.json` (or `error.txt`) under `<case>/<mode>/`, atomically.
+/// `summary.json` (with `status: "failed"` and the error for a run that
+/// failed at run time; `error.txt` for one that could not start) under
+/// `<case>/<mode>/`, atomically.
 pub fn write_reproduction(dir: &Path, reproduction: &Reproduction) -> std::io::Result<()> {
     super::super::write_atomically(dir, |tmp| {
         let report = &reproduction.report;
@@ -192,12 +194,17 @@ pub fn write_reproduction(dir: &Path, reproduction: &Reproduction) -> std::io::R
                 run_dir.join("scenario.resolved.toml"),
                 r.scenario.resolved_toml(),
             )?;
-            match &r.result {
-                Ok(out) => std::fs::write(
+            let provenance = Provenance::current(&r.scenario.name);
+            match (&r.result, &r.partial) {
+                (Ok(out), _) => {
+                    std::fs::write(run_dir.join("summary.json"), summary_json(out, &provenance))?
+                }
+                // Failed at run time: the summary up to the failure, `status: "failed"`.
+                (Err(e), Some(out)) => std::fs::write(
                     run_dir.join("summary.json"),
-                    summary_json(out, &Provenance::current(&r.scenario.name)),
+                    summary_json_with_error(out, &provenance, Some(e)),
                 )?,
-                Err(e) => std::fs::write(run_dir.join("error.txt"), format!("{e}\n"))?,
+                (Err(e), None) => std::fs::write(run_dir.join("error.txt"), format!("{e}\n"))?,
             }
         }
         for stem in stems {
