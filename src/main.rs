@@ -556,6 +556,7 @@ fn cmd_run(
         trace_every,
         progress: update.as_ref().map(|u| u as &dyn Fn(f64)),
         stop: Some(interrupt_flag()),
+        ..RunOptions::default()
     };
     let mut recorder = (!no_replay)
         .then(|| ReplayRecorder::new(&scenario, replay::DISPLAY_RATE_HZ))

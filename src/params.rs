@@ -92,10 +92,15 @@ impl std::error::Error for ParamError {}
 
 /// `text` cut to [`MAX_VALUE_CHARS`] characters, with an ellipsis when cut.
 pub fn clip_value(text: &str) -> String {
-    if text.chars().count() <= MAX_VALUE_CHARS {
+    clip_text(text, MAX_VALUE_CHARS)
+}
+
+/// `text` cut to `max` characters, with an ellipsis when cut.
+pub fn clip_text(text: &str, max: usize) -> String {
+    if text.chars().count() <= max {
         text.to_string()
     } else {
-        let head: String = text.chars().take(MAX_VALUE_CHARS).collect();
+        let head: String = text.chars().take(max).collect();
         format!("{head}...")
     }
 }

@@ -107,3 +107,38 @@ fn stale_staging_of_this_host_is_removed_and_others_are_kept() {
     kept.sort();
     assert_eq!(hidden(dir.path()), kept);
 }
+
+#[test]
+fn compare_records_a_run_failing_at_run_time() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("good.toml"), nominal_short()).unwrap();
+    let bad = format!("{}\n[contact]\nmax_penetration_m = 1e-5\n", nominal_short());
+    std::fs::write(dir.path().join("bad.toml"), bad).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+        .current_dir(dir.path())
+        .args(["compare", "good.toml", "bad.toml", "--out", "cmp", "--quiet"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("bad: the run failed"), "{stderr}");
+    let out = dir.path().join("cmp");
+    let read = |f: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out.join(f)).unwrap()).unwrap()
+    };
+    let cmp = read("compare.json");
+    assert_eq!(cmp["health"][1], "failed", "{cmp}");
+    assert!(cmp["errors"][0].is_null(), "{cmp}");
+    assert!(
+        cmp["errors"][1].as_str().unwrap().contains("penetrates"),
+        "{cmp}"
+    );
+    let md = std::fs::read_to_string(out.join("compare.md")).unwrap();
+    assert!(md.contains("B failed at run time"), "{md}");
+    let (a, b) = (read("a/summary.json"), read("b/summary.json"));
+    assert!(a.get("status").is_none(), "{a}");
+    assert_eq!(b["status"], "failed", "{b}");
+    assert!(b["steps"].as_u64().unwrap() < a["steps"].as_u64().unwrap());
+    assert!(hidden(dir.path()).is_empty(), "{:?}", hidden(dir.path()));
+}

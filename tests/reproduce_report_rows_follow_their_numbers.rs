@@ -241,4 +241,24 @@ fn a_failing_run_is_reported_and_the_others_carry_on() {
         .unwrap();
     assert_eq!(line.status, "failed");
     check_verdicts(&result.report);
+
+    // Written out, the failed run's folder holds its summary up to the
+    // failure with `status: "failed"` and the error; a good run's has no status.
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("rep");
+    reproduce::write_reproduction(&dir, &result).unwrap();
+    let summary = |case: &str| -> serde_json::Value {
+        let text = std::fs::read_to_string(dir.join(case).join("dynamic/summary.json")).unwrap();
+        serde_json::from_str(&text).unwrap()
+    };
+    let failed = summary("stiffer_wall_5pct");
+    assert_eq!(failed["status"], "failed", "{failed}");
+    assert!(
+        failed["error"].as_str().unwrap().contains("penetrates"),
+        "{failed}"
+    );
+    // It stopped before the horizon's steps.
+    let horizon_steps = (0.06 / cases[k].scenario.file.physics.dt).round() as u64;
+    assert!(failed["steps"].as_u64().unwrap() < horizon_steps, "{failed}");
+    assert!(summary(PAPER_CASES[0].stem).get("status").is_none());
 }

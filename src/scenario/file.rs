@@ -134,3 +134,45 @@ pub struct ScenarioFile {
     /// Metric windows.
     pub metrics: MetricsParams,
 }
+
+/// The key of `[impedance]` that does not deserialize, as (dotted key,
+/// value text, message), if one does not: serde reads the tagged
+/// [`ImpedanceParams`] from a buffer, so the TOML parser's own error names
+/// only the table. Each key is tried alone beside `mode` (`mode` itself
+/// first), so the one named is the one that is wrong. None when the TOML
+/// does not parse or `[impedance]` deserializes.
+pub fn impedance_key_error(text: &str) -> Option<(String, String, String)> {
+    let doc: toml::Table = toml::from_str(text).ok()?;
+    let table = doc.get("impedance")?.as_table()?;
+    if ImpedanceParams::deserialize(toml::Value::Table(table.clone())).is_ok() {
+        return None;
+    }
+    let alone = |key: &str| {
+        let mut t = toml::Table::new();
+        if let Some(mode) = table.get("mode") {
+            t.insert("mode".into(), mode.clone());
+        }
+        if let Some(v) = table.get(key) {
+            t.insert(key.into(), v.clone());
+        }
+        ImpedanceParams::deserialize(toml::Value::Table(t)).err()
+    };
+    let keys = std::iter::once("mode").chain(table.keys().map(String::as_str).filter(|k| *k != "mode"));
+    for key in keys {
+        if let Some(e) = alone(key) {
+            let value = table
+                .get(key)
+                .map_or_else(|| "(missing)".to_string(), |v| v.to_string());
+            return Some((
+                format!("impedance.{key}"),
+                crate::params::clip_value(&value),
+                crate::params::clip_text(&e.message().replace('\n', " "), MAX_MESSAGE_CHARS),
+            ));
+        }
+    }
+    None
+}
+
+/// Most characters of a serde message kept in an error line: serde quotes
+/// the offending value in it, which may be megabytes long.
+const MAX_MESSAGE_CHARS: usize = 4 * crate::params::MAX_VALUE_CHARS;

@@ -279,7 +279,13 @@ pub(crate) fn parse(text: &str) -> Result<ScenarioFile, (String, String, String)
         let key = match line {
             Some(l) => match key_on_line(text, l) {
                 Some(k) => format!("{k} (line {l})"),
-                None => format!("(line {l})"),
+                None => {
+                    // An error inside the tagged `[impedance]` names no key.
+                    if let Some(named) = file::impedance_key_error(text) {
+                        return named;
+                    }
+                    format!("(line {l})")
+                }
             },
             None => "(file)".to_string(),
         };

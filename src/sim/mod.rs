@@ -207,6 +207,10 @@ pub struct RunOptions<'a> {
     /// When set (by a Ctrl-C handler, say), the run stops before its next
     /// step with [`RunStop::Interrupted`].
     pub stop: Option<&'a AtomicBool>,
+    /// Most rows of the trace's in-memory copy ([`trace::MAX_MEMORY_ROWS`]
+    /// by default; the rule that thins it is documented there); the trace
+    /// sink gets every kept row whatever this is.
+    pub memory_rows: u64,
 }
 
 impl Default for RunOptions<'_> {
@@ -215,6 +219,7 @@ impl Default for RunOptions<'_> {
             trace_every: 1,
             progress: None,
             stop: None,
+            memory_rows: trace::MAX_MEMORY_ROWS,
         }
     }
 }
@@ -315,7 +320,12 @@ pub fn run_attempt(
     let mut sim = build(scenario)?;
     let dt = scenario.file.physics.dt;
     let steps = (scenario.file.task.duration_s / dt).round() as u64;
-    let trace = TraceRecorder::new(sim.controller(), options.trace_every, steps);
+    let trace = TraceRecorder::with_memory_rows(
+        sim.controller(),
+        options.trace_every,
+        steps,
+        options.memory_rows,
+    );
     let mut trace = match sink {
         Some(sink) => trace.with_sink(sink),
         None => trace,

@@ -189,9 +189,21 @@ pub struct TraceRecorder<'s> {
 impl<'s> TraceRecorder<'s> {
     /// A recorder of every `every`-th step (0 counts as 1) of a run of
     /// `steps` physics steps with `controller`, keeping the in-memory copy
-    /// only (no sink).
+    /// only (no sink), of at most [`MAX_MEMORY_ROWS`] rows.
     pub fn new(controller: &dyn Controller, every: usize, steps: u64) -> Self {
+        Self::with_memory_rows(controller, every, steps, MAX_MEMORY_ROWS)
+    }
+
+    /// [`Self::new`] with an in-memory copy of at most `max_rows` rows
+    /// (at least 1), thinned by the rule of [`MAX_MEMORY_ROWS`].
+    pub fn with_memory_rows(
+        controller: &dyn Controller,
+        every: usize,
+        steps: u64,
+        max_rows: u64,
+    ) -> Self {
         let every = every.max(1) as u64;
+        let max_rows = max_rows.max(1);
         let (groups, fills): (Vec<ColumnGroup>, Vec<Fill>) = base_groups().into_iter().unzip();
         let columns: Vec<Column> = groups
             .iter()
@@ -199,10 +211,10 @@ impl<'s> TraceRecorder<'s> {
             .flat_map(|g| g.columns().collect::<Vec<_>>())
             .collect();
         let rows = u128::from(steps / every) + 1;
-        let thin = rows.div_ceil(u128::from(MAX_MEMORY_ROWS));
+        let thin = rows.div_ceil(u128::from(max_rows));
         let memory_every = every.saturating_mul(u64::try_from(thin).unwrap_or(u64::MAX));
         let memory_rows = (steps / memory_every).saturating_add(1);
-        let values = memory_rows.min(MAX_MEMORY_ROWS) as usize * columns.len();
+        let values = memory_rows.min(max_rows) as usize * columns.len();
         Self {
             fills,
             every,
