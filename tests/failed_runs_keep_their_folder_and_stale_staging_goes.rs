@@ -116,7 +116,14 @@ fn compare_records_a_run_failing_at_run_time() {
     std::fs::write(dir.path().join("bad.toml"), bad).unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_dynimp"))
         .current_dir(dir.path())
-        .args(["compare", "good.toml", "bad.toml", "--out", "cmp", "--quiet"])
+        .args([
+            "compare",
+            "good.toml",
+            "bad.toml",
+            "--out",
+            "cmp",
+            "--quiet",
+        ])
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);

@@ -37,7 +37,11 @@ fn every_bad_impedance_value_is_named_by_its_key() {
             "impedance.stiffness",
             "[1.0, 2.0]",
         ),
-        ("mode = \"fixed\"\nomega_n = 60.0", "impedance.omega_n", "60.0"),
+        (
+            "mode = \"fixed\"\nomega_n = 60.0",
+            "impedance.omega_n",
+            "60.0",
+        ),
         ("mode = \"wild\"\nzeta = 0.7", "impedance.mode", "\"wild\""),
     ] {
         let e = error_of(body);

@@ -259,6 +259,9 @@ fn a_failing_run_is_reported_and_the_others_carry_on() {
     );
     // It stopped before the horizon's steps.
     let horizon_steps = (0.06 / cases[k].scenario.file.physics.dt).round() as u64;
-    assert!(failed["steps"].as_u64().unwrap() < horizon_steps, "{failed}");
+    assert!(
+        failed["steps"].as_u64().unwrap() < horizon_steps,
+        "{failed}"
+    );
     assert!(summary(PAPER_CASES[0].stem).get("status").is_none());
 }

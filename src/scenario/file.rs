@@ -157,7 +157,8 @@ pub fn impedance_key_error(text: &str) -> Option<(String, String, String)> {
         }
         ImpedanceParams::deserialize(toml::Value::Table(t)).err()
     };
-    let keys = std::iter::once("mode").chain(table.keys().map(String::as_str).filter(|k| *k != "mode"));
+    let keys =
+        std::iter::once("mode").chain(table.keys().map(String::as_str).filter(|k| *k != "mode"));
     for key in keys {
         if let Some(e) = alone(key) {
             let value = table
