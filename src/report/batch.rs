@@ -47,8 +47,8 @@ pub struct RunFailure {
     /// Why it stopped.
     pub error: RunStop,
     /// Its output up to the stop (None when the simulation could not even
-    /// be built).
-    pub partial: Option<RunOutput>,
+    /// be built); boxed, so that a result stays small.
+    pub partial: Option<Box<RunOutput>>,
 }
 
 impl RunFailure {
@@ -97,7 +97,7 @@ fn run_one_attempt(
             error: Some(error),
         }) => Err(RunFailure {
             error,
-            partial: Some(output),
+            partial: Some(Box::new(output)),
         }),
         Err(e) => Err(RunFailure {
             error: e.into(),

@@ -244,7 +244,7 @@ pub fn reproduce(
         .map(|((case, mode, half_step), run)| {
             let (result, partial) = match run.result {
                 Ok(output) => (Ok(output), None),
-                Err(failure) => (Err(failure.error.to_string()), failure.partial),
+                Err(failure) => (Err(failure.error.to_string()), failure.partial.map(|p| *p)),
             };
             RunRecord {
                 case,
