@@ -26,8 +26,8 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use crate::report::batch::{self, BatchOptions};
-use crate::report::{self, OUTPUT_MARKER, Provenance, RunFiles};
-use crate::sim::{self, RunOptions};
+use crate::report::{self, OUTPUT_MARKER, Provenance, RunDirError, RunFiles};
+use crate::sim::RunOptions;
 
 pub use file::SweepFile;
 pub use plan::{Plan, PlannedRun, plan};
@@ -153,6 +153,7 @@ pub fn run_sweep(plan: &Plan, options: &SweepOptions) -> std::io::Result<SweepOu
     let batch_options = BatchOptions {
         sequential: false,
         progress: options.progress,
+        stop: None,
     };
     let outcomes = pool.install(|| {
         batch::run_each(todo, &batch_options, |run| {
@@ -185,31 +186,26 @@ pub fn run_sweep(plan: &Plan, options: &SweepOptions) -> std::io::Result<SweepOu
 fn execute(plan: &Plan, run: &PlannedRun, folder: &Path, figures: bool) -> std::io::Result<()> {
     let scenario = plan.scenario(run).map_err(std::io::Error::other)?;
     let provenance = Provenance::current(&scenario.name);
-    match sim::run_attempt(&scenario, &RunOptions::default(), &mut []) {
-        Ok(attempt) => match attempt.error {
-            None => report::write_run(
-                folder,
-                &scenario,
-                &attempt.output,
-                &provenance,
-                RunFiles {
-                    trace: true,
-                    plots: figures,
-                },
-            ),
-            Some(e) => report::write_failed_run(
-                folder,
-                &scenario,
-                &attempt.output,
-                &provenance,
-                &e.to_string(),
-            ),
-        },
-        Err(e) => report::write_atomically(folder, |tmp| {
+    let files = RunFiles {
+        trace: true,
+        plots: figures,
+    };
+    match report::run_into(
+        folder,
+        &scenario,
+        &RunOptions::default(),
+        &mut [],
+        &provenance,
+        files,
+    ) {
+        Ok(_) => Ok(()),
+        Err(RunDirError::Build(e)) => report::write_atomically(folder, |tmp| {
             scenario.write_run_folder_files(tmp)?;
             let summary = serde_json::json!({"status": "failed", "error": e.to_string()});
             fs::write(tmp.join("summary.json"), format!("{summary:#}\n"))
         }),
+        Err(RunDirError::Interrupted(stop)) => Err(std::io::Error::other(stop.to_string())),
+        Err(RunDirError::Io(e)) => Err(e),
     }
 }
 
