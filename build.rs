@@ -11,6 +11,9 @@
 //!   without `.toml`. Generated here rather than with a crate such as
 //!   `include_dir` so that no dependency is added and a new file in any
 //!   subfolder is picked up (`rerun-if-changed` on the folder scans it).
+//! - `$OUT_DIR/builtin_meshes.rs`: one `(path, include_bytes!(..))` per
+//!   `assets/meshes/*`, the path relative to the crate root, for the
+//!   built-in scenarios' mesh surfaces.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -24,6 +27,7 @@ fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     provenance(&manifest_dir, &out_dir);
     builtin_scenarios(&manifest_dir, &out_dir);
+    builtin_meshes(&manifest_dir, &out_dir);
 }
 
 /// `git -C dir ARGS` with no inherited repository override; its trimmed
@@ -137,4 +141,30 @@ fn builtin_scenarios(manifest_dir: &Path, out_dir: &Path) {
     }
     code.push_str("]\n");
     std::fs::write(out_dir.join("builtin_scenarios.rs"), code).expect("write builtin_scenarios.rs");
+}
+
+fn builtin_meshes(manifest_dir: &Path, out_dir: &Path) {
+    let root = manifest_dir.join("assets/meshes");
+    watch(&root);
+    let mut found: Vec<PathBuf> = std::fs::read_dir(&root)
+        .map(|entries| {
+            entries
+                .flatten()
+                .map(|e| e.path())
+                .filter(|p| p.is_file())
+                .collect()
+        })
+        .unwrap_or_default();
+    found.sort();
+    let mut code = String::from("&[\n");
+    for path in &found {
+        let name = path.file_name().expect("a file").to_string_lossy();
+        let path = path.to_str().expect("mesh paths are UTF-8");
+        code.push_str(&format!(
+            "    ({:?}, include_bytes!({path:?})),\n",
+            format!("assets/meshes/{name}")
+        ));
+    }
+    code.push_str("]\n");
+    std::fs::write(out_dir.join("builtin_meshes.rs"), code).expect("write builtin_meshes.rs");
 }

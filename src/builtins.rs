@@ -23,6 +23,29 @@ pub const ARM_URDF: &str = include_str!("../assets/rpy6.urdf");
 /// Every built-in scenario as (name, TOML text), sorted by name.
 pub const SCENARIOS: &[(&str, &str)] = include!(concat!(env!("OUT_DIR"), "/builtin_scenarios.rs"));
 
+/// Every built-in mesh (`assets/meshes/*`) as (path relative to the crate
+/// root, bytes), sorted by path.
+pub const MESHES: &[(&str, &[u8])] = include!(concat!(env!("OUT_DIR"), "/builtin_meshes.rs"));
+
+/// The bytes of the built-in mesh a built-in scenario names as `file`
+/// (relative to its folder under `scenarios/`: leading `../` and `./` are
+/// dropped, so `../../assets/meshes/panel.stl` is `assets/meshes/panel.stl`).
+pub fn mesh_bytes(file: &str) -> Option<&'static [u8]> {
+    let mut rest = file;
+    while let Some(r) = rest.strip_prefix("../").or_else(|| rest.strip_prefix("./")) {
+        rest = r;
+    }
+    MESHES.iter().find(|(p, _)| *p == rest).map(|(_, b)| *b)
+}
+
+/// Whether `path` is a built-in scenario's ([`builtin_path`]).
+pub fn is_builtin_path(path: &Path) -> bool {
+    path.to_string_lossy().starts_with(BUILTIN_PREFIX)
+}
+
+/// What [`builtin_path`] puts before a built-in's name.
+const BUILTIN_PREFIX: &str = "built-in:";
+
 /// The built-in arm, parsed from [`ARM_URDF`].
 pub fn arm() -> Result<Arm, ModelError> {
     Arm::from_urdf_str(ARM_URDF)
@@ -54,7 +77,7 @@ pub fn description(text: &str) -> String {
 /// names no folder, so a relative `urdf` would resolve against the working
 /// directory; the built-ins name none and use the built-in arm.
 pub fn builtin_path(name: &str) -> PathBuf {
-    PathBuf::from(format!("built-in:{name}"))
+    PathBuf::from(format!("{BUILTIN_PREFIX}{name}"))
 }
 
 /// Parses and validates scenario TOML `text` as if read from `path`, named

@@ -105,20 +105,27 @@ pub fn skew(a: &Vec3) -> Mat3 {
 
 /// Rotation about world/body x by `angle` (rad).
 pub fn rot_x(angle: f64) -> Mat3 {
-    let (s, c) = angle.sin_cos();
-    Mat3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+    rot_axis(0, angle.sin_cos())
 }
 
 /// Rotation about y by `angle` (rad).
 pub fn rot_y(angle: f64) -> Mat3 {
-    let (s, c) = angle.sin_cos();
-    Mat3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+    rot_axis(1, angle.sin_cos())
 }
 
 /// Rotation about z by `angle` (rad).
 pub fn rot_z(angle: f64) -> Mat3 {
-    let (s, c) = angle.sin_cos();
-    Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+    rot_axis(2, angle.sin_cos())
+}
+
+/// Rotation about coordinate axis `axis` (0 = x, 1 = y, 2 = z) whose angle
+/// has sine and cosine `(s, c)`.
+fn rot_axis(axis: usize, (s, c): (f64, f64)) -> Mat3 {
+    match axis {
+        0 => Mat3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c),
+        1 => Mat3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
+        _ => Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
+    }
 }
 
 /// Rodrigues' formula: the rotation `exp([w]x)` for a rotation vector `w` (rad).
@@ -207,6 +214,30 @@ pub fn log_so3(r: &Mat3) -> Vec3 {
 /// Rotation from URDF roll-pitch-yaw (rad): `Rz(yaw) Ry(pitch) Rx(roll)`.
 pub fn rpy_to_rot(rpy: &Vec3) -> Mat3 {
     rot_z(rpy.z) * rot_y(rpy.y) * rot_x(rpy.x)
+}
+
+/// `(sin, cos)` of an angle in degrees, exact (0, +-1) at multiples of
+/// 90 deg, where `to_radians().sin_cos()` leaves ~6e-17 residues.
+pub fn sin_cos_deg(deg: f64) -> (f64, f64) {
+    let r = deg.rem_euclid(360.0);
+    if r % 90.0 == 0.0 {
+        match (r / 90.0) as u8 {
+            0 => (0.0, 1.0),
+            1 => (1.0, 0.0),
+            2 => (0.0, -1.0),
+            _ => (-1.0, 0.0),
+        }
+    } else {
+        deg.to_radians().sin_cos()
+    }
+}
+
+/// [`rpy_to_rot`] of angles in degrees, exact at multiples of 90 deg
+/// ([`sin_cos_deg`]).
+pub fn rpy_deg_to_rot(rpy_deg: &Vec3) -> Mat3 {
+    rot_axis(2, sin_cos_deg(rpy_deg.z))
+        * rot_axis(1, sin_cos_deg(rpy_deg.y))
+        * rot_axis(0, sin_cos_deg(rpy_deg.x))
 }
 
 /// Roll-pitch-yaw (rad) of a rotation, inverse of [`rpy_to_rot`], with

@@ -21,6 +21,12 @@ pub const MAX_INPUT_FILE_BYTES: u64 = 16 * 1024 * 1024;
 /// through a limited reader, so that a device (`/dev/zero`), a FIFO or a
 /// huge file is refused instead of read without end.
 pub fn read_limited(path: &std::path::Path) -> std::io::Result<String> {
+    String::from_utf8(read_limited_bytes(path)?)
+        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e.utf8_error()))
+}
+
+/// [`read_limited`] without the UTF-8 decoding (mesh files).
+pub fn read_limited_bytes(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
     use std::io::Read;
     let meta = std::fs::metadata(path)?;
     if !meta.is_file() {
@@ -28,16 +34,16 @@ pub fn read_limited(path: &std::path::Path) -> std::io::Result<String> {
             "not a regular file (a device, FIFO or folder is not read)",
         ));
     }
-    let mut text = String::new();
+    let mut bytes = Vec::new();
     std::fs::File::open(path)?
         .take(MAX_INPUT_FILE_BYTES + 1)
-        .read_to_string(&mut text)?;
-    if text.len() as u64 > MAX_INPUT_FILE_BYTES {
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_INPUT_FILE_BYTES {
         return Err(std::io::Error::other(format!(
             "larger than {MAX_INPUT_FILE_BYTES} bytes (16 MB)"
         )));
     }
-    Ok(text)
+    Ok(bytes)
 }
 
 /// Norm below which a direction (a normal, an axis) counts as zero.

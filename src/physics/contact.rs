@@ -97,8 +97,11 @@ impl ContactState {
 ///
 /// `x_wt` is the tool frame in world; `v_tool_w` (m/s) and `w_tool_w` (rad/s)
 /// are the tool origin's linear and angular velocity, world axes. Each pad
-/// point `p = X_WT p_T` moves at `v_tool + w x (p - p_tool)`; its force is
-/// the sum of [`point_force`] over the surfaces it is inside.
+/// point `p = X_WT p_T` moves at `v_tool + w x (p - p_tool)`. A point inside
+/// several surfaces takes the one it is deepest in (the first of equal
+/// depths): its force is [`point_force`] with that surface's material, so
+/// overlapping surfaces never press one point twice; the sensor sums the
+/// points.
 pub fn pad_contact(
     surfaces: &[Box<dyn Surface>],
     pad: &Pad,
@@ -114,18 +117,25 @@ pub fn pad_contact(
     let p_tool = x_wt.translation;
     let lever_w: [Vec3; N_PAD_POINTS] = std::array::from_fn(|k| x_wt.rotation * pad.points_tool[k]);
     let points_w: [Vec3; N_PAD_POINTS] = std::array::from_fn(|k| p_tool + lever_w[k]);
-    let mut in_contact = [false; N_PAD_POINTS];
+    // Each point's deepest contact and the surface it is in.
+    let mut deepest: [Option<(SurfaceContact, usize)>; N_PAD_POINTS] = [None; N_PAD_POINTS];
     let mut answers = [None; N_PAD_POINTS];
-    for surface in surfaces {
+    for (i, surface) in surfaces.iter().enumerate() {
         surface.query_many(&points_w, t, &mut answers);
-        let law = pad.point_law(surface.material());
-        for (k, answer) in answers.iter().enumerate() {
+        for (best, answer) in deepest.iter_mut().zip(answers.iter()) {
             let Some(contact) = answer else { continue };
-            in_contact[k] = true;
-            state.max_penetration_m = state.max_penetration_m.max(contact.depth_m);
-            let v_point = v_tool_w + w_tool_w.cross(&lever_w[k]);
-            state.point_forces_w[k] += point_force(&law, contact, &v_point);
+            if best.is_none_or(|(b, _)| contact.depth_m > b.depth_m) {
+                *best = Some((*contact, i));
+            }
         }
+    }
+    for (k, best) in deepest.iter().enumerate() {
+        let Some((contact, i)) = best else { continue };
+        state.n_contact += 1;
+        state.max_penetration_m = state.max_penetration_m.max(contact.depth_m);
+        let law = pad.point_law(surfaces[*i].material());
+        let v_point = v_tool_w + w_tool_w.cross(&lever_w[k]);
+        state.point_forces_w[k] = point_force(&law, contact, &v_point);
     }
     let mut force = Vec3::zeros();
     let mut moment = Vec3::zeros();
@@ -133,7 +143,6 @@ pub fn pad_contact(
         force += f;
         moment += r.cross(f);
     }
-    state.n_contact = in_contact.iter().filter(|&&c| c).count();
     state.wrench_world = Wrench {
         force: -force,
         moment: -moment,

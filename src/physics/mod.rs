@@ -8,11 +8,13 @@
 //! integrate ([`World::step`]). Physics never calls control.
 //!
 //! Dependencies inside: `material` <- `pad`, `surface` <- `wall`,
-//! `contact` <- `world`; no cycle.
+//! `placement` <- `primitive`, `mesh`; `contact` <- `world`; no cycle.
 
 pub mod contact;
 pub mod material;
+pub mod mesh;
 pub mod pad;
+pub mod placement;
 pub mod primitive;
 pub mod sensor;
 pub mod surface;
@@ -21,7 +23,9 @@ mod world;
 
 pub use contact::ContactState;
 pub use material::{ContactMaterial, FrictionParams, PointLaw};
+pub use mesh::{MeshData, MeshError, MeshSurface};
 pub use pad::{N_PAD_POINTS, Pad, pad_points_tool};
+pub use placement::Placement;
 pub use primitive::{PrimitiveShape, PrimitiveSurface, Side};
 pub use sensor::SensorParams;
 pub use surface::{SignedDistance, Surface, SurfaceContact};

@@ -13,11 +13,12 @@ use rapier3d_f64::parry::shape::{Ball, Capsule, Cuboid, Cylinder};
 use serde::{Deserialize, Serialize};
 
 use super::material::ContactMaterial;
+use super::placement::Placement;
 use super::surface::{SignedDistance, Surface};
 use super::wall::WallMotion;
 use super::{from_glam, to_glam};
 use crate::math::{Mat3, Pose, Vec3, rot_x};
-use crate::params::{ParamError, check_finite, check_positive, check_vector};
+use crate::params::{ParamError, check_positive};
 
 /// Distance (m) below which a point counts as on the surface, where the
 /// projection gives no direction and the normal is taken from the gradient
@@ -95,14 +96,9 @@ impl ParryShape {
 pub struct PrimitiveSurface {
     name: String,
     shape: ParryShape,
-    /// `X_WS` at rest (t = 0).
-    pose0: Pose,
     /// Rotation from parry's axes to S (parry's cylinder axis y to S's z).
     r_s_parry: Mat3,
-    side: Side,
-    motion: WallMotion,
-    /// Unit direction of the motion (world axes).
-    direction_w: Vec3,
+    placement: Placement,
     material: ContactMaterial,
 }
 
@@ -156,22 +152,12 @@ impl PrimitiveSurface {
                 Mat3::identity(),
             ),
         };
-        check_finite("motion.amplitude_m", motion.amplitude_m)?;
-        check_finite("motion.frequency_hz", motion.frequency_hz)?;
-        check_finite("motion.phase_rad", motion.phase_rad)?;
-        let direction_w = if motion.amplitude_m == 0.0 {
-            Vec3::zeros()
-        } else {
-            check_vector("motion.direction", direction_w, true)?.normalize()
-        };
+        let placement = Placement::new(pose0, side, motion, direction_w)?;
         Ok(Self {
             name: name.to_string(),
             shape,
-            pose0,
             r_s_parry,
-            side,
-            motion,
-            direction_w,
+            placement,
             material,
         })
     }
@@ -205,27 +191,12 @@ impl Surface for PrimitiveSurface {
     }
 
     fn signed_distance(&self, p_w: &Vec3, t: f64) -> SignedDistance {
-        let x_ws = self.pose(t);
-        let p_s = x_ws.rotation.transpose() * (p_w - x_ws.translation);
-        let (mut distance_m, mut n_s) = self.solid_distance(&p_s);
-        if self.side == Side::Inside {
-            distance_m = -distance_m;
-            n_s = -n_s;
-        }
-        let normal_w = x_ws.rotation * n_s;
-        SignedDistance {
-            distance_m,
-            closest_w: p_w - normal_w * distance_m,
-            normal_w,
-            velocity_w: self.direction_w * self.motion.rate_m_per_s(t),
-        }
+        self.placement
+            .signed_distance(p_w, t, |p_s| self.solid_distance(p_s))
     }
 
     fn pose(&self, t: f64) -> Pose {
-        Pose::new(
-            self.pose0.rotation,
-            self.pose0.translation + self.direction_w * self.motion.displacement_m(t),
-        )
+        self.placement.pose(t)
     }
 
     fn material(&self) -> &ContactMaterial {

@@ -82,8 +82,11 @@ pub struct WallParams {
     pub tilt_axis: [f64; 3],
     /// Tilt pivot (m, world); `None` tilts about `point_m`.
     pub tilt_pivot_m: Option<[f64; 3]>,
-    /// Motion along the (tilted) normal.
+    /// Motion along the (tilted) normal, or along `motion_direction_w`.
     pub motion: WallMotion,
+    /// Direction of the motion (world axes, after the tilt; normalised, must
+    /// not be zero); `None`: along the (tilted) outward normal.
+    pub motion_direction_w: Option<[f64; 3]>,
     /// Total normal stiffness K_w for the whole pad (N/m); per point `/ 35`.
     pub stiffness_n_per_m: f64,
     /// Total normal damping C_w for the whole pad (N s/m); per point `/ 35`.
@@ -103,6 +106,7 @@ impl Default for WallParams {
             tilt_axis: [1.0, 0.0, 0.0],
             tilt_pivot_m: None,
             motion: WallMotion::default(),
+            motion_direction_w: None,
             stiffness_n_per_m: DEFAULT_WALL_STIFFNESS_N_PER_M,
             damping_n_s_per_m: DEFAULT_WALL_DAMPING_N_S_PER_M,
             friction: FrictionParams::default(),
@@ -113,16 +117,25 @@ impl Default for WallParams {
 /// A validated wall, ready to be queried.
 #[derive(Debug, Clone)]
 pub struct Wall {
+    name: String,
     shape: HalfSpace,
     point0_w: Vec3,
     normal_w: Vec3,
     motion: WallMotion,
+    /// Unit direction of the motion (world axes).
+    direction_w: Vec3,
     material: ContactMaterial,
 }
 
 impl Wall {
-    /// Validates `params` and places the wall (tilt applied once here).
+    /// Validates `params` and places the wall (tilt applied once here),
+    /// named `wall`.
     pub fn new(params: &WallParams) -> Result<Self, ParamError> {
+        Self::named("wall", params)
+    }
+
+    /// [`Wall::new`] with the name `name`.
+    pub fn named(name: &str, params: &WallParams) -> Result<Self, ParamError> {
         let point = check_vector("wall.point_m", params.point_m, false)?;
         let normal = check_vector("wall.normal", params.normal, true)?.normalize();
         let tilt = check_finite("wall.tilt_rad", params.tilt_rad)?;
@@ -147,11 +160,17 @@ impl Wall {
             .validate()
             .map_err(|e| e.under("wall.friction"))?;
         let normal_w = rotation * normal;
+        let direction_w = match params.motion_direction_w {
+            Some(d) => check_vector("wall.motion.direction", d, true)?.normalize(),
+            None => normal_w,
+        };
         Ok(Self {
+            name: name.to_string(),
             shape: HalfSpace::new(to_glam(&normal_w)),
             point0_w: pivot + rotation * (point - pivot),
             normal_w,
             motion: params.motion,
+            direction_w,
             material: ContactMaterial {
                 stiffness_n_per_m: params.stiffness_n_per_m,
                 damping_n_s_per_m: params.damping_n_s_per_m,
@@ -168,12 +187,12 @@ impl Wall {
     /// The surface point `point_m` (after the tilt) at time `t` (s), moved by
     /// the wall's motion (m, world).
     pub fn surface_point_w(&self, t: f64) -> Vec3 {
-        self.point0_w + self.normal_w * self.motion.displacement_m(t)
+        self.point0_w + self.direction_w * self.motion.displacement_m(t)
     }
 
     /// The surface velocity (m/s, world), the same at every point.
     pub fn velocity_w(&self, t: f64) -> Vec3 {
-        self.normal_w * self.motion.rate_m_per_s(t)
+        self.direction_w * self.motion.rate_m_per_s(t)
     }
 
     /// Depth of `p_w` below the plane whose surface point is `s_w`.
@@ -188,7 +207,7 @@ impl Wall {
 
 impl Surface for Wall {
     fn name(&self) -> &str {
-        "wall"
+        &self.name
     }
 
     fn signed_distance(&self, p_w: &Vec3, t: f64) -> SignedDistance {

@@ -8,7 +8,7 @@ use crate::control::HybridParams;
 use crate::control::impedance::ImpedanceParams;
 use crate::control::posture::AxisMask;
 use crate::metrics::MetricsParams;
-use crate::physics::{ContactParams, FrictionParams, PhysicsParams, WallMotion, WallParams};
+use crate::physics::{ContactParams, FrictionParams, PhysicsParams, Side, WallMotion, WallParams};
 
 /// The task: `[task]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -44,6 +44,16 @@ pub struct TaskParams {
     /// nominal posture the pad's edge-first start on a 30 degree wall is not
     /// yet held by either configuration (docs/paper-config.md).
     pub rpy_ref_follows_wall: bool,
+    /// The surface to follow (`[[surface]]` name or `wall`): the reference
+    /// then follows `path_m` projected onto it, its y axis the inward normal
+    /// ([`crate::task::SurfacePath`]); omitted, the straight wipe from
+    /// `start_m` to `end_m`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub surface: Option<String>,
+    /// Waypoints of the followed path (m, world; at least 2, with
+    /// `surface`), traversed at constant speed over `duration_s`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub path_m: Vec<[f64; 3]>,
 }
 
 impl Default for TaskParams {
@@ -60,6 +70,8 @@ impl Default for TaskParams {
             start_seed_rad: [0.0, 0.2, -0.85, 0.0, -0.95, 0.0],
             rpy_ref_deg: [0.0; 3],
             rpy_ref_follows_wall: false,
+            surface: None,
+            path_m: Vec::new(),
         }
     }
 }
@@ -103,6 +115,118 @@ impl Default for WallFile {
     }
 }
 
+/// The shape of a `[[surface]]` entry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SurfaceShapeKind {
+    /// A half-space whose outward normal is the surface frame's +z, through its origin.
+    Plane,
+    /// A box with `half_extents_m` along the frame's axes.
+    Box,
+    /// A ball of `radius_m`.
+    Sphere,
+    /// A cylinder of `radius_m` and `half_height_m` along the frame's z.
+    Cylinder,
+    /// A capsule: the segment of half length `half_height_m` along z, swept by `radius_m`.
+    Capsule,
+    /// A triangle mesh read from `file` (STL or OBJ), vertices in the frame.
+    Mesh,
+}
+
+/// Motion of a `[[surface]]`: the wall's law
+/// `A (sin(2 pi f t + phi) - sin phi)` along `direction`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SurfaceMotionFile {
+    /// Signed amplitude A (m; default 0: static).
+    pub amplitude_m: f64,
+    /// Frequency f (Hz; default 0).
+    pub frequency_hz: f64,
+    /// Phase phi (rad; default 0).
+    pub phase_rad: f64,
+    /// Direction of the motion (world; normalised; default the surface
+    /// frame's +z after `rpy_deg`: a plane's outward normal).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub direction: Option<[f64; 3]>,
+}
+
+impl Default for SurfaceMotionFile {
+    fn default() -> Self {
+        Self {
+            amplitude_m: 0.0,
+            frequency_hz: 0.0,
+            phase_rad: 0.0,
+            direction: None,
+        }
+    }
+}
+
+impl SurfaceMotionFile {
+    /// The motion law without its direction.
+    pub fn law(&self) -> WallMotion {
+        WallMotion {
+            amplitude_m: self.amplitude_m,
+            frequency_hz: self.frequency_hz,
+            phase_rad: self.phase_rad,
+        }
+    }
+}
+
+/// One `[[surface]]` entry: a named surface the pad can touch. Errors name
+/// its keys as `surface[I].KEY`, I counted from 0 in file order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceFile {
+    /// Its name (messages, `task.surface`, the link check); unique.
+    pub name: String,
+    /// Its shape.
+    pub shape: SurfaceShapeKind,
+    /// Box half extents (m); only for `box`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub half_extents_m: Option<[f64; 3]>,
+    /// Radius (m); only for `sphere`, `cylinder`, `capsule`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius_m: Option<f64>,
+    /// Half height (m) along the frame's z; only for `cylinder`, `capsule`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub half_height_m: Option<f64>,
+    /// The mesh file (STL or OBJ), relative to the scenario file's folder;
+    /// only for `mesh`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// Origin of the surface frame S (m, world; default 0).
+    #[serde(default)]
+    pub position_m: [f64; 3],
+    /// Orientation of S: URDF roll, pitch, yaw about world x, y, z (deg,
+    /// `Rz(yaw) Ry(pitch) Rx(roll)`; default 0). Multiples of 90 deg are exact.
+    #[serde(default)]
+    pub rpy_deg: [f64; 3],
+    /// The side the pad touches (`outside`, default, or `inside`: a pipe, a
+    /// bowl); not for `plane`.
+    #[serde(default)]
+    pub side: Side,
+    /// Motion along a direction.
+    #[serde(default)]
+    pub motion: SurfaceMotionFile,
+    /// Total normal stiffness of the whole pad (N/m; default 1e5).
+    #[serde(default = "default_stiffness")]
+    pub stiffness_n_per_m: f64,
+    /// Total normal damping of the whole pad (N s/m; default 300).
+    #[serde(default = "default_damping")]
+    pub damping_n_s_per_m: f64,
+    /// Friction curve.
+    #[serde(default)]
+    pub friction: FrictionParams,
+}
+
+fn default_stiffness() -> f64 {
+    WallParams::default().stiffness_n_per_m
+}
+
+fn default_damping() -> f64 {
+    WallParams::default().damping_n_s_per_m
+}
+
 /// The scenario file as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
@@ -120,8 +244,13 @@ pub struct ScenarioFile {
     pub urdf: Option<String>,
     /// The task.
     pub task: TaskParams,
-    /// The wall.
-    pub wall: WallFile,
+    /// The wall: a plane named `wall` through the path's start. Omitted,
+    /// the default wall when there is no `[[surface]]`, no wall otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall: Option<WallFile>,
+    /// Further surfaces (`[[surface]]`), beside the wall if there is one.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub surface: Vec<SurfaceFile>,
     /// Physics integration.
     pub physics: PhysicsParams,
     /// Contact-wide settings: the penetration bound and the F/T sensor model

@@ -22,20 +22,22 @@
 
 pub mod file;
 pub mod overrides;
+pub mod surfaces;
 
 use std::path::{Path, PathBuf};
 
 use crate::control::impedance::ImpedanceParams;
 use crate::control::{ControllerSpec, HybridAxes};
 use crate::ik::{self, IkOptions};
-use crate::math::{Mat3, Pose, Vec3, exp_so3, rpy_to_rot};
+use crate::math::{Mat3, Pose, Vec3, exp_so3, rpy_deg_to_rot, rpy_to_rot};
 use crate::model::{Arm, JointVec};
 use crate::params::{ParamError, check_all_finite, check_nonneg, check_positive, check_vector};
 use crate::physics::{Surface, Wall, WallParams, pad_points_tool};
-use crate::task::StraightPath;
+use crate::task::{Projection, Reference, ScenarioReference, StraightPath, SurfacePath};
 
-pub use file::{ScenarioFile, TaskParams, WallFile};
+pub use file::{ScenarioFile, SurfaceFile, SurfaceShapeKind, TaskParams, WallFile};
 pub use overrides::{Override, OverrideError};
+pub use surfaces::{BuiltSurface, MeshFile};
 
 /// The file name of the URDF in a run folder, which its
 /// `scenario.resolved.toml` names.
@@ -96,8 +98,12 @@ pub struct Scenario {
     pub arm: Arm,
     /// The URDF text the arm was built from (the built-in's when `urdf` is omitted).
     pub urdf_text: String,
-    /// The wall as the physics builds it.
-    pub wall: WallParams,
+    /// The wall as the physics builds it, if the scenario has one.
+    pub wall: Option<WallParams>,
+    /// Every surface, built: the wall first (if any), then `[[surface]]` in order.
+    pub built_surfaces: Vec<BuiltSurface>,
+    /// The mesh files the surfaces were read from.
+    pub meshes: Vec<MeshFile>,
     /// The task frame `R_ref`: the flush posture (tool axes in world).
     pub task_rotation: Mat3,
     /// Joint angles at t = 0 (rad): IK of the start pose.
@@ -109,8 +115,7 @@ pub struct Scenario {
 /// The scenario's geometry once its numbers are checked.
 struct Geometry {
     start: Vec3,
-    end: Vec3,
-    wall: WallParams,
+    wall: Option<WallParams>,
     /// The wall's tilt rotation.
     tilt: Mat3,
     /// The untilted outward normal (unit).
@@ -157,7 +162,13 @@ impl Scenario {
         let bad = |e: ParamError| ScenarioError::param(path, e);
         let urdf = resolve_urdf(file.urdf.as_deref(), path);
         file.urdf.clone_from(&urdf);
+        if file.wall.is_none() && file.surface.is_empty() {
+            file.wall = Some(WallFile::default());
+        }
         let geometry = validate(&file).map_err(bad)?;
+        let (built_surfaces, meshes) =
+            surfaces::build(&file, geometry.wall.as_ref(), path).map_err(bad)?;
+        check_task_surface(&file.task, &built_surfaces).map_err(bad)?;
         let name = file.name.clone().unwrap_or(name);
         file.name = Some(name.clone());
         let urdf_text = match &urdf {
@@ -178,7 +189,8 @@ impl Scenario {
                 format!("a valid arm URDF ({e})"),
             ))
         })?;
-        let q0 = check_reachable(&file, &arm, &geometry).map_err(bad)?;
+        let reference = make_reference(&file.task, geometry.task_rotation, &built_surfaces);
+        let q0 = check_reachable(&file, &arm, &geometry, &reference).map_err(bad)?;
         let t = &file.task;
         Ok(Scenario {
             name,
@@ -190,29 +202,32 @@ impl Scenario {
             arm,
             urdf_text,
             wall: geometry.wall,
+            built_surfaces,
+            meshes,
             task_rotation: geometry.task_rotation,
             q0,
             file,
         })
     }
 
-    /// The task reference: the straight wipe of `[task]`.
-    pub fn reference(&self) -> StraightPath {
-        let task = &self.file.task;
-        StraightPath {
-            start_w: Vec3::from(task.start_m),
-            end_w: Vec3::from(task.end_m),
-            duration_s: task.duration_s,
-            rotation: self.task_rotation,
-            force_tool: Vec3::from(task.force_n),
-            moment_tool: Vec3::from(task.moment_n_m),
-            force_ramp_s: task.force_ramp_s,
-        }
+    /// The task reference: the straight wipe of `[task]`, or the path
+    /// following `task.surface`.
+    pub fn reference(&self) -> ScenarioReference {
+        make_reference(&self.file.task, self.task_rotation, &self.built_surfaces)
+    }
+
+    /// The `[wall]` table as resolved (the default when there is no wall).
+    pub fn wall_file(&self) -> WallFile {
+        self.file.wall.clone().unwrap_or_default()
     }
 
     /// The surfaces of the scenario, as the physics queries them.
     pub fn surfaces(&self) -> Result<Vec<Box<dyn Surface>>, ParamError> {
-        Ok(vec![Box::new(Wall::new(&self.wall)?)])
+        Ok(self
+            .built_surfaces
+            .iter()
+            .map(BuiltSurface::boxed)
+            .collect())
     }
 
     /// The controller of `[controller]` and `[impedance]`.
@@ -235,14 +250,23 @@ impl Scenario {
     pub fn run_folder_toml(&self) -> String {
         let mut file = self.file.clone();
         file.urdf = Some(RUN_URDF.to_string());
+        for m in &self.meshes {
+            let s = &mut file.surface[m.surface];
+            s.file = s.file.as_deref().map(|f| m.run_folder_name(f));
+        }
         toml::to_string_pretty(&file).unwrap_or_else(|e| format!("# cannot serialise: {e}\n"))
     }
 
     /// Writes the scenario's run-folder files into `dir`:
-    /// `scenario.resolved.toml` ([`Self::run_folder_toml`]) and the URDF it
-    /// ran with ([`RUN_URDF`]).
+    /// `scenario.resolved.toml` ([`Self::run_folder_toml`]), the URDF it
+    /// ran with ([`RUN_URDF`]) and its mesh files ([`MeshFile::run_folder_name`]).
     pub fn write_run_folder_files(&self, dir: &Path) -> std::io::Result<()> {
         std::fs::write(dir.join(RUN_URDF), &self.urdf_text)?;
+        for m in &self.meshes {
+            if let Some(f) = &self.file.surface[m.surface].file {
+                std::fs::write(dir.join(m.run_folder_name(f)), m.bytes.as_slice())?;
+            }
+        }
         std::fs::write(dir.join("scenario.resolved.toml"), self.run_folder_toml())
     }
 
@@ -347,6 +371,15 @@ fn check_lengths(
             }
             Ok(())
         }
+        // Arrays of tables (`[[surface]]`): each element as `key[i]`.
+        (toml::Value::Array(g), toml::Value::Array(p))
+            if g.len() == p.len() && g.iter().all(toml::Value::is_table) =>
+        {
+            for (i, (gv, pv)) in g.iter().zip(p).enumerate() {
+                check_lengths(&format!("{key}[{i}]"), gv, pv)?;
+            }
+            Ok(())
+        }
         (toml::Value::Array(g), toml::Value::Array(p)) if g.len() != p.len() => {
             let shown: String = given.to_string().chars().take(60).collect();
             Err((
@@ -431,7 +464,7 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     check_positive("task.duration_s", t.duration_s)?;
     check_nonneg("task.force_ramp_s", t.force_ramp_s)?;
     let start = check_vector("task.start_m", t.start_m, false)?;
-    let end = check_vector("task.end_m", t.end_m, false)?;
+    check_vector("task.end_m", t.end_m, false)?;
     check_vector("task.force_n", t.force_n, false)?;
     for (i, &f) in t.force_n.iter().enumerate() {
         if t.force_axes[i] && f < 0.0 {
@@ -486,8 +519,9 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     file.physics.validate()?;
     file.contact.validate()?;
 
-    // The wall through the path's start, tilted about an axis through it.
-    let w = &file.wall;
+    // The wall through the path's start, tilted about an axis through it
+    // (without `[wall]`, its default fixes the flush posture only).
+    let w = &file.wall.clone().unwrap_or_default();
     check_nonneg("wall.offset_m", w.offset_m)?;
     let normal = check_vector("wall.normal", w.normal, true)?.normalize();
     let tilt_axis = check_vector("wall.tilt_axis", w.tilt_axis, false)?;
@@ -541,15 +575,16 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
         tilt_axis: w.tilt_axis,
         tilt_pivot_m: Some((start + shift).into()),
         motion: w.motion,
+        motion_direction_w: None,
         stiffness_n_per_m: w.stiffness_n_per_m,
         damping_n_s_per_m: w.damping_n_s_per_m,
         friction: w.friction,
     };
     Wall::new(&wall)?;
+    let wall = file.wall.is_some().then_some(wall);
 
     Ok(Geometry {
         start,
-        end,
         wall,
         tilt,
         normal,
@@ -557,12 +592,95 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     })
 }
 
-/// IK along the whole path, warm-started along it, and of the wall's
-/// surface from the start; returns the start configuration q0 (rad).
+/// `task.surface` names a surface and `task.path_m` has at least two
+/// distinct consecutive finite waypoints, or neither is given.
+fn check_task_surface(t: &TaskParams, built: &[BuiltSurface]) -> Result<(), ParamError> {
+    let Some(name) = &t.surface else {
+        if !t.path_m.is_empty() {
+            return Err(ParamError::new(
+                "task.path_m",
+                format!("{:?}", t.path_m),
+                "omitted without task.surface (the straight wipe uses start_m and end_m)",
+            ));
+        }
+        return Ok(());
+    };
+    if surfaces::find(built, name).is_none() {
+        let names: Vec<&str> = built.iter().map(|s| s.surface().name()).collect();
+        return Err(ParamError::new(
+            "task.surface",
+            format!("{name:?}"),
+            format!("the name of a surface (here: {})", names.join(", ")),
+        ));
+    }
+    if t.path_m.len() < 2 {
+        return Err(ParamError::new(
+            "task.path_m",
+            format!("{:?}", t.path_m),
+            "at least two waypoints with task.surface",
+        ));
+    }
+    for (i, p) in t.path_m.iter().enumerate() {
+        let p = check_vector(&format!("task.path_m[{i}]"), *p, false)?;
+        if i > 0 && (p - Vec3::from(t.path_m[i - 1])).norm() < 1e-9 {
+            return Err(ParamError::new(
+                format!("task.path_m[{i}]"),
+                format!("{:?}", t.path_m[i]),
+                "distinct from the waypoint before it",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The physics surface as the task's [`Projection`].
+struct SurfaceProjection(Box<dyn Surface>);
+
+impl Projection for SurfaceProjection {
+    fn project(&self, p_w: &Vec3, t: f64) -> (Vec3, Vec3) {
+        let d = self.0.signed_distance(p_w, t);
+        (d.closest_w, d.normal_w)
+    }
+}
+
+/// The reference of a checked `[task]` ([`check_task_surface`]): the
+/// straight wipe with posture `task_rotation`, or the path projected onto
+/// `task.surface`, its frame turned by `task.rpy_ref_deg` in local axes.
+fn make_reference(
+    t: &TaskParams,
+    task_rotation: Mat3,
+    built: &[BuiltSurface],
+) -> ScenarioReference {
+    match t.surface.as_deref().and_then(|n| surfaces::find(built, n)) {
+        Some(surface) => ScenarioReference::Surface(SurfacePath {
+            surface: Box::new(SurfaceProjection(surface.boxed())),
+            waypoints_w: t.path_m.iter().map(|p| Vec3::from(*p)).collect(),
+            duration_s: t.duration_s,
+            rpy_local: rpy_deg_to_rot(&Vec3::from(t.rpy_ref_deg)),
+            force_tool: Vec3::from(t.force_n),
+            moment_tool: Vec3::from(t.moment_n_m),
+            force_ramp_s: t.force_ramp_s,
+        }),
+        None => ScenarioReference::Straight(StraightPath {
+            start_w: Vec3::from(t.start_m),
+            end_w: Vec3::from(t.end_m),
+            duration_s: t.duration_s,
+            rotation: task_rotation,
+            force_tool: Vec3::from(t.force_n),
+            moment_tool: Vec3::from(t.moment_n_m),
+            force_ramp_s: t.force_ramp_s,
+        }),
+    }
+}
+
+/// IK of the reference's pose along the whole run, warm-started along it,
+/// and of the wall's surface from the start; returns the start
+/// configuration q0 (rad).
 fn check_reachable(
     file: &ScenarioFile,
     arm: &Arm,
     g: &Geometry,
+    reference: &dyn Reference,
 ) -> Result<JointVec<6>, ParamError> {
     let t = &file.task;
     let method = file.controller.ik_method;
@@ -574,21 +692,28 @@ fn check_reachable(
             format!("reachable: the tool pose at t = {time} s is unreachable: {e}"),
         )
     };
+    let (start_key, path_key) = if t.surface.is_some() {
+        ("task.path_m", "task.path_m")
+    } else {
+        ("task.start_m", "task.end_m")
+    };
     let seed = JointVec::<6>::from(t.start_seed_rad);
-    let start_pose = Pose::new(g.task_rotation, g.start);
+    let start_pose = reference.at(0.0).pose;
     let q0 = ik::solve(arm, &start_pose, &seed, method, &options)
-        .map_err(|e| unreachable("task.start_m", 0.0, &g.start, &e))?
+        .map_err(|e| unreachable(start_key, 0.0, &start_pose.translation, &e))?
         .q;
     let mut q = q0;
     for k in 1..PATH_CHECK_SAMPLES {
-        let s = k as f64 / (PATH_CHECK_SAMPLES - 1) as f64;
-        let p = g.start + (g.end - g.start) * s;
-        q = ik::solve(arm, &Pose::new(g.task_rotation, p), &q, method, &options)
-            .map_err(|e| unreachable("task.end_m", s * t.duration_s, &p, &e))?
+        let time = t.duration_s * k as f64 / (PATH_CHECK_SAMPLES - 1) as f64;
+        let pose = reference.at(time).pose;
+        q = ik::solve(arm, &pose, &q, method, &options)
+            .map_err(|e| unreachable(path_key, time, &pose.translation, &e))?
             .q;
     }
     // The wall's surface must be within reach of the pad from the start.
-    let w = &file.wall;
+    let Some(w) = &file.wall else {
+        return Ok(q0);
+    };
     let contact_point = g.start - g.tilt * g.normal * w.offset_m;
     ik::solve(
         arm,

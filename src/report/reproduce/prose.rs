@@ -243,8 +243,8 @@ pub(super) fn readings(cases: &[Case], runs: &[RunRecord]) -> Vec<Reading> {
             file_of(stem).map(|s| {
                 format!(
                     "{stem}: {} deg about {:?}",
-                    num(s.file.wall.tilt_deg),
-                    s.file.wall.tilt_axis
+                    num(s.wall_file().tilt_deg),
+                    s.wall_file().tilt_axis
                 )
             })
         })
@@ -261,7 +261,7 @@ pub(super) fn readings(cases: &[Case], runs: &[RunRecord]) -> Vec<Reading> {
         .iter()
         .filter_map(|stem| {
             file_of(stem).map(|s| {
-                let m = s.file.wall.motion;
+                let m = s.wall_file().motion;
                 format!(
                     "{stem}: A = {} m, f = {} Hz, phi = {} rad",
                     num(m.amplitude_m),

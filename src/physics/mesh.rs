@@ -1,0 +1,320 @@
+//! A triangle-mesh surface (`shape = "mesh"`): parry's `TriMesh` with its
+//! BVH, placed, moving and sided like the primitives ([`super::placement`]).
+//!
+//! The sign comes from the mesh's orientation: parry's pseudo-normals
+//! (`TriMeshFlags::ORIENTED`; angle-weighted at vertices, averaged at edges,
+//! Baerentzen & Aanaes 2005) say whether a point lies behind the nearest
+//! feature, so a point is inside when it is behind its nearest feature's
+//! pseudo-normal. That is exact for a closed, consistently oriented mesh and
+//! one-sided for an open oriented sheet (a patch of wall).
+//!
+//! Queries are bounded: a point farther than [`QUERY_MAX_DISTANCE_M`] from
+//! the mesh's bounding box cannot touch it and is answered without the BVH;
+//! nearer points ask the BVH for the nearest triangle within
+//! [`QUERY_MAX_DISTANCE_M`] and only fall back to the unbounded projection
+//! when none is (a point deep inside a large closed mesh).
+
+use std::sync::Arc;
+
+use rapier3d_f64::parry::query::PointQueryWithLocation;
+use rapier3d_f64::parry::shape::{TriMesh, TriMeshFlags};
+
+use super::material::ContactMaterial;
+use super::placement::Placement;
+use super::surface::{SignedDistance, Surface, SurfaceContact};
+use super::{from_glam, to_glam};
+use crate::math::{Pose, Vec3};
+
+/// Most triangles a mesh may have: 1e6 triangles are ~100 MB of parry mesh
+/// and BVH, beyond any obstacle this simulator needs (the shipped panel has
+/// ~10k); the 16 MB input-file limit already caps a binary STL at ~335k.
+pub const MAX_MESH_TRIANGLES: usize = 1_000_000;
+
+/// A triangle whose area is below this fraction of the squared diagonal of
+/// the mesh's bounding box is degenerate (no reliable normal): 1e-12 is a
+/// 1 um^2 triangle on a 1 m mesh, far below any meaningful facet.
+pub const DEGENERATE_AREA_FRACTION: f64 = 1e-12;
+
+/// Distance (m) within which a point's nearest triangle is searched with
+/// the BVH before the unbounded search: 5 cm, five times the default 1 cm
+/// penetration bound, so every point in contact is answered by the bounded
+/// search.
+pub const QUERY_MAX_DISTANCE_M: f64 = 0.05;
+
+/// Distance (m) below which a point counts as on the mesh, where the
+/// projection gives no direction and the normal is the triangle's.
+const ON_SURFACE_M: f64 = 1e-12;
+
+/// Why a mesh was refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct MeshError(pub String);
+
+/// A validated triangle-mesh surface.
+#[derive(Clone)]
+pub struct MeshSurface {
+    name: String,
+    mesh: Arc<TriMesh>,
+    /// Bounding box of the mesh in its frame S (min, max corners, m).
+    aabb_s: (Vec3, Vec3),
+    placement: Placement,
+    material: ContactMaterial,
+}
+
+impl std::fmt::Debug for MeshSurface {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MeshSurface")
+            .field("name", &self.name)
+            .field("triangles", &self.mesh.num_triangles())
+            .field("placement", &self.placement)
+            .finish()
+    }
+}
+
+/// Triangle mesh data in the mesh's frame S: vertices (m) and triangles
+/// (counter-clockwise seen from outside).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshData {
+    /// Vertex positions (m, frame S).
+    pub vertices: Vec<Vec3>,
+    /// Vertex indices of each triangle.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl MeshData {
+    /// Reads an STL (binary or ASCII) or OBJ file's bytes with `mesh-loader`
+    /// (the format from `file_name`'s extension); every mesh of the file is
+    /// merged into one.
+    pub fn from_bytes(bytes: &[u8], file_name: &str) -> Result<Self, MeshError> {
+        let scene = mesh_loader::Loader::default()
+            .merge_meshes(true)
+            .load_from_slice(bytes, file_name)
+            .map_err(|e| MeshError(format!("cannot read the mesh: {e}")))?;
+        let mut data = MeshData {
+            vertices: Vec::new(),
+            triangles: Vec::new(),
+        };
+        for mesh in &scene.meshes {
+            let base = data.vertices.len() as u32;
+            data.vertices.extend(
+                mesh.vertices
+                    .iter()
+                    .map(|v| Vec3::new(v[0] as f64, v[1] as f64, v[2] as f64)),
+            );
+            data.triangles
+                .extend(mesh.faces.iter().map(|f| f.map(|i| i + base)));
+        }
+        Ok(data)
+    }
+}
+
+impl MeshSurface {
+    /// A mesh surface named `name` from `data` placed by `placement`.
+    ///
+    /// Refused: no triangle, more than [`MAX_MESH_TRIANGLES`], a non-finite
+    /// vertex or an index out of range, a degenerate triangle
+    /// ([`DEGENERATE_AREA_FRACTION`]), an edge used twice in the same
+    /// direction (inconsistent orientation or more than two triangles on it),
+    /// or a closed mesh whose triangles face inward (negative volume).
+    pub fn new(
+        name: &str,
+        data: &MeshData,
+        placement: Placement,
+        material: ContactMaterial,
+    ) -> Result<Self, MeshError> {
+        let n = data.triangles.len();
+        if n == 0 {
+            return Err(MeshError("the mesh has no triangle".into()));
+        }
+        if n > MAX_MESH_TRIANGLES {
+            return Err(MeshError(format!(
+                "the mesh has {n} triangles, more than {MAX_MESH_TRIANGLES}"
+            )));
+        }
+        if let Some(i) = data
+            .vertices
+            .iter()
+            .position(|v| !v.iter().all(|c| c.is_finite()))
+        {
+            return Err(MeshError(format!("vertex {i} is not finite")));
+        }
+        let nv = data.vertices.len() as u32;
+        if let Some(i) = data
+            .triangles
+            .iter()
+            .position(|t| t.iter().any(|&k| k >= nv))
+        {
+            return Err(MeshError(format!(
+                "triangle {i} names a vertex beyond the {nv} given"
+            )));
+        }
+        let vertices = data.vertices.iter().map(to_glam).collect();
+        let mesh = TriMesh::with_flags(
+            vertices,
+            data.triangles.clone(),
+            TriMeshFlags::MERGE_DUPLICATE_VERTICES,
+        )
+        .map_err(|e| MeshError(format!("parry refuses the mesh: {e}")))?;
+        let aabb = mesh.local_aabb();
+        let aabb_s = (from_glam(aabb.mins), from_glam(aabb.maxs));
+        let diagonal2 = (aabb_s.1 - aabb_s.0).norm_squared();
+        let corners = |t: &[u32; 3]| t.map(|k| from_glam(mesh.vertices()[k as usize]));
+        for (i, t) in mesh.indices().iter().enumerate() {
+            let [a, b, c] = corners(t);
+            let area = 0.5 * (b - a).cross(&(c - a)).norm();
+            if area <= DEGENERATE_AREA_FRACTION * diagonal2 {
+                return Err(MeshError(format!(
+                    "triangle {i} is degenerate (area {area:e} m^2)"
+                )));
+            }
+        }
+        let closed = check_orientation(mesh.indices())?;
+        if closed {
+            // Divergence theorem: the volume is sum a . (b x c) / 6, > 0 when
+            // the triangles are counter-clockwise seen from outside.
+            let volume: f64 = mesh
+                .indices()
+                .iter()
+                .map(|t| {
+                    let [a, b, c] = corners(t);
+                    a.dot(&b.cross(&c)) / 6.0
+                })
+                .sum();
+            if volume <= 0.0 {
+                return Err(MeshError(format!(
+                    "the closed mesh faces inward (volume {volume:e} m^3): its triangles must be counter-clockwise seen from outside"
+                )));
+            }
+        }
+        let mut mesh = mesh;
+        mesh.set_flags(TriMeshFlags::MERGE_DUPLICATE_VERTICES | TriMeshFlags::ORIENTED)
+            .map_err(|e| MeshError(format!("parry refuses the mesh's topology: {e}")))?;
+        Ok(Self {
+            name: name.to_string(),
+            mesh: Arc::new(mesh),
+            aabb_s,
+            placement,
+            material,
+        })
+    }
+
+    /// Number of triangles.
+    pub fn num_triangles(&self) -> usize {
+        self.mesh.num_triangles()
+    }
+
+    /// Distance (m) of `p_s` (frame S) from the mesh's bounding box, 0 inside it.
+    fn box_distance(&self, p_s: &Vec3) -> f64 {
+        let (lo, hi) = &self.aabb_s;
+        let gap = Vec3::from_fn(|i, _| (lo[i] - p_s[i]).max(p_s[i] - hi[i]).max(0.0));
+        gap.norm()
+    }
+
+    /// Signed distance of `p_s` (m, frame S) and the outward unit normal (S
+    /// axes), searching all distances.
+    fn solid_distance(&self, p_s: &Vec3) -> (f64, Vec3) {
+        self.bounded_distance(p_s, f64::MAX)
+            .unwrap_or((f64::INFINITY, Vec3::z()))
+    }
+
+    /// [`Self::solid_distance`] when the nearest triangle is within
+    /// `max_dist_m`, else `None`.
+    fn bounded_distance(&self, p_s: &Vec3, max_dist_m: f64) -> Option<(f64, Vec3)> {
+        let pt = to_glam(p_s);
+        let (proj, (tri, _)) = self
+            .mesh
+            .project_local_point_and_get_location_with_max_dist(pt, false, max_dist_m)?;
+        let d = p_s - from_glam(proj.point);
+        let dist = d.norm();
+        if dist > ON_SURFACE_M {
+            return Some(if proj.is_inside {
+                (-dist, -d / dist)
+            } else {
+                (dist, d / dist)
+            });
+        }
+        let n = self
+            .mesh
+            .triangle(tri)
+            .normal()
+            .map_or_else(Vec3::z, from_glam);
+        Some((0.0, n))
+    }
+}
+
+/// Checks every directed edge appears once (consistent orientation, at most
+/// two triangles per edge); returns whether the mesh is closed (every edge
+/// has its opposite).
+fn check_orientation(triangles: &[[u32; 3]]) -> Result<bool, MeshError> {
+    let mut edges = std::collections::HashMap::with_capacity(triangles.len() * 3);
+    for (i, t) in triangles.iter().enumerate() {
+        for k in 0..3 {
+            let e = (t[k], t[(k + 1) % 3]);
+            if let Some(j) = edges.insert(e, i) {
+                return Err(MeshError(format!(
+                    "triangles {j} and {i} run along the edge between vertices {} and {} in the same direction: the mesh is not consistently oriented (or more than two triangles share the edge)",
+                    e.0, e.1
+                )));
+            }
+        }
+    }
+    Ok(edges.keys().all(|&(a, b)| edges.contains_key(&(b, a))))
+}
+
+impl Surface for MeshSurface {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn signed_distance(&self, p_w: &Vec3, t: f64) -> SignedDistance {
+        self.placement
+            .signed_distance(p_w, t, |p_s| self.solid_distance(p_s))
+    }
+
+    fn query(&self, p_w: &Vec3, t: f64) -> Option<SurfaceContact> {
+        let mut out = [None];
+        self.query_many(std::slice::from_ref(p_w), t, &mut out);
+        out[0]
+    }
+
+    fn query_many(&self, points_w: &[Vec3], t: f64, out: &mut [Option<SurfaceContact>]) {
+        let inside_side = self.placement.side() == super::primitive::Side::Inside;
+        let x_ws = self.placement.pose(t);
+        let velocity_w = self.placement.velocity_w(t);
+        for (p_w, o) in points_w.iter().zip(out.iter_mut()) {
+            let p_s = x_ws.rotation.transpose() * (p_w - x_ws.translation);
+            // Outside the box by more than the bound: outside the solid, no
+            // contact (unless the solid is the complement).
+            let answer = if self.box_distance(&p_s) > QUERY_MAX_DISTANCE_M {
+                (!inside_side).then_some(None)
+            } else {
+                self.bounded_distance(&p_s, QUERY_MAX_DISTANCE_M).map(Some)
+            };
+            let (mut distance_m, mut n_s) = match answer {
+                Some(Some(d)) => d,
+                Some(None) => {
+                    *o = None;
+                    continue;
+                }
+                None => self.solid_distance(&p_s),
+            };
+            if inside_side {
+                distance_m = -distance_m;
+                n_s = -n_s;
+            }
+            *o = (distance_m < 0.0).then(|| SurfaceContact {
+                depth_m: -distance_m,
+                normal_w: x_ws.rotation * n_s,
+                velocity_w,
+            });
+        }
+    }
+
+    fn pose(&self, t: f64) -> Pose {
+        self.placement.pose(t)
+    }
+
+    fn material(&self) -> &ContactMaterial {
+        &self.material
+    }
+}
