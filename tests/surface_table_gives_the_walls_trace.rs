@@ -1,0 +1,79 @@
+//! `[wall]` is a shorthand for one `[[surface]]` plane named `wall`: the
+//! nominal tuned wipe written either way gives a byte-identical trace.csv
+//! (issue 10, section 1). The plane's `rpy_deg = [90, 0, 0]` turns its +z
+//! normal to world -y exactly (quarter turns are exact).
+
+use std::path::Path;
+use std::process::Command;
+
+/// A short run: 0.1 s of the wipe.
+const SHORT: [&str; 4] = [
+    "--set",
+    "task.duration_s=0.1",
+    "--set",
+    "task.end_m=[0.07, 0.37, 0.6]",
+];
+
+fn trace_of(dir: &Path, scenario: &Path) -> Vec<u8> {
+    let mut args = vec![
+        "run".to_string(),
+        scenario.display().to_string(),
+        "--out".into(),
+        "out".into(),
+        "--quiet".into(),
+        "--no-plots".into(),
+    ];
+    args.extend(SHORT.iter().map(|s| s.to_string()));
+    let out = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+        .current_dir(dir)
+        .args(&args)
+        .output()
+        .expect("dynimp runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::read(dir.join("out/trace.csv")).expect("a trace")
+}
+
+#[test]
+fn a_wall_and_the_same_plane_surface_give_identical_traces() {
+    let text = dynimp::builtins::scenario_text("tuned/wipe_dynamic").expect("built-in");
+    let wall_table = "[wall]\n# Default wall: 1e5 N/m in total (10 N -> 0.1 mm), 300 N s/m.";
+    assert!(
+        text.contains(wall_table),
+        "the built-in's [wall] table moved"
+    );
+    let as_surface = text.replace(
+        wall_table,
+        "[[surface]]\nname = \"wall\"\nshape = \"plane\"\nposition_m = [0.10, 0.37, 0.6]\nrpy_deg = [90.0, 0.0, 0.0]",
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    for (dir, body) in [(&a, text.to_string()), (&b, as_surface)] {
+        std::fs::create_dir_all(dir).unwrap();
+        std::fs::write(dir.join("s.toml"), body).unwrap();
+    }
+    let ta = trace_of(&a, &a.join("s.toml"));
+    let tb = trace_of(&b, &b.join("s.toml"));
+    assert!(ta.len() > 1000, "a real trace");
+    assert!(ta == tb, "the traces differ");
+}
+
+#[test]
+fn a_bad_surface_key_is_named_with_its_index() {
+    let text = dynimp::builtins::scenario_text("tuned/wipe_dynamic").expect("built-in");
+    let bad = format!(
+        "{text}\n[[surface]]\nname = \"ball\"\nshape = \"sphere\"\nradius_m = 0.1\nposition_m = [0.0, 1.0, 0.6]\n\n[[surface]]\nname = \"post\"\nshape = \"cylinder\"\nradius_m = -0.2\nhalf_height_m = 0.3\n"
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("bad.toml");
+    std::fs::write(&path, bad).unwrap();
+    let e = dynimp::scenario::Scenario::load(&path)
+        .unwrap_err()
+        .to_string();
+    assert!(!e.contains('\n'), "{e}");
+    assert!(e.contains("bad.toml"), "{e}");
+    assert!(e.contains("surface[1].radius_m = -0.2"), "{e}");
+}
