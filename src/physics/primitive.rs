@@ -173,12 +173,17 @@ impl PrimitiveSurface {
             let n = if inside { -d / dist } else { d / dist };
             return (if inside { -dist } else { dist }, self.r_s_parry * n);
         }
-        // On the surface: the gradient of the unsigned distance off it.
+        // On the surface: the gradient of the signed distance across it
+        // (the unsigned distance has a kink there, its central difference 0).
         let h = GRADIENT_STEP_M;
-        let unsigned = |q: Vec3| (q - self.shape.project(q).0).norm();
+        let signed = |q: Vec3| {
+            let (proj, inside) = self.shape.project(q);
+            let d = (q - proj).norm();
+            if inside { -d } else { d }
+        };
         let grad = Vec3::from_fn(|i, _| {
             let e = Vec3::ith(i, h);
-            unsigned(p + e) - unsigned(p - e)
+            signed(p + e) - signed(p - e)
         });
         let n = grad.try_normalize(0.0).unwrap_or_else(Vec3::z);
         (0.0, self.r_s_parry * n)
