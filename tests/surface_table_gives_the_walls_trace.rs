@@ -77,3 +77,26 @@ fn a_bad_surface_key_is_named_with_its_index() {
     assert!(e.contains("bad.toml"), "{e}");
     assert!(e.contains("surface[1].radius_m = -0.2"), "{e}");
 }
+
+/// Agreement of the two-triangle mesh wall with `[wall]` (N): the issue's
+/// 1e-6 N. The mesh's projection rounds differently from the half-space's
+/// dot product, by ~1e-17 m, i.e. ~1e-12 N per point at 1e5 N/m.
+const PLANE_AS_MESH_FY_TOL_N: f64 = 1e-6;
+
+#[test]
+fn the_plane_as_mesh_scenario_presses_like_the_tuned_wipe() {
+    let fy = |name: &str| -> Vec<f64> {
+        let s = dynimp::builtins::load_builtin(name).unwrap();
+        let out = dynimp::sim::run(&s, &dynimp::sim::RunOptions::default()).unwrap();
+        out.trace.column("Fy").expect("an Fy column")
+    };
+    let (a, b) = (fy("tuned/wipe_dynamic"), fy("surfaces/plane_as_mesh"));
+    assert_eq!(a.len(), b.len());
+    assert!(a.iter().any(|f| *f > 5.0), "the wipe presses");
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    assert!(worst <= PLANE_AS_MESH_FY_TOL_N, "Fy differs by {worst} N");
+}
