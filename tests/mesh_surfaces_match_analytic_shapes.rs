@@ -138,7 +138,7 @@ fn the_sphere_mesh_is_within_its_tessellation_error_of_the_ball() {
         let exact = (p - centre).norm() - r;
         let d = m.signed_distance(&p, 0.0).distance_m - exact;
         assert!(
-            d >= -ROUNDING_M && d <= bound + ROUNDING_M,
+            (-ROUNDING_M..=bound + ROUNDING_M).contains(&d),
             "{p:?}: {d} not in [0, {bound}]"
         );
     }

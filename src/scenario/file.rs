@@ -135,7 +135,7 @@ pub enum SurfaceShapeKind {
 
 /// Motion of a `[[surface]]`: the wall's law
 /// `A (sin(2 pi f t + phi) - sin phi)` along `direction`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SurfaceMotionFile {
     /// Signed amplitude A (m; default 0: static).
@@ -148,17 +148,6 @@ pub struct SurfaceMotionFile {
     /// frame's +z after `rpy_deg`: a plane's outward normal).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub direction: Option<[f64; 3]>,
-}
-
-impl Default for SurfaceMotionFile {
-    fn default() -> Self {
-        Self {
-            amplitude_m: 0.0,
-            frequency_hz: 0.0,
-            phase_rad: 0.0,
-            direction: None,
-        }
-    }
 }
 
 impl SurfaceMotionFile {
