@@ -40,7 +40,7 @@ fn run_file(file: ScenarioFile) -> RunSummary {
 #[test]
 fn a_two_centimetre_gap_is_closed_and_the_force_held() {
     let mut file = dynamic();
-    file.wall.as_mut().expect("a wall").offset_m = 0.02;
+    file.wall.get_or_insert_with(Default::default).offset_m = 0.02;
     let s = run_file(file);
     let first = s.first_contact_s.expect("the pad reaches the wall");
     assert!(first > 0.0);
@@ -56,7 +56,7 @@ fn a_two_centimetre_gap_is_closed_and_the_force_held() {
 #[test]
 fn no_force_reference_in_free_space_stays_put() {
     let mut file = dynamic();
-    file.wall.as_mut().expect("a wall").offset_m = 0.02;
+    file.wall.get_or_insert_with(Default::default).offset_m = 0.02;
     file.task.force_n = [0.0; 3];
     let s = run_file(file);
     assert_eq!(s.first_contact_s, None);

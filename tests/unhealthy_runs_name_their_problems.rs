@@ -37,7 +37,11 @@ fn the_nominal_wipe_is_healthy() {
 #[test]
 fn a_stiff_wall_loses_contact() {
     // 1e6 N/m, ten times the default: the pad bounces off.
-    let (kinds, h) = kinds_of(|f| f.wall.as_mut().expect("a wall").stiffness_n_per_m = 1e6);
+    let (kinds, h) = kinds_of(|f| {
+        f.wall
+            .get_or_insert_with(Default::default)
+            .stiffness_n_per_m = 1e6
+    });
     assert!(!h.ok);
     assert!(kinds.contains(&ProblemKind::ContactLost), "{h:?}");
     let p = &h.problems[0];
