@@ -75,7 +75,12 @@ fn parse_value(text: &str) -> Value {
 /// The table of every scenario key with its default (the schema a key is
 /// checked against).
 fn schema() -> Table {
-    Table::try_from(ScenarioFile::default()).expect("the default scenario serialises")
+    // With the default `[wall]`, which a file without `[[surface]]` gets.
+    let file = ScenarioFile {
+        wall: Some(Default::default()),
+        ..ScenarioFile::default()
+    };
+    Table::try_from(file).expect("the default scenario serialises")
 }
 
 /// Applies `overrides` in order to the scenario table `table`, creating
