@@ -117,7 +117,10 @@ fn stale_staging_of_this_host_is_removed_and_others_are_kept() {
 fn compare_records_a_run_failing_at_run_time() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("good.toml"), nominal_short()).unwrap();
-    let bad = format!("{}\n[contact]\nmax_penetration_m = 1e-5\n", nominal_short());
+    let bad = format!(
+        "{}\n[contact]\nmax_penetration_m = 1.05e-4\n",
+        nominal_short()
+    );
     std::fs::write(dir.path().join("bad.toml"), bad).unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_dynimp"))
         .current_dir(dir.path())

@@ -312,11 +312,24 @@ fn reproduce_figures_keep_text_off_the_data_and_runs_write_none() {
     let result = reproduce::reproduce(&cases, &options).unwrap();
     reproduce::write_reproduction(&dir, &result).unwrap();
     let svgs = check_folder(&dir);
-    assert!(svgs.len() >= 5 * cases.len(), "{svgs:?}");
-    // The figures are the cases' (`<case>/<figure>.svg`), none per run.
+    // The kinds the paper shows for each case (the nominal five, two for
+    // every other case), in both configurations.
+    let expected: usize = cases
+        .iter()
+        .map(|c| {
+            let mut kinds: Vec<_> = c.spec.figures.iter().map(|f| f.kind).collect();
+            kinds.dedup();
+            kinds.len()
+        })
+        .sum();
+    assert_eq!(svgs.len(), expected, "{svgs:?}");
+    // The figures are the cases' (`<case>/<figure>.svg`, the tuned
+    // configuration's under `tuned/`), none per run.
     for svg in &svgs {
-        let depth = svg.strip_prefix(&dir).unwrap().components().count();
-        assert_eq!(depth, 2, "{}", svg.display());
+        let rel = svg.strip_prefix(&dir).unwrap();
+        let depth = rel.components().count();
+        let case_depth = if rel.starts_with("tuned") { 3 } else { 2 };
+        assert_eq!(depth, case_depth, "{}", svg.display());
         assert!(svg.with_extension("png").exists(), "{}", svg.display());
     }
     let _ = std::fs::remove_dir_all(&dir);

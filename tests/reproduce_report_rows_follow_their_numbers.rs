@@ -248,15 +248,17 @@ fn the_report_holds_every_row_and_parses_back() {
 #[test]
 fn a_failing_run_is_reported_and_the_others_carry_on() {
     let mut cases = cases();
-    // The stiffer-wall case with a penetration bound the 10 N press exceeds
-    // (10 N on 1.05e5 N/m is 0.095 mm): its runs stop with a physics error.
+    // The stiffer-wall case with a penetration bound its pressed start
+    // (10 N on 1.05e5 N/m is 0.095 mm) leaves room for, but the wipe's start
+    // (Fy above 10.5 N within milliseconds) exceeds: its runs stop with a
+    // physics error at run time.
     let k = cases
         .iter()
         .position(|c| c.spec.stem == "stiffer_wall_5pct")
         .unwrap();
     let s = &cases[k].scenario;
     let mut file = s.file.clone();
-    file.contact.max_penetration_m = 1e-5;
+    file.contact.max_penetration_m = 1e-4;
     cases[k].scenario = Scenario::from_file(file, s.name.clone(), &s.path).unwrap();
     let options = ReproduceOptions {
         horizon_s: Some(0.06),

@@ -39,7 +39,11 @@ fn trace_of(dir: &Path, scenario: &Path) -> Vec<u8> {
 
 #[test]
 fn a_wall_and_the_same_plane_surface_give_identical_traces() {
-    let text = dynimp::builtins::scenario_text("tuned/wipe_dynamic").expect("built-in");
+    // Both from the touching start: the pressed start moves a [wall], never
+    // a [[surface]] (without a [wall] it is refused).
+    let text = dynimp::builtins::scenario_text("tuned/wipe_dynamic")
+        .expect("built-in")
+        .replace("[task]\n", "[task]\nstart = \"touching\"\n");
     let wall_table = "[wall]\n# Default wall: 1e5 N/m in total (10 N -> 0.1 mm), 300 N s/m.";
     assert!(
         text.contains(wall_table),
@@ -51,7 +55,7 @@ fn a_wall_and_the_same_plane_surface_give_identical_traces() {
     );
     let tmp = tempfile::tempdir().unwrap();
     let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
-    for (dir, body) in [(&a, text.to_string()), (&b, as_surface)] {
+    for (dir, body) in [(&a, text.clone()), (&b, as_surface)] {
         std::fs::create_dir_all(dir).unwrap();
         std::fs::write(dir.join("s.toml"), body).unwrap();
     }
@@ -85,8 +89,11 @@ const PLANE_AS_MESH_FY_TOL_N: f64 = 1e-6;
 
 #[test]
 fn the_plane_as_mesh_scenario_presses_like_the_tuned_wipe() {
+    // plane_as_mesh starts touching (no [wall] to press); so does its twin here.
     let fy = |name: &str| -> Vec<f64> {
-        let s = dynimp::builtins::load_builtin(name).unwrap();
+        let mut s = dynimp::builtins::load_builtin(name).unwrap();
+        s.file.task.start = dynimp::scenario::StartMode::Touching;
+        let s = dynimp::scenario::Scenario::from_file(s.file, s.name, &s.path).unwrap();
         let out = dynimp::sim::run(&s, &dynimp::sim::RunOptions::default()).unwrap();
         out.trace.column("Fy").expect("an Fy column")
     };

@@ -83,6 +83,13 @@ fn run_one_attempt(
     scenario: &Scenario,
     stop: Option<&AtomicBool>,
 ) -> Result<RunOutput, RunFailure> {
+    if stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed)) {
+        // Not started: not even built (a matched run would run its twin first).
+        return Err(RunFailure {
+            error: RunStop::Interrupted { t_s: 0.0, step: 0 },
+            partial: None,
+        });
+    }
     let options = RunOptions {
         stop,
         ..RunOptions::default()

@@ -324,10 +324,7 @@ impl Figure {
 /// Writes `figure` into `dir` as `NAME.svg` and `NAME.png` (the same
 /// document rasterised, at least [`super::raster::MIN_PNG_SIZE_PX`]).
 pub fn write_figure(figure: &Figure, dir: &Path, name: &str) -> std::io::Result<()> {
-    let svg = figure.to_svg();
-    let png = super::raster::svg_to_png(&svg).map_err(std::io::Error::other)?;
-    std::fs::write(dir.join(format!("{name}.svg")), svg)?;
-    std::fs::write(dir.join(format!("{name}.png")), png)
+    super::raster::write_svg_and_png(dir, name, &figure.to_svg())
 }
 
 enum LegendMark {

@@ -55,6 +55,14 @@ pub fn svg_to_png(svg: &str) -> Result<Vec<u8>, String> {
     pixmap.encode_png().map_err(|e| format!("figure PNG: {e}"))
 }
 
+/// Writes `svg` as `dir/NAME.svg` and its rendering as `dir/NAME.png`
+/// ([`svg_to_png`]): the one place a figure's two files are written.
+pub fn write_svg_and_png(dir: &std::path::Path, name: &str, svg: &str) -> std::io::Result<()> {
+    let png = svg_to_png(svg).map_err(std::io::Error::other)?;
+    std::fs::write(dir.join(format!("{name}.svg")), svg)?;
+    std::fs::write(dir.join(format!("{name}.png")), png)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

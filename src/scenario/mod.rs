@@ -530,6 +530,13 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     // The wall through the path's start, tilted about an axis through it
     // (without `[wall]`, its default fixes the flush posture only).
     let w = &file.wall.clone().unwrap_or_default();
+    if file.wall.is_none() && t.start == StartMode::Pressed {
+        return Err(ParamError::new(
+            "task.start",
+            "\"pressed\"",
+            "\"touching\" without a [wall]: the pressed start places the [wall] (a [[surface]] is not moved)",
+        ));
+    }
     check_nonneg("wall.offset_m", w.offset_m)?;
     let normal = check_vector("wall.normal", w.normal, true)?.normalize();
     let tilt_axis = check_vector("wall.tilt_axis", w.tilt_axis, false)?;

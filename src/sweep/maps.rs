@@ -214,10 +214,10 @@ fn heatmap(dims: &[Dimension], dy: usize, dx: usize, rows: &[Row], m: usize) -> 
     }
 }
 
-/// Writes a figure's files `dir/STEM.svg`. The one place a map is written:
-/// the PNG beside it joins here with the figures' PNG renderer.
+/// Writes a map's files `dir/STEM.svg` and `dir/STEM.png` (the figures'
+/// renderer, [`crate::report::raster`]). The one place a map is written.
 pub fn write_figure_files(dir: &Path, stem: &str, svg: &str) -> std::io::Result<()> {
-    std::fs::write(dir.join(format!("{stem}.svg")), svg)
+    crate::report::raster::write_svg_and_png(dir, stem, svg)
 }
 
 /// Writes every map of the study into `dir`.
