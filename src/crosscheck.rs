@@ -4,10 +4,12 @@
 //! Each check returns table rows `{check, measured, expected, tolerance,
 //! pass}` with `pass = |measured - expected| <= tolerance`. Where Rapier's
 //! integrator sets the error (its semi-implicit multibody step, its
-//! first-order time stepping) the rows assert the convergence ORDER in dt,
-//! not a number; the raw errors are reported beside them (tolerance
-//! infinite: "reported", not judged). No tolerance here was chosen after
-//! seeing a result.
+//! first-order time stepping) the rows assert the convergence ORDER in dt
+//! and, for the trajectory (b) and the energy (c), an error bound `C dt`
+//! with C computed from the motion's own speed and acceleration scales
+//! ([`trajectory_error_bound`], [`energy_drift_bound`]); the one-step
+//! accelerations at speed (a) are reported beside their order. No tolerance
+//! here was chosen after seeing a result.
 
 use crate::dynamics::{
     DynamicsError, JointState, forward_dynamics, gravity_torque, kinetic_energy, mass_matrix,
@@ -17,7 +19,6 @@ use crate::kinematics::{Jacobian, tool_jacobian_from};
 use crate::math::{SplitMix64, Vec3};
 use crate::model::{Arm, JointVec};
 use crate::params::{ParamError, check_positive};
-use crate::physics::contact::friction_coefficient;
 use crate::physics::pad_points_tool;
 use crate::physics::{
     ContactParams, PhysicsError, PhysicsParams, Surface, Wall, WallParams, World,
@@ -37,13 +38,21 @@ pub const FIRST_ORDER_TOL: f64 = 0.1;
 pub const TRAJECTORY_AMPLITUDE_RAD: f64 = 0.1;
 /// (b) the reference RK4 step is this many times shorter than the finer Rapier step.
 pub const REFERENCE_SUBSTEPS: usize = 10;
+/// (b, c) kappa (1/rad): the relative change of the mass matrix per radian,
+/// `||M^-1 dM/dq||`, taken as 1. Every entry of a serial arm's M is a sum of
+/// `m l l' cos(.)` terms (and constants), whose derivative in any joint angle
+/// is at most the term itself, so the sensitivity is of order one per
+/// radian. A scale estimate of the arm, not a measured error: the bounds it
+/// enters are order-of-magnitude bounds, stated as such.
+pub const INERTIA_SENSITIVITY_PER_RAD: f64 = 1.0;
 /// (d, e) pressing force (N).
 pub const PRESS_FORCE_N: f64 = 10.0;
 /// (d, e) tolerance on the sensor force at rest (N).
 pub const STATIC_FORCE_TOL_N: f64 = 1e-6;
 /// (d, e) "at rest": every joint rate below this (rad/s).
 pub const REST_SPEED_RAD_S: f64 = 1e-9;
-/// (d, e) give up settling after this long (s).
+/// (d, e) give up settling after this long (s); not at rest by then is a
+/// failing row.
 pub const MAX_SETTLE_S: f64 = 10.0;
 /// (e) wall tilt (rad): 30 degrees.
 pub const WALL_TILT_RAD: f64 = std::f64::consts::PI / 6.0;
@@ -294,6 +303,48 @@ fn one_step_accel(
     Ok((sim.v() - v) / dt)
 }
 
+/// (b) Bound (rad) on the max joint error of Rapier's trajectory at step
+/// `dt`, from the reference motion's scales: `v_max` its largest joint speed
+/// (rad/s, from rest), `a0_t` its initial joint acceleration times the run's
+/// length (rad/s) and `vv_a` the double time integral
+/// `int_0^T int_0^t |v|_inf |a|_inf ds dt` (rad^2/s). It is `C dt` with
+///
+/// `C = v_max + a0_t / 2 + 4 kappa vv_a`,
+///
+/// the sum of the three first-order errors of the step:
+/// - semi-implicit Euler advances q with the end-of-step rate, so q leads
+///   the exact motion by `(dt / 2) |v(t) - v(0)| <= dt v_max / 2`;
+/// - the torque is held over each step, so v lags by `(dt / 2) |a(t) - a(0)|`,
+///   which integrates to at most `dt (v_max + a0_t) / 2` in q;
+/// - the semi-implicit step adds `dt d(C(q, v) v)/dv` (at most
+///   `2 dt kappa |v| M`) to the inertia, an acceleration error up to
+///   `2 kappa dt |v| |a|`, which integrates twice to `2 kappa dt vv_a` in q;
+///   doubled for the growth of the error through the coupled dynamics.
+///
+/// kappa is INERTIA_SENSITIVITY_PER_RAD. An order-of-magnitude bound from
+/// the motion's scales (a reasonable C for the step, not a proof; the
+/// products of inf-norms make it loose by up to the ratio of the largest
+/// joint speed to the typical one): a measured error above it means
+/// Rapier's step is not the first-order method it is taken to be.
+pub fn trajectory_error_bound(dt: f64, v_max: f64, a0_t: f64, vv_a: f64) -> f64 {
+    dt * (v_max + a0_t / 2.0 + 4.0 * INERTIA_SENSITIVITY_PER_RAD * vv_a)
+}
+
+/// (c) Bound (1/s) on the least-squares slope of `E(t) - E(0)` over the
+/// peak kinetic energy, for Rapier's frictionless, torque-free arm at step
+/// `dt`: `4 kappa dt P`, with `P = int_0^T w(t) |a(t)|_inf KE(t) dt / KE_peak`
+/// (rad/s^2) and `w(t) = 6 t (T - t) / T^3` the least-squares slope's weight
+/// on `dE/dt` (a slope over uniform samples is `int w E' dt`, `int w = 1`).
+/// Semi-implicit Euler alone keeps the energy error bounded (no drift); the
+/// drift is the work of the term the semi-implicit step adds to the
+/// inertia, an acceleration error `da = -dt M^-1 D a` with
+/// `|D| <= 2 kappa |v| |M|`, whose power `v^T M da` is at most
+/// `4 kappa dt |a| KE`. kappa is INERTIA_SENSITIVITY_PER_RAD; an
+/// order-of-magnitude bound, like [`trajectory_error_bound`].
+pub fn energy_drift_bound(dt: f64, weighted_accel: f64) -> f64 {
+    4.0 * INERTIA_SENSITIVITY_PER_RAD * dt * weighted_accel
+}
+
 /// The torque profile of (b): gravity compensation plus a distinct sinusoid
 /// per joint, `tau_i = g_i(q) + M_ii(q0) (2 pi f_i)^2 A sin(2 pi f_i t + phi_i)`.
 struct TorqueProfile {
@@ -327,7 +378,8 @@ impl TorqueProfile {
 /// (b) A torque profile that moves every joint, run by Rapier at dt and
 /// dt/2 (the torque held over each step) and by the analytic model with RK4
 /// at dt/(2 REFERENCE_SUBSTEPS), for `duration_s` from rest at
-/// START_POSE_RAD. Reports the max joint error; asserts first order.
+/// START_POSE_RAD. Bounds the max joint error by [`trajectory_error_bound`]
+/// at both steps; asserts first order.
 pub fn trajectory(
     model: &Arm,
     params: &CrosscheckParams,
@@ -345,7 +397,12 @@ pub fn trajectory(
         v: JointVec::zeros(),
     };
     reference.push(state.q);
+    // The reference motion's scales for trajectory_error_bound: max joint
+    // speed (rad/s), initial acceleration (rad/s^2) and the double integral
+    // of |v| |a| (rad^2/s), the accelerations as means over each dt.
+    let (mut v_max, mut a0, mut v_a, mut vv_a) = (0.0f64, None, 0.0f64, 0.0f64);
     for k in 0..n {
+        let v_before = state.v;
         for s in 0..substeps {
             let t = k as f64 * params.dt + s as f64 * h;
             state = rk4_step(
@@ -359,7 +416,13 @@ pub fn trajectory(
             )?;
         }
         reference.push(state.q);
+        let a = (state.v - v_before).amax() / params.dt;
+        a0.get_or_insert(a);
+        v_max = v_max.max(state.v.amax());
+        v_a += state.v.amax() * a * params.dt;
+        vv_a += v_a * params.dt;
     }
+    let a0_t = a0.unwrap_or(0.0) * params.duration_s;
     let mut errors = [0.0f64; 2];
     for (level, err) in errors.iter_mut().enumerate() {
         let per_sample = 1 << level;
@@ -373,33 +436,36 @@ pub fn trajectory(
             *err = err.max((sim.q() - q_ref).amax());
         }
     }
-    Ok(vec![
-        CheckRow::reported(
-            format!(
-                "(b) trajectory over {} s: max joint error (rad) at dt = {:.1e} s",
-                params.duration_s, params.dt
-            ),
-            errors[0],
-        ),
-        CheckRow::reported(
-            format!(
-                "(b) trajectory: max joint error (rad) at dt = {:.1e} s",
-                params.dt / 2.0
-            ),
-            errors[1],
-        ),
-        CheckRow::new(
-            "(b) trajectory: order in dt of the joint error",
-            order(errors[0], errors[1], 2.0),
-            1.0,
-            FIRST_ORDER_TOL,
-        ),
-    ])
+    let mut rows: Vec<CheckRow> = errors
+        .iter()
+        .enumerate()
+        .map(|(level, &err)| {
+            let dt = params.dt / (1 << level) as f64;
+            CheckRow::new(
+                format!(
+                    "(b) trajectory over {} s: max joint error (rad) at dt = {dt:.1e} s, bound C dt (C = {:.1} rad/s)",
+                    params.duration_s,
+                    trajectory_error_bound(1.0, v_max, a0_t, vv_a)
+                ),
+                err,
+                0.0,
+                trajectory_error_bound(dt, v_max, a0_t, vv_a),
+            )
+        })
+        .collect();
+    rows.push(CheckRow::new(
+        "(b) trajectory: order in dt of the joint error",
+        order(errors[0], errors[1], 2.0),
+        1.0,
+        FIRST_ORDER_TOL,
+    ));
+    Ok(rows)
 }
 
 /// (c) No friction, no torque, from rest at START_POSE_RAD: the energy
 /// drift per second relative to the peak kinetic energy (least-squares slope
-/// of `E(t) - E(0)` over `duration_s`), at dt and dt/2; asserts first order.
+/// of `E(t) - E(0)` over `duration_s`), at dt and dt/2, bounded by
+/// [`energy_drift_bound`]; asserts first order.
 pub fn energy(model: &Arm, params: &CrosscheckParams) -> Result<Vec<CheckRow>, CrosscheckError> {
     check_params(params)?;
     let mut frictionless = model.clone();
@@ -409,7 +475,10 @@ pub fn energy(model: &Arm, params: &CrosscheckParams) -> Result<Vec<CheckRow>, C
     }
     let q0 = JointVec::<6>::from(START_POSE_RAD);
     let mut drift = [0.0f64; 2];
-    for (level, d) in drift.iter_mut().enumerate() {
+    // The motion's slope-weighted |a| KE / KE_peak (rad/s^2) per level, for
+    // energy_drift_bound.
+    let mut weighted_accel = [0.0f64; 2];
+    for (level, (d, weighted)) in drift.iter_mut().zip(weighted_accel.iter_mut()).enumerate() {
         let dt = params.dt / (1 << level) as f64;
         let n = (params.duration_s / dt).round() as usize;
         let mut sim = new_sim(&frictionless, &q0, &JointVec::zeros(), dt, vec![])?;
@@ -419,41 +488,48 @@ pub fn energy(model: &Arm, params: &CrosscheckParams) -> Result<Vec<CheckRow>, C
         };
         let e0 = energy(&sim);
         let (mut st, mut se, mut stt, mut ste, mut peak) = (0.0, 0.0, 0.0, 0.0, 0.0f64);
+        let t_end = n as f64 * dt;
+        let mut power = 0.0;
         for _ in 0..n {
+            let v_before = sim.v();
             sim.step(&JointVec::zeros())?;
+            let a = (sim.v() - v_before).amax() / dt;
+            let ke = kinetic_energy(&frictionless, &sim.q(), &sim.v());
+            let t = sim.time();
+            power += 6.0 * t * (t_end - t) / t_end.powi(3) * a * ke * dt;
             let (t, e) = (sim.time(), energy(&sim) - e0);
             st += t;
             se += e;
             stt += t * t;
             ste += t * e;
-            peak = peak.max(kinetic_energy(&frictionless, &sim.q(), &sim.v()));
+            peak = peak.max(ke);
         }
+        *weighted = power / peak;
         let nf = n as f64;
         let slope = (nf * ste - st * se) / (nf * stt - st * st);
         *d = slope / peak;
     }
-    Ok(vec![
-        CheckRow::reported(
-            format!(
-                "(c) energy drift per second / peak kinetic energy at dt = {:.1e} s",
-                params.dt
-            ),
-            drift[0],
-        ),
-        CheckRow::reported(
-            format!(
-                "(c) energy drift per second / peak kinetic energy at dt = {:.1e} s",
-                params.dt / 2.0
-            ),
-            drift[1],
-        ),
-        CheckRow::new(
-            "(c) energy: order in dt of the drift",
-            order(drift[0], drift[1], 2.0),
-            1.0,
-            FIRST_ORDER_TOL,
-        ),
-    ])
+    let mut rows: Vec<CheckRow> = (0..2)
+        .map(|level| {
+            let dt = params.dt / (1 << level) as f64;
+            CheckRow::new(
+                format!(
+                    "(c) energy drift per second / peak kinetic energy (1/s) at dt = {dt:.1e} s, bound C dt (C = {:.1} /s^2)",
+                    energy_drift_bound(1.0, weighted_accel[level])
+                ),
+                drift[level],
+                0.0,
+                energy_drift_bound(dt, weighted_accel[level]),
+            )
+        })
+        .collect();
+    rows.push(CheckRow::new(
+        "(c) energy: order in dt of the drift",
+        order(drift[0], drift[1], 2.0),
+        1.0,
+        FIRST_ORDER_TOL,
+    ));
+    Ok(rows)
 }
 
 /// The linear rows of the tool Jacobian, transposed: `J_v^T` (6 x 3).
@@ -474,8 +550,9 @@ fn flush_wall(model: &Arm, q: &JointVec<6>, depth: f64) -> WallParams {
 }
 
 /// Presses the pad into the wall with `tau = g(q) + J_v^T F`, F =
-/// PRESS_FORCE_N along minus the wall's normal, until at rest. Returns the
-/// rows for the sensor force and the number of points in contact.
+/// PRESS_FORCE_N along minus the wall's normal, until at rest or
+/// MAX_SETTLE_S. Returns the rows for coming to rest (a time-out fails),
+/// the sensor force and the number of points in contact.
 fn settle_press(
     model: &Arm,
     q0: &JointVec<6>,
@@ -487,19 +564,29 @@ fn settle_press(
     let press_w = -wall.normal_w() * PRESS_FORCE_N;
     let mut sim = new_sim(model, q0, &JointVec::zeros(), dt, vec![Box::new(wall)])?;
     let max_steps = (MAX_SETTLE_S / dt).round() as u64;
-    loop {
+    let at_rest = loop {
         let j = tool_jacobian_from(sim.poses());
         let tau = gravity_torque(model, &sim.q(), &gravity_w()) + force_to_torque(&j, &press_w);
         sim.step(&tau)?;
-        let at_rest = sim.v().amax() < REST_SPEED_RAD_S && sim.contact().n_contact > 0;
-        if at_rest || sim.step_count() >= max_steps {
-            break;
+        if sim.v().amax() < REST_SPEED_RAD_S && sim.contact().n_contact > 0 {
+            break true;
         }
-    }
+        if sim.step_count() >= max_steps {
+            break false;
+        }
+    };
     let reading = sim.sensor_reading();
     let expected = Vec3::new(0.0, PRESS_FORCE_N, 0.0);
+    let rest = if at_rest {
+        format!(
+            "{label}: at rest at t = {:.4} s (1), not timed out",
+            sim.time()
+        )
+    } else {
+        format!("{label}: NOT at rest, timed out after {MAX_SETTLE_S} s (0)")
+    };
     Ok(vec![
-        CheckRow::reported(format!("{label}: time to rest (s)"), sim.time()),
+        CheckRow::new(rest, f64::from(u8::from(at_rest)), 1.0, 0.0),
         CheckRow::new(
             format!("{label}: |sensor force - 10 N tool +y| (N) at rest"),
             (reading.force - expected).norm(),
@@ -574,7 +661,8 @@ fn joint_rates_for(
 /// (f) The pad pressed 0.1 mm (10 N) and sliding along tool x at each of
 /// SLIDING_SPEEDS_M_PER_S (joint rates from the inverse tool Jacobian): the
 /// surface's tangential force on the pad must be `mu(v) N` against the
-/// motion, to SLIDING_REL_TOL.
+/// motion, to SLIDING_REL_TOL, with mu(v) the documented law written out in
+/// the check (not the code under test).
 pub fn sliding_friction(
     model: &Arm,
     params: &CrosscheckParams,
@@ -592,7 +680,16 @@ pub fn sliding_friction(
         // The surface's force on the pad is minus the sensor's.
         let on_pad = -sim.contact().wrench_world.force;
         let tangential = on_pad - x_wt.rotation.column(1) * on_pad.dot(&x_wt.rotation.column(1));
-        let expected = -along * (friction_coefficient(&wall.friction, speed) * normal_force_n);
+        // The documented law (docs/paper-readings.md, 'Friction curve'),
+        // written out here: mu(v) = min(mu1 v / v_dry, mu2 + (mu1 - mu2)
+        // exp(-decay (v - v_dry))) + mu3 v.
+        let f = &wall.friction;
+        let mu_ramp = f.mu_static * speed / f.v_dry_m_per_s;
+        let mu_stribeck = f.mu_kinetic
+            + (f.mu_static - f.mu_kinetic)
+                * (-f.stribeck_decay_s_per_m * (speed - f.v_dry_m_per_s)).exp();
+        let mu = mu_ramp.min(mu_stribeck) + f.mu_viscous_s_per_m * speed;
+        let expected = -along * (mu * normal_force_n);
         worst = worst.max((tangential - expected).norm() / expected.norm());
     }
     Ok(vec![CheckRow::new(
