@@ -138,12 +138,49 @@ fn random_poses_round_trip_warm_and_cold_for_both_methods() {
     );
 }
 
+/// Spectral radius of the plain alternation's linearisation at the true
+/// joints `q`: `G = O_y^-1 O_x P_x^-1 P_y`, with `J = [P_x P_y; O_x O_y]`
+/// the tool Jacobian (rows position / orientation, columns q1..q3 /
+/// q4..q6). Derived here, not taken from the solver: a wrist error `dy`
+/// makes Process 1 move the arm by `dx = -P_x^-1 P_y dy` (position held),
+/// then Process 2 moves the wrist to `dy' = -O_y^-1 O_x dx` (orientation
+/// held), so one W_p = 1 alternation maps `dy` to `G dy`. `None` where a
+/// block is singular.
+fn alternation_spectral_radius(model: &Arm, q: &JointVec<6>) -> Option<f64> {
+    let j = tool_jacobian(model, q);
+    let p_x = j.fixed_view::<3, 3>(0, 0).into_owned();
+    let p_y = j.fixed_view::<3, 3>(0, 3).into_owned();
+    let o_x = j.fixed_view::<3, 3>(3, 0).into_owned();
+    let o_y = j.fixed_view::<3, 3>(3, 3).into_owned();
+    let g = o_y.try_inverse()? * o_x * p_x.try_inverse()? * p_y;
+    g.complex_eigenvalues()
+        .iter()
+        .map(|z| z.norm())
+        .reduce(f64::max)
+}
+
+/// A fixed-point iteration contracts near its fixed point when the spectral
+/// radius of its linearisation is below 1 (Ostrowski's theorem); samples
+/// with a radius below this (well inside 1, so that the 0.05 rad warm start
+/// lies in the linear regime) must converge.
+const CONTRACTING_RADIUS: f64 = 0.5;
+/// Above 1 the true joints are a repelling fixed point: a warm start near
+/// them is pushed away, so the alternation does not return them. Samples
+/// with a radius above this (well outside 1) must not come back to within
+/// SAME_JOINTS_RAD of the true joints.
+const REPELLING_RADIUS: f64 = 2.0;
+/// Two joint vectors closer than this (rad, per joint) are the same solution.
+const SAME_JOINTS_RAD: f64 = 1e-6;
+
 #[test]
-fn the_papers_plain_alternation_is_reported_alongside() {
+fn the_papers_plain_alternation_converges_exactly_where_it_contracts() {
     // The literal alternation of paper Section 2.2 (docs/paper-readings.md,
-    // 'Inverse kinematics'; no Newton correction, no
-    // DLS steps, no restarts, no fallback): printed for the record, and any
-    // solution it returns must still be exact.
+    // 'Inverse kinematics'; no Newton correction, no DLS steps, no restarts,
+    // no fallback). The docs explain its failures by the spectral radius of
+    // G: where it is well below 1 the warm-started alternation must
+    // converge, where it is well above 1 it must not return the true joints.
+    // Any solution it returns must be exact (`Tally::record`). W_p = 0.5 is
+    // printed alongside for the record (its map is not G).
     let model = arm();
     let (lower, upper) = (model.lower_limits(), model.upper_limits());
     let mut rng = SplitMix64::new(2027);
@@ -161,6 +198,8 @@ fn the_papers_plain_alternation_is_reported_alongside() {
             ..plain
         };
         let mut warm = Tally::default();
+        let (mut contracting, mut contracting_ok) = (0usize, 0usize);
+        let (mut repelling, mut repelling_back) = (0usize, 0usize);
         for _ in 0..samples {
             let q = JointVec::<6>::from_fn(|i, _| rng.range(lower[i], upper[i]));
             let seed = q.map(|v| v + rng.range(-WARM_OFFSET_RAD, WARM_OFFSET_RAD));
@@ -168,8 +207,36 @@ fn the_papers_plain_alternation_is_reported_alongside() {
             let target = tool_pose(&model, &q);
             let result = solve(&model, &target, &seed, IkMethod::Search, &options)
                 .map_err(|e| e.to_string());
+            let back = result
+                .as_ref()
+                .is_ok_and(|s| (s.q - q).amax() < SAME_JOINTS_RAD);
+            let converged = result.is_ok();
             warm.record(&model, &target, result, IkMethod::Search);
+            let Some(rho) = alternation_spectral_radius(&model, &q) else {
+                continue;
+            };
+            if rho < CONTRACTING_RADIUS {
+                contracting += 1;
+                contracting_ok += usize::from(converged);
+            } else if rho > REPELLING_RADIUS {
+                repelling += 1;
+                repelling_back += usize::from(back);
+            }
         }
         warm.report(&format!("plain alternation W_p = {weight}, warm"), samples);
+        println!(
+            "  radius < {CONTRACTING_RADIUS}: {contracting_ok}/{contracting} converge; radius > {REPELLING_RADIUS}: {repelling_back}/{repelling} return the true joints"
+        );
+        if weight == 1.0 {
+            assert!(contracting > 0 && repelling > 0, "both regimes sampled");
+            assert_eq!(
+                contracting_ok, contracting,
+                "the alternation failed where it contracts"
+            );
+            assert_eq!(
+                repelling_back, 0,
+                "the alternation returned a repelling fixed point"
+            );
+        }
     }
 }
