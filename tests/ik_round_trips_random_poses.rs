@@ -9,7 +9,8 @@
 //! close to a singularity for a 1e-9 round trip to be meaningful and is
 //! excluded; the count is printed (run with `--nocapture`).
 //!
-//! The statistics (success rates, iteration counts) print with
+//! The success rates of both methods are asserted (each bound's reason at
+//! its constant); the statistics (rates, iteration counts) print with
 //! `cargo test --release --test ik_round_trips_random_poses -- --nocapture`.
 
 use dynimp::ik::{IkMethod, IkOptions, IkSolution, solve};
@@ -31,6 +32,19 @@ const SINGULAR_MANIPULABILITY: f64 = 1e-6;
 /// Required success rates of the paper's method.
 const SEARCH_WARM_RATE: f64 = 1.0;
 const SEARCH_COLD_RATE: f64 = 0.99;
+/// Required warm success rate of DLS: every sample. Damped least squares is
+/// a damped Gauss-Newton iteration, which converges locally wherever the
+/// Jacobian is regular at the solution (the excluded samples are the
+/// near-singular ones); a start 0.05 rad per joint away is taken to lie in
+/// that basin. The basin's radius is not derived here, so the rate rests
+/// on that (loosely justified) assumption, the same as SEARCH_WARM_RATE's.
+const DLS_WARM_RATE: f64 = 1.0;
+/// Required cold success rate of DLS (from the zero pose). A local method
+/// has no first-principles success rate from a far seed; this is a
+/// requirement, not a derivation: DLS is the fallback of the paper's
+/// method (`fallback_to_dls`), so it must reach what that method must reach
+/// cold, SEARCH_COLD_RATE.
+const DLS_COLD_RATE: f64 = SEARCH_COLD_RATE;
 
 fn arm() -> Arm {
     Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap()
@@ -126,8 +140,10 @@ fn random_poses_round_trip_warm_and_cold_for_both_methods() {
     );
     let search_warm = warm[0].report("search warm", kept);
     let search_cold = cold[0].report("search cold", kept);
-    warm[1].report("dls warm", kept);
-    cold[1].report("dls cold", kept);
+    let dls_warm = warm[1].report("dls warm", kept);
+    let dls_cold = cold[1].report("dls cold", kept);
+    assert!(dls_warm >= DLS_WARM_RATE, "dls warm success {dls_warm}");
+    assert!(dls_cold >= DLS_COLD_RATE, "dls cold success {dls_cold}");
     assert!(
         search_warm >= SEARCH_WARM_RATE,
         "search warm success {search_warm}"

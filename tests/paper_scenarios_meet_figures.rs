@@ -1,26 +1,48 @@
-//! Each of the paper's scenarios runs to its end and meets the paper's own
-//! figures (paper Section 6; docs/paper-readings.md, 'Paper results table')
-//! where this project reaches them. Where it does not, the bound is the figure
-//! this project reaches (with a stated margin) and the constant's doc says so:
-//! those are the honest "not met" rows, reported with numbers in the README's
-//! results table. These are the tuned configuration's files
-//! (`scenarios/tuned/`, docs/paper-config.md): the paper configuration aims
-//! at reproducing the figures, not at beating them.
+//! Each of the paper's scenarios runs to its end and is held to the paper's
+//! own figures (paper Section 6; docs/paper-readings.md, 'Paper results
+//! table') or to a bound derived from the geometry, never to a number this
+//! project reached. Where the paper says "excluding spikes" (the 30-degree
+//! wall) the statistic is the project's documented spike rule
+//! (`report::reproduce::spikes`) over the whole run; elsewhere it is the max
+//! |error| after the transient window. A figure the run does not meet is
+//! printed as a measurement beside the others, marked NOT MET at its line,
+//! not asserted (`dynimp reproduce` rates the same rows). These are the
+//! tuned configuration's files (`scenarios/tuned/`, docs/paper-config.md).
+//! The measurements print with `-- --nocapture`.
 
 use std::path::Path;
 
+use dynimp::report::reproduce::spikes::excluding_spikes;
 use dynimp::scenario::Scenario;
-use dynimp::sim::{RunOptions, RunSummary, run};
+use dynimp::sim::{RunOptions, RunOutput, RunSummary, run};
 
-fn run_scenario(file: &str) -> RunSummary {
+fn run_scenario(file: &str) -> RunOutput {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("scenarios")
         .join("tuned")
         .join(file);
     let scenario = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
-    run(&scenario, &RunOptions::default())
-        .unwrap_or_else(|e| panic!("{file}: {e}"))
-        .summary
+    run(&scenario, &RunOptions::default()).unwrap_or_else(|e| panic!("{file}: {e}"))
+}
+
+/// max |error| of a trace channel over the whole run, excluding spikes by
+/// the documented rule (the channel's unit).
+fn spike_free_max(out: &RunOutput, channel: &str) -> f64 {
+    let t = out.trace.column("t").unwrap();
+    let v = out.trace.column(channel).unwrap();
+    let r = out.trace.column(&format!("{channel}_ref")).unwrap();
+    let e: Vec<f64> = v.iter().zip(&r).map(|(v, r)| v - r).collect();
+    excluding_spikes(&t, &e).unwrap().max_abs
+}
+
+/// Prints a measurement against its bound; returns whether it is met.
+fn measured(case: &str, what: &str, value: f64, bound: f64) -> bool {
+    let met = value <= bound;
+    println!(
+        "{case}: {what} = {value:.3e} (bound {bound:.3e}) {}",
+        if met { "met" } else { "NOT MET" }
+    );
+    met
 }
 
 fn metric<'a>(s: &'a RunSummary, channel: &str) -> &'a dynimp::metrics::ChannelMetrics {
@@ -29,38 +51,38 @@ fn metric<'a>(s: &'a RunSummary, channel: &str) -> &'a dynimp::metrics::ChannelM
         .unwrap()
 }
 
-/// Paper: nominal dynamic impedance, Fy max error 2.05 % (after the transient here).
+/// Paper: nominal dynamic impedance, Fy max error 2.05 % (Figure 14; after the transient here).
 const NOMINAL_FY_PCT: f64 = 2.05;
-/// Paper: nominal Mz max error 1.0e-2 N m (after the transient here).
+/// Paper: nominal Mz max error 1.0e-2 N m (Figure 15; after the transient here).
 const NOMINAL_MZ_NM: f64 = 1.0e-2;
-/// Paper: nominal Mx max error 1.0e-4 N m (after the transient here).
+/// Paper: nominal Mx max error 1.0e-4 N m (Figure 15; after the transient here).
 const NOMINAL_MX_NM: f64 = 1.0e-4;
-/// Paper: x error at 0.8 s, 2.14e-3 % of the 0.14 m target = 3.0 um.
+/// Paper: x error at 0.8 s, 2.14e-3 % of the 0.14 m target = 3.0 um (Figure 12).
 const NOMINAL_X_FINAL_M: f64 = 2.14e-5 * 0.14;
-/// Paper: 30-degree wall, Fy max error excluding spikes 1 %.
+/// Paper: fixed impedance, Fy oscillation over 0.5-0.8 s about 1 % (Figure 14).
+const FIXED_FY_LATE_PCT: f64 = 1.0;
+/// Paper: 30-degree wall, Fy max error excluding spikes 1 % (Figure 20).
 const TILTED_FY_PCT: f64 = 1.0;
-/// Paper: 30-degree wall, Mx max error excluding spikes 0.0058 N m.
+/// Paper: 30-degree wall, Mx max error excluding spikes 0.0058 N m (Figure 21).
+/// The same figure bounds Mx on the z-tilted wall (the other reading of the
+/// tilt axis).
 const TILTED_MX_NM: f64 = 0.0058;
-/// Paper: 30-degree wall, Mz 0.0007 N m. NOT met on the x-tilted wall: this
-/// project reaches 1.1e-3 N m; the bound is 1.5e-3.
-const TILTED_MZ_REACHED_NM: f64 = 1.5e-3;
-/// The z-tilted wall (the other reading of Figure 19): Mx NOT within the
-/// paper's 0.0058 N m; this project reaches 0.0127 N m; the bound is 0.02.
-const TILTED_Z_MX_REACHED_NM: f64 = 0.02;
-/// On the z-tilted wall the pad must travel at least this far in y (m): the
-/// surface moves 0.24 tan(30 deg) = 0.139 m along the path.
-const TILTED_Z_MIN_Y_TRAVEL_M: f64 = 0.1;
-/// World-x error at 0.8 s on the z-tilted wall (m). S_p acts in the tool
-/// frame, so it is the tool-x error that is held near zero. The reference
-/// ends 0.24 tan(30 deg) = 0.139 m off the surface along world y, and
-/// zeroing the tool-x part of that offset leaves a world-x error of at most
-/// 0.139 tan(30 deg) = 0.080 m (measured 0.060 m). Before the compliance
-/// frame (S_p in world axes) it was 0.44 mm.
-const TILTED_Z_X_FINAL_M: f64 = 0.08;
-/// Paper: stiffer wall, largest Fy spike 4 %.
+/// Paper: 30-degree wall, Mz max error excluding spikes 0.0007 N m (Figure 21).
+const TILTED_MZ_NM: f64 = 0.0007;
+/// Tilt of the walls (rad): 30 degrees.
+const TILT_RAD: f64 = std::f64::consts::PI / 6.0;
+/// Length of the wipe along world -x (m): from x = 0.10 to x = -0.14.
+const WIPE_LENGTH_M: f64 = 0.24;
+/// Tolerance (m) on the z-tilted wall's end position against its geometry:
+/// the paper's own x tracking error at 0.8 s (NOMINAL_X_FINAL_M); a
+/// tool-axis error maps to a world axis with a factor of at most 1.
+const TILTED_Z_GEOMETRY_TOL_M: f64 = NOMINAL_X_FINAL_M;
+/// Paper: stiffer wall, largest Fy spike 4 % (Figure 22; after the transient here).
 const STIFFER_FY_PCT: f64 = 4.0;
-/// Paper: vibrating wall, Fy max error 3.5 %.
+/// Paper: vibrating wall, Fy max error 3.5 % (Figure 24; after the transient here).
 const VIBRATING_FY_PCT: f64 = 3.5;
+/// The reference force (N) every scenario presses with.
+const FORCE_REF_N: f64 = 10.0;
 
 fn fy_after_transient_pct(s: &RunSummary) -> f64 {
     metric(s, "Fy").max_abs_error_after_transient_pct.unwrap()
@@ -68,7 +90,7 @@ fn fy_after_transient_pct(s: &RunSummary) -> f64 {
 
 #[test]
 fn nominal_dynamic_impedance() {
-    let s = run_scenario("wipe_dynamic.toml");
+    let s = run_scenario("wipe_dynamic.toml").summary;
     assert!(
         fy_after_transient_pct(&s) <= NOMINAL_FY_PCT,
         "Fy {}",
@@ -90,46 +112,90 @@ fn nominal_dynamic_impedance() {
 
 #[test]
 fn nominal_fixed_impedance_keeps_contact_and_force() {
-    let s = run_scenario("wipe_fixed.toml");
+    let s = run_scenario("wipe_fixed.toml").summary;
     assert_eq!(s.impedance.mode, "fixed");
-    assert!(fy_after_transient_pct(&s) <= NOMINAL_FY_PCT);
+    let late = metric(&s, "Fy").max_abs_error_late_pct.unwrap();
+    assert!(
+        late <= FIXED_FY_LATE_PCT,
+        "Fy over the late window {late} %"
+    );
     assert_eq!(s.contact_loss_fraction, Some(0.0));
 }
 
 #[test]
 fn tilted_wall_about_x() {
-    let s = run_scenario("tilted_wall_30.toml");
-    assert!(fy_after_transient_pct(&s) <= TILTED_FY_PCT);
-    assert!(metric(&s, "Mx").max_abs_error_after_transient.unwrap() <= TILTED_MX_NM);
-    assert!(metric(&s, "Mz").max_abs_error_after_transient.unwrap() <= TILTED_MZ_REACHED_NM);
+    let out = run_scenario("tilted_wall_30.toml");
+    let case = "30 deg wall about x";
+    let fy = spike_free_max(&out, "Fy") / FORCE_REF_N * 100.0;
+    let mx = spike_free_max(&out, "Mx");
+    let mz = spike_free_max(&out, "Mz");
+    let fy_met = measured(case, "Fy excluding spikes (%)", fy, TILTED_FY_PCT);
+    let mx_met = measured(case, "Mx excluding spikes (N m)", mx, TILTED_MX_NM);
+    // NOT MET, so reported, not asserted: the run reaches about 1.3e-3 N m
+    // against the paper's 0.0007 (issue 9; helper-tests4 note).
+    measured(case, "Mz excluding spikes (N m)", mz, TILTED_MZ_NM);
+    assert!(fy_met && mx_met, "{case}: Fy {fy} %, Mx {mx} N m");
 }
 
 #[test]
 fn tilted_wall_about_z_tracks_the_inclined_surface() {
-    let s = run_scenario("tilted_wall_30_about_z.toml");
-    assert!(fy_after_transient_pct(&s) <= TILTED_FY_PCT);
-    assert!(metric(&s, "Mx").max_abs_error_after_transient.unwrap() <= TILTED_Z_MX_REACHED_NM);
-    // The pad follows the wall 0.14 m in y while x tracks its reference.
-    assert!(metric(&s, "y").final_error.abs() > TILTED_Z_MIN_Y_TRAVEL_M);
-    assert!(metric(&s, "x").final_error.abs() < TILTED_Z_X_FINAL_M);
+    let out = run_scenario("tilted_wall_30_about_z.toml");
+    let s = &out.summary;
+    let case = "30 deg wall about z";
+    let fy = spike_free_max(&out, "Fy") / FORCE_REF_N * 100.0;
+    let mx = spike_free_max(&out, "Mx");
+    let fy_met = measured(case, "Fy excluding spikes (%)", fy, TILTED_FY_PCT);
+    // NOT MET, so reported, not asserted: the run reaches about 1.25e-2 N m
+    // against the paper's 0.0058 (issue 9; helper-tests4 note).
+    measured(case, "Mx excluding spikes (N m)", mx, TILTED_MX_NM);
+    assert!(fy_met, "{case}: Fy {fy} %");
+    // Geometry: S_p acts in the tool frame, so the pad holds the tool-x
+    // part of the reference offset at zero while sliding on the wall, whose
+    // tool x is world x turned 30 deg about z. The reference travels L along
+    // world x; the pad travels L cos(t) along the wall: L cos^2(t) in world
+    // x and L cos(t) sin(t) in world y. The final errors (reference minus
+    // measurement) are L sin^2(t) in x and -L sin(t) cos(t) in y, in size.
+    let x_expected = WIPE_LENGTH_M * TILT_RAD.sin().powi(2);
+    let y_expected = WIPE_LENGTH_M * TILT_RAD.sin() * TILT_RAD.cos();
+    let (x, y) = (metric(s, "x").final_error, metric(s, "y").final_error);
+    measured(
+        case,
+        "| |x error| - L sin^2 | (m)",
+        (x.abs() - x_expected).abs(),
+        TILTED_Z_GEOMETRY_TOL_M,
+    );
+    measured(
+        case,
+        "| |y error| - L sin cos | (m)",
+        (y.abs() - y_expected).abs(),
+        TILTED_Z_GEOMETRY_TOL_M,
+    );
+    assert!(
+        (x.abs() - x_expected).abs() < TILTED_Z_GEOMETRY_TOL_M,
+        "x error {x} m, geometry {x_expected} m"
+    );
+    assert!(
+        (y.abs() - y_expected).abs() < TILTED_Z_GEOMETRY_TOL_M,
+        "y error {y} m, geometry {y_expected} m"
+    );
 }
 
 #[test]
 fn stiffer_wall() {
-    let s = run_scenario("stiffer_wall_5pct.toml");
+    let s = run_scenario("stiffer_wall_5pct.toml").summary;
     assert!(fy_after_transient_pct(&s) <= STIFFER_FY_PCT);
 }
 
 #[test]
 fn vibrating_wall_sine_phase() {
-    let s = run_scenario("vibrating_wall.toml");
+    let s = run_scenario("vibrating_wall.toml").summary;
     assert!(fy_after_transient_pct(&s) <= VIBRATING_FY_PCT);
     assert_eq!(s.contact_loss_fraction, Some(0.0));
 }
 
 #[test]
 fn vibrating_wall_cosine_phase() {
-    let s = run_scenario("vibrating_wall_cos.toml");
+    let s = run_scenario("vibrating_wall_cos.toml").summary;
     assert!(
         fy_after_transient_pct(&s) <= VIBRATING_FY_PCT,
         "Fy {}",
