@@ -206,11 +206,27 @@ fn heatmap(dims: &[Dimension], dy: usize, dx: usize, rows: &[Row], m: usize) -> 
         ),
         x_label: dims[dx].name.clone(),
         y_label: dims[dy].name.clone(),
-        x_ticks: xs.iter().map(|v| value_text(v)).collect(),
-        y_ticks: ys.iter().map(|v| value_text(v)).collect(),
+        x_ticks: xs.iter().map(|v| tick_text(v)).collect(),
+        y_ticks: ys.iter().map(|v| tick_text(v)).collect(),
         values,
         marked,
         notes,
+    }
+}
+
+/// A swept value as a short tick label, so neighbouring labels fit their
+/// cells: a one-key table as its value (`{ mode = "none" }` is `none`), a
+/// larger table as its `key=value` pairs without quotes or spaces; anything
+/// else as the results table writes it.
+fn tick_text(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Table(t) if t.len() == 1 => t.values().map(value_text).collect(),
+        toml::Value::Table(t) => t
+            .iter()
+            .map(|(k, v)| format!("{k}={}", value_text(v)))
+            .collect::<Vec<_>>()
+            .join(","),
+        v => value_text(v),
     }
 }
 
