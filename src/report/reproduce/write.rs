@@ -48,8 +48,8 @@ impl Report {
         let o = |v: Option<f64>| fmt_number(v);
         let mut s = String::new();
         s += &format!(
-            "Each claim is judged on the late-window (0.5-0.8 s) Fy max error; \"beats\" means at least {} % smaller.\n\n",
-            fmt_number(Some(100.0 * (1.0 - BEATS_RATIO)))
+            "Each claim is judged on the late-window (0.5-0.8 s) Fy max error; \"beats\" means at least {:.0} % smaller.\n\n",
+            100.0 * (1.0 - BEATS_RATIO)
         );
         s += "| config | case | claim | holds | dynamic (%) | other (%) | ratio |\n| --- | --- | --- | --- | ---: | ---: | ---: |\n";
         for c in &self.claims {
