@@ -61,3 +61,12 @@ fn a_huge_impedance_value_is_cut() {
     // the value too, so the line is bounded by twice that plus the text.
     assert!(e.len() < 10_000, "{} bytes", e.len());
 }
+
+/// Found by the `scenario` fuzz target (cargo-afl): a multi-line TOML string
+/// as the bad value used to break the error over several lines.
+#[test]
+fn a_multi_line_bad_value_stays_on_one_line() {
+    let e = error_of("mode = \"dynamic\"\ns_map = \"\"\"\ninverqb\"\"\"");
+    assert!(!e.contains('\n'), "{e}");
+    assert!(e.contains("impedance.s_map"), "{e}");
+}
