@@ -90,7 +90,8 @@ const NOTE_ROW_H: f64 = 14.0;
 /// Legend text width per character (em): DejaVu Sans averages about 0.6.
 const LEGEND_CHAR_EM: f64 = 0.65;
 const TARGET_TICKS: f64 = 5.0;
-const FONT: &str = "DejaVu Sans, Helvetica, Arial, sans-serif";
+/// The font family of every figure (the one the PNG renderer ships).
+pub(crate) const FONT: &str = "DejaVu Sans, Helvetica, Arial, sans-serif";
 
 impl Figure {
     /// Plot-area size (px) of one panel for this figure's column count.

@@ -6,6 +6,7 @@
 use std::fmt::Write;
 
 use crate::report::fmt_number;
+use crate::report::plot::FONT;
 
 /// A heatmap: `values[row][column]`, rows along y, columns along x.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -34,7 +35,6 @@ const LEFT: f64 = 190.0;
 const TOP: f64 = 40.0;
 const NOTE_H: f64 = 16.0;
 const BOTTOM: f64 = 90.0;
-const FONT: &str = "DejaVu Sans, Helvetica, Arial, sans-serif";
 /// Colour scale stops (low -> high): viridis' ends and middle.
 const STOPS: [[f64; 3]; 3] = [
     [68.0, 1.0, 84.0],
