@@ -593,6 +593,7 @@ fn cmd_run(
         stop: Some(interrupt_flag()),
         ..RunOptions::default()
     };
+    // Its page is written into the staging folder with the rest of the run.
     let mut recorder = (!no_replay)
         .then(|| ReplayRecorder::new(&scenario, replay::DISPLAY_RATE_HZ))
         .transpose()
@@ -607,7 +608,6 @@ fn cmd_run(
         plots: !no_plots,
     };
     let result = report::run_into(&dir, &scenario, &options, &mut extra, &provenance, files);
-    drop(extra);
     if let Some(bar) = &bar {
         bar.finish();
     }
@@ -630,13 +630,6 @@ fn cmd_run(
             ))));
         }
     };
-    if let Some(r) = recorder {
-        let (scene, frames) = r.finish();
-        let page = dir.join(replay::REPLAY_FILE);
-        replay::write_html(&page, &scene, &frames)
-            .with_context(|| format!("writing {}", page.display()))
-            .map_err(Failure::run)?;
-    }
     let s = &output.summary;
     if !quiet {
         let fy = s.metrics.get(Channel::Fy).expect("Fy is a channel");

@@ -1,6 +1,9 @@
 //! Error metrics of a run, computed at every physics step from the true
 //! (unfiltered) wrench, for `summary.json`.
 
+use std::cmp::{Ordering, Reverse};
+use std::collections::BinaryHeap;
+
 use serde::{Deserialize, Serialize};
 
 /// The twelve metric channels: the tool's position and posture and the
@@ -156,82 +159,212 @@ pub struct ChannelMetrics {
     pub max_abs_error_late_pct: Option<f64>,
 }
 
-/// Collects one channel's samples.
-#[derive(Debug, Clone, Default)]
+/// One channel's error statistics, gathered as the samples stream in.
+///
+/// Memory is bounded by the run's length known up front, not by what it
+/// keeps of the samples: running sums and maxima, plus the largest 1 % of
+/// the after-transient |e| (an exact 99th percentile needs exactly those),
+/// 8 B x (n / 100 + 1) for a run of at most n samples.
+///
+/// The recorder does not know when the transient ends: the caller says,
+/// per sample, whether it counts as after the transient, and calls
+/// [`ChannelRecorder::restart_after`] when that window's start moves (at
+/// first contact).
+#[derive(Debug, Clone)]
 pub struct ChannelRecorder {
-    t: Vec<f64>,
-    e: Vec<f64>,
+    n: usize,
+    sum_sq: f64,
+    max: f64,
+    t_of_max: f64,
+    last_e: f64,
     target: f64,
+    late: [f64; 2],
+    late_max: Option<f64>,
+    after: AfterWindow,
 }
 
-impl ChannelRecorder {
-    /// An empty recorder with room for `samples` samples.
-    pub fn with_capacity(samples: usize) -> Self {
+/// The after-transient part of a [`ChannelRecorder`].
+#[derive(Debug, Clone)]
+struct AfterWindow {
+    max_samples: usize,
+    n: usize,
+    max: Option<f64>,
+    tail: UpperTail,
+    alarm_pct: f64,
+    first_above: Option<f64>,
+}
+
+impl AfterWindow {
+    fn new(max_samples: usize, alarm_pct: f64) -> Self {
         Self {
-            t: Vec::with_capacity(samples),
-            e: Vec::with_capacity(samples),
+            max_samples,
+            n: 0,
+            max: None,
+            tail: UpperTail::for_quantile(P99, max_samples),
+            alarm_pct,
+            first_above: None,
+        }
+    }
+
+    fn push(&mut self, t: f64, e: f64, target: f64) {
+        let a = e.abs();
+        self.n += 1;
+        // `f64::max` skips NaN, as a fold of `f64::max` over the window does.
+        self.max = Some(self.max.map_or(a, |m| m.max(a)));
+        self.tail.push(a);
+        if self.first_above.is_none() && (e.is_nan() || a > target.abs() * self.alarm_pct / 100.0) {
+            self.first_above = Some(t);
+        }
+    }
+}
+
+/// The quantile `p99_abs_error_after_transient` reports.
+const P99: f64 = 0.99;
+
+/// The nearest-rank position (from 1) of the `q`-quantile among `n` values.
+fn nearest_rank(q: f64, n: usize) -> usize {
+    ((q * n as f64).ceil() as usize).clamp(1, n)
+}
+
+/// The largest values of a stream, enough of them for its exact
+/// nearest-rank `q`-quantile at any length up to `max_samples`.
+///
+/// The `q`-quantile of n values is the (n - rank + 1)-th largest, and
+/// n - rank(n) never decreases with n, so keeping the largest
+/// `max_samples - rank(max_samples) + 1` values holds it for every
+/// n <= `max_samples`. Order is `f64::total_cmp` (NaN above +inf).
+#[derive(Debug, Clone)]
+struct UpperTail {
+    q: f64,
+    keep: usize,
+    heap: BinaryHeap<Reverse<TotalF64>>,
+}
+
+/// An `f64` ordered by `total_cmp`.
+#[derive(Debug, Clone, Copy)]
+struct TotalF64(f64);
+
+impl PartialEq for TotalF64 {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other).is_eq()
+    }
+}
+impl Eq for TotalF64 {}
+impl PartialOrd for TotalF64 {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for TotalF64 {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.0.total_cmp(&other.0)
+    }
+}
+
+impl UpperTail {
+    fn for_quantile(q: f64, max_samples: usize) -> Self {
+        let max_samples = max_samples.max(1);
+        let keep = max_samples - nearest_rank(q, max_samples) + 1;
+        Self {
+            q,
+            keep,
+            heap: BinaryHeap::with_capacity(keep.min(MAX_PREALLOCATED_TAIL)),
+        }
+    }
+
+    fn push(&mut self, v: f64) {
+        if self.heap.len() < self.keep {
+            self.heap.push(Reverse(TotalF64(v)));
+        } else if let Some(mut smallest) = self.heap.peek_mut()
+            && TotalF64(v) > smallest.0
+        {
+            *smallest = Reverse(TotalF64(v));
+        }
+    }
+
+    /// The `q`-quantile of the `n` values pushed (None for none, or if more
+    /// were pushed than the tail was sized for).
+    fn quantile(&self, n: usize) -> Option<f64> {
+        if n == 0 {
+            return None;
+        }
+        let from_top = n - nearest_rank(self.q, n) + 1;
+        if from_top > self.heap.len() {
+            return None;
+        }
+        let mut largest_first: Vec<f64> = self.heap.iter().map(|r| r.0.0).collect();
+        largest_first.sort_unstable_by(|a, b| b.total_cmp(a));
+        Some(largest_first[from_top - 1])
+    }
+}
+
+/// Most tail entries allocated before the first push (a huge requested
+/// run length costs nothing before it runs).
+const MAX_PREALLOCATED_TAIL: usize = 1 << 16;
+
+impl ChannelRecorder {
+    /// A recorder for at most `max_samples` samples, whose late window is
+    /// `late` (s) and whose after-transient alarm (see
+    /// [`ChannelRecorder::first_time_above_alarm`]) is at `alarm_pct` % of
+    /// the reference.
+    pub fn new(max_samples: usize, late: [f64; 2], alarm_pct: f64) -> Self {
+        Self {
+            n: 0,
+            sum_sq: 0.0,
+            max: 0.0,
+            t_of_max: 0.0,
+            last_e: 0.0,
             target: 0.0,
+            late,
+            late_max: None,
+            after: AfterWindow::new(max_samples, alarm_pct),
         }
     }
 
     /// Records the error `e` at time `t` (s); `target` is the reference value
-    /// (only its magnitude at the last sample is used for `_pct`).
-    pub fn push(&mut self, t: f64, e: f64, target: f64) {
-        self.t.push(t);
-        self.e.push(e);
-        self.target = target;
-    }
-
-    /// The first time (s) at or after `from_t` where |e| exceeds `pct` % of
-    /// |reference| (the last reference, as `_pct` uses); None if never.
-    pub fn first_time_above_pct(&self, pct: f64, from_t: f64) -> Option<f64> {
-        let limit = self.target.abs() * pct / 100.0;
-        self.t
-            .iter()
-            .zip(&self.e)
-            .find(|&(&t, &e)| t >= from_t && (e.is_nan() || e.abs() > limit))
-            .map(|(&t, _)| t)
-    }
-
-    /// The statistics. `transient_end` is the first time (s) counted as after
-    /// the transient; `pct` says whether percentages are reported.
-    pub fn finish(
-        &self,
-        controlled: bool,
-        unit: &str,
-        transient_end: f64,
-        late: [f64; 2],
-        pct: bool,
-    ) -> ChannelMetrics {
-        let abs: Vec<f64> = self.e.iter().map(|e| e.abs()).collect();
-        let (mut imax, mut max) = (0usize, 0.0f64);
-        for (i, &a) in abs.iter().enumerate() {
-            if a > max {
-                max = a;
-                imax = i;
-            }
+    /// (only its magnitude at the last sample is used for `_pct`);
+    /// `after_transient` says whether the sample counts as after the
+    /// transient window.
+    pub fn push(&mut self, t: f64, e: f64, target: f64, after_transient: bool) {
+        let a = e.abs();
+        if self.n == 0 {
+            self.t_of_max = t;
         }
-        let rms = (self.e.iter().map(|e| e * e).sum::<f64>() / self.e.len().max(1) as f64).sqrt();
-        let after: Vec<f64> = self
-            .t
-            .iter()
-            .zip(&abs)
-            .filter(|&(&t, _)| t >= transient_end)
-            .map(|(_, &a)| a)
-            .collect();
-        // Empty windows (a run shorter than them) give None: null in JSON.
-        let max_of = |it: &mut dyn Iterator<Item = f64>| it.reduce(f64::max);
-        let late_max = max_of(
-            &mut self
-                .t
-                .iter()
-                .zip(&abs)
-                .filter(|&(&t, _)| t >= late[0] && t <= late[1])
-                .map(|(_, &a)| a),
-        );
-        let after_max = max_of(&mut after.iter().copied());
-        let p99 = percentile(after, 0.99);
-        let final_error = self.e.last().copied().unwrap_or(0.0);
+        if a > self.max {
+            self.max = a;
+            self.t_of_max = t;
+        }
+        self.n += 1;
+        self.sum_sq += e * e;
+        self.last_e = e;
+        self.target = target;
+        if t >= self.late[0] && t <= self.late[1] {
+            self.late_max = Some(self.late_max.map_or(a, |m| m.max(a)));
+        }
+        if after_transient {
+            self.after.push(t, e, target);
+        }
+    }
+
+    /// Forgets the after-transient samples so far (the window's start
+    /// moved later, past all of them).
+    pub fn restart_after(&mut self) {
+        self.after = AfterWindow::new(self.after.max_samples, self.after.alarm_pct);
+    }
+
+    /// The first after-transient time (s) where |e| exceeded the alarm
+    /// level, `alarm_pct` % of |reference| at that sample, or where e was
+    /// NaN; None if never.
+    pub fn first_time_above_alarm(&self) -> Option<f64> {
+        self.after.first_above
+    }
+
+    /// The statistics; `pct` says whether percentages are reported.
+    pub fn finish(&self, controlled: bool, unit: &str, pct: bool) -> ChannelMetrics {
+        let rms = (self.sum_sq / self.n.max(1) as f64).sqrt();
+        let after_max = self.after.max;
+        let p99 = self.after.tail.quantile(self.after.n);
+        let final_error = if self.n == 0 { 0.0 } else { self.last_e };
         let scale = if pct && self.target != 0.0 {
             Some(100.0 / self.target.abs())
         } else {
@@ -242,29 +375,20 @@ impl ChannelRecorder {
         ChannelMetrics {
             controlled,
             unit: unit.to_string(),
-            max_abs_error: max,
+            max_abs_error: self.max,
             rms_error: rms,
             final_error,
-            t_of_max_abs_error: self.t.get(imax).copied().unwrap_or(0.0),
+            t_of_max_abs_error: self.t_of_max,
             max_abs_error_after_transient: after_max,
             p99_abs_error_after_transient: p99,
-            max_abs_error_late: late_max,
-            max_abs_error_pct: p(max),
+            max_abs_error_late: self.late_max,
+            max_abs_error_pct: p(self.max),
             final_error_pct: p(final_error),
             max_abs_error_after_transient_pct: po(after_max),
             p99_abs_error_after_transient_pct: po(p99),
-            max_abs_error_late_pct: po(late_max),
+            max_abs_error_late_pct: po(self.late_max),
         }
     }
-}
-
-/// The `q`-quantile of `values` (nearest rank; None for an empty set).
-fn percentile(mut values: Vec<f64>, q: f64) -> Option<f64> {
-    if values.is_empty() {
-        return None;
-    }
-    let rank = ((q * values.len() as f64).ceil() as usize).clamp(1, values.len());
-    Some(*values.select_nth_unstable_by(rank - 1, f64::total_cmp).1)
 }
 
 #[cfg(test)]
@@ -276,7 +400,7 @@ mod tests {
 
     #[test]
     fn statistics_of_a_known_signal() {
-        let mut rec = ChannelRecorder::default();
+        let mut rec = ChannelRecorder::new(81, [0.5, 0.8], 50.0);
         // e = 1 for t < 0.1 (transient), then 0.5, with one late spike of -0.7 at t = 0.6.
         for k in 0..=80 {
             let t = k as f64 * 0.01;
@@ -287,9 +411,9 @@ mod tests {
             } else {
                 0.5
             };
-            rec.push(t, e, 10.0);
+            rec.push(t, e, 10.0, t >= 0.1);
         }
-        let m = rec.finish(true, "N", 0.1, [0.5, 0.8], true);
+        let m = rec.finish(true, "N", true);
         assert_eq!(m.max_abs_error, 1.0);
         assert_eq!(m.t_of_max_abs_error, 0.0);
         assert_eq!(m.max_abs_error_after_transient, Some(0.7));
@@ -305,10 +429,10 @@ mod tests {
 
     #[test]
     fn windows_the_run_never_reaches_are_null() {
-        let mut rec = ChannelRecorder::default();
-        rec.push(0.0, 0.1, 10.0);
-        rec.push(0.1, 0.2, 10.0);
-        let m = rec.finish(true, "N", 5.0, [0.5, 0.8], true);
+        let mut rec = ChannelRecorder::new(2, [0.5, 0.8], 50.0);
+        rec.push(0.0, 0.1, 10.0, false);
+        rec.push(0.1, 0.2, 10.0, false);
+        let m = rec.finish(true, "N", true);
         assert_eq!(m.max_abs_error_after_transient, None);
         assert_eq!(m.p99_abs_error_after_transient, None);
         assert_eq!(m.max_abs_error_late, None);
@@ -318,19 +442,66 @@ mod tests {
 
     #[test]
     fn percent_is_null_without_a_target() {
-        let mut rec = ChannelRecorder::default();
-        rec.push(0.0, 0.1, 0.0);
-        assert_eq!(
-            rec.finish(true, "N m", 0.0, [0.5, 0.8], true)
-                .max_abs_error_pct,
-            None
-        );
+        let mut rec = ChannelRecorder::new(1, [0.5, 0.8], 50.0);
+        rec.push(0.0, 0.1, 0.0, true);
+        assert_eq!(rec.finish(true, "N m", true).max_abs_error_pct, None);
+    }
+
+    /// The nearest-rank quantile of all the values, by a full sort: the
+    /// definition the streamed tail must agree with exactly.
+    fn sorted_quantile(values: &[f64], q: f64) -> Option<f64> {
+        if values.is_empty() {
+            return None;
+        }
+        let mut v = values.to_vec();
+        v.sort_unstable_by(f64::total_cmp);
+        Some(v[nearest_rank(q, v.len()) - 1])
     }
 
     #[test]
     fn nearest_rank_percentile() {
-        let v: Vec<f64> = (1..=100).map(f64::from).collect();
-        assert_eq!(percentile(v, 0.99), Some(99.0));
-        assert_eq!(percentile(Vec::new(), 0.99), None);
+        let mut tail = UpperTail::for_quantile(P99, 100);
+        for v in 1..=100 {
+            tail.push(f64::from(v));
+        }
+        assert_eq!(tail.quantile(100), Some(99.0));
+        assert_eq!(tail.quantile(0), None);
+    }
+
+    #[test]
+    fn streamed_p99_equals_the_sorted_samples_at_every_length() {
+        use rand_chacha::rand_core::SeedableRng;
+        use rand_distr::{Distribution, Uniform};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let unit = Uniform::new(0.0, 1.0f64).expect("a valid range");
+        for max_samples in [1usize, 7, 99, 100, 101, 250, 1000, 4321] {
+            let mut tail = UpperTail::for_quantile(P99, max_samples);
+            let mut all = Vec::new();
+            for n in 1..=max_samples {
+                // Heavy ties and a drifting level, so ranks are exercised.
+                let v = (unit.sample(&mut rng) * 20.0).floor() + n as f64 * 1e-3;
+                tail.push(v);
+                all.push(v);
+                assert_eq!(
+                    tail.quantile(n),
+                    sorted_quantile(&all, P99),
+                    "n = {n} of {max_samples}"
+                );
+            }
+            assert!(tail.heap.len() <= max_samples / 100 + 1);
+        }
+    }
+
+    #[test]
+    fn restarting_the_window_forgets_earlier_samples() {
+        let mut rec = ChannelRecorder::new(10, [0.5, 0.8], 50.0);
+        rec.push(0.0, 9.0, 10.0, true);
+        rec.restart_after();
+        rec.push(0.1, 1.0, 10.0, true);
+        rec.push(0.2, -6.0, 10.0, true);
+        let m = rec.finish(true, "N", true);
+        assert_eq!(m.max_abs_error_after_transient, Some(6.0));
+        assert_eq!(m.max_abs_error, 9.0);
+        assert_eq!(rec.first_time_above_alarm(), Some(0.2));
     }
 }

@@ -7,6 +7,7 @@
 use std::process::Command;
 
 use dynimp::builtins;
+use dynimp::metrics::MetricsParams;
 use dynimp::sim::{self, MetricsRecorder, TraceRecorder};
 
 /// What a bounded check may take (s): it happens before any stepping.
@@ -129,7 +130,7 @@ fn crosscheck_arguments_are_bounded() {
 #[test]
 fn buffers_do_not_reserve_memory_for_a_huge_request() {
     // Without the cap these reserve ~u64::MAX samples and abort.
-    let _metrics = MetricsRecorder::new(u64::MAX);
+    let _metrics = MetricsRecorder::new(u64::MAX, &MetricsParams::default());
     let scenario = builtins::load_builtin(NOMINAL).unwrap();
     let sim = sim::build(&scenario).unwrap();
     let _trace = TraceRecorder::new(sim.controller(), 1, u64::MAX);

@@ -441,6 +441,10 @@ impl ReplayRecorder {
 }
 
 impl Recorder for ReplayRecorder {
+    fn write_output(&mut self, dir: &Path) -> std::io::Result<()> {
+        write_html(&dir.join(REPLAY_FILE), &self.scene, &self.frames)
+    }
+
     fn record(&mut self, view: &StepView) {
         let t = view.t;
         if !self.wants(t) {

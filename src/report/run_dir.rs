@@ -1,8 +1,9 @@
 //! A `dynimp run` folder, written while the run goes: the run streams its
 //! `trace.csv` into the staging folder ([`super::write_atomically`]), then
-//! `trace.columns.json`, `summary.json` and the figures (from the trace's
-//! bounded in-memory copy, [`crate::sim::trace::MAX_MEMORY_ROWS`]) join
-//! it, and the staging folder is renamed into place.
+//! `trace.columns.json`, `summary.json`, the figures (from the trace's
+//! bounded in-memory copy, [`crate::sim::trace::MAX_MEMORY_ROWS`]) and
+//! every recorder's own output ([`Recorder::write_output`], the replay
+//! page) join it, and the staging folder is renamed into place.
 //!
 //! How each ending leaves the output folder:
 //! - the run reaches its end: the complete folder;
@@ -104,6 +105,9 @@ pub fn run_into(
                         output: &output,
                     };
                     figures::write_figures(tmp, &[run], &scenario.name)?;
+                }
+                for recorder in extra.iter_mut() {
+                    recorder.write_output(tmp)?;
                 }
                 ended = Some(Ok(RunWritten::Completed(output)));
                 Ok(())

@@ -117,6 +117,13 @@ pub trait Recorder {
     fn failed(&self) -> bool {
         false
     }
+
+    /// Writes the recorder's own output file, if it has one, into `dir`:
+    /// the run's staging folder, after a run that completed, so the file is
+    /// renamed into place with the rest of the run or not at all.
+    fn write_output(&mut self, _dir: &std::path::Path) -> std::io::Result<()> {
+        Ok(())
+    }
 }
 
 /// The simulation: a world, a controller and a reference, stepped together.
@@ -346,7 +353,7 @@ pub fn run_attempt(
         Some(sink) => trace.with_sink(sink),
         None => trace,
     };
-    let mut metrics = MetricsRecorder::new(steps);
+    let mut metrics = MetricsRecorder::new(steps, &scenario.file.metrics);
     let progress_every = (steps / 50).max(1);
 
     let started = Instant::now();

@@ -9,7 +9,7 @@ use super::{Recorder, Simulation, StepView};
 use crate::control::ControllerStats;
 use crate::control::impedance::ImpedanceStats;
 use crate::kinematics::{manipulability, tool_jacobian_from};
-use crate::metrics::{Channel, ChannelMetrics, ChannelRecorder};
+use crate::metrics::{Channel, ChannelMetrics, ChannelRecorder, MetricsParams};
 use crate::scenario::Scenario;
 
 /// What a run reports besides its trace (`summary.json` without the
@@ -68,9 +68,11 @@ impl Serialize for ChannelTable {
     }
 }
 
-/// Gathers the summary's statistics at every physics step.
+/// Gathers the summary's statistics at every physics step, in memory
+/// bounded by the run's length (see [`ChannelRecorder`]).
 pub struct MetricsRecorder {
     channels: Vec<ChannelRecorder>,
+    transient_s: f64,
     first_contact: Option<f64>,
     after_contact_steps: u64,
     lost_steps: u64,
@@ -80,23 +82,24 @@ pub struct MetricsRecorder {
     first_non_finite: Option<f64>,
 }
 
-/// Most samples preallocated per channel (2^20, 8 MB per channel and
-/// buffer): longer runs grow their buffers as they go, so a huge request
-/// costs nothing before it runs.
-pub const MAX_PREALLOCATED_SAMPLES: usize = 1 << 20;
-
 impl MetricsRecorder {
-    /// A recorder for a run of `steps` physics steps.
-    pub fn new(steps: u64) -> Self {
+    /// A recorder for a run of `steps` physics steps with the scenario's
+    /// metric windows `metrics`.
+    pub fn new(steps: u64, metrics: &MetricsParams) -> Self {
+        // One sample per step plus the initial state.
+        let max_samples = usize::try_from(steps.saturating_add(1)).unwrap_or(usize::MAX);
         Self {
             channels: Channel::ALL
                 .iter()
                 .map(|_| {
-                    ChannelRecorder::with_capacity(
-                        (steps.saturating_add(1)).min(MAX_PREALLOCATED_SAMPLES as u64) as usize,
+                    ChannelRecorder::new(
+                        max_samples,
+                        metrics.late_window_s,
+                        super::health::MAX_FORCE_ERROR_PCT,
                     )
                 })
                 .collect(),
+            transient_s: metrics.transient_s,
             first_contact: None,
             after_contact_steps: 0,
             lost_steps: 0,
@@ -105,6 +108,13 @@ impl MetricsRecorder {
             first_saturation: None,
             first_non_finite: None,
         }
+    }
+
+    /// The first time (s) counted as after the transient: first contact
+    /// plus `transient_s`, or `transient_s` from t = 0 while (and if) the pad
+    /// has not touched.
+    fn transient_end(&self) -> f64 {
+        self.first_contact.unwrap_or(0.0) + self.transient_s
     }
 
     /// Time of first contact (s), if any so far.
@@ -118,8 +128,6 @@ impl MetricsRecorder {
         let file = &scenario.file;
         let dt = file.physics.dt;
         let steps = sim.world().step_count();
-        let m = &file.metrics;
-        let transient_end = self.first_contact.unwrap_or(0.0) + m.transient_s;
         let axes = scenario.axes;
         let controlled = |c: Channel| {
             let i = c.index();
@@ -134,16 +142,7 @@ impl MetricsRecorder {
             Channel::ALL
                 .iter()
                 .zip(&self.channels)
-                .map(|(&c, rec)| {
-                    let stats = rec.finish(
-                        controlled(c),
-                        c.unit(),
-                        transient_end,
-                        m.late_window_s,
-                        c.is_wrench(),
-                    );
-                    (c, stats)
-                })
+                .map(|(&c, rec)| (c, rec.finish(controlled(c), c.unit(), c.is_wrench())))
                 .collect(),
         );
         let diagnostics = sim.controller().diagnostics();
@@ -153,8 +152,7 @@ impl MetricsRecorder {
             .enumerate()
             .filter(|(i, (c, m))| (6..9).contains(i) && m.controlled && c.is_wrench())
             .map(|(i, (c, m))| {
-                let limit = super::health::MAX_FORCE_ERROR_PCT;
-                let t = self.channels[i].first_time_above_pct(limit, transient_end);
+                let t = self.channels[i].first_time_above_alarm();
                 (c.name().to_string(), m.max_abs_error_after_transient_pct, t)
             })
             .collect();
@@ -195,6 +193,11 @@ impl Recorder for MetricsRecorder {
         let n_contact = view.world.contact().n_contact;
         if n_contact > 0 && self.first_contact.is_none() {
             self.first_contact = Some(view.t);
+            // The window now starts transient_s after this contact: what was
+            // counted from t = 0 (a run that never touches) no longer is.
+            self.channels
+                .iter_mut()
+                .for_each(ChannelRecorder::restart_after);
         }
         if self.first_contact.is_some() {
             self.after_contact_steps += 1;
@@ -214,8 +217,9 @@ impl Recorder for MetricsRecorder {
             .min_manipulability
             .min(manipulability(&tool_jacobian_from(view.world.poses())));
         let o = view.observation;
+        let after_transient = view.t >= self.transient_end();
         for (i, rec) in self.channels.iter_mut().enumerate() {
-            rec.push(view.t, o.error[i], o.reference[i]);
+            rec.push(view.t, o.error[i], o.reference[i], after_transient);
         }
     }
 }
