@@ -14,9 +14,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use dynimp::kinematics::{forward_kinematics, tool_jacobian_from};
 use dynimp::math::Vec3;
 use dynimp::model::{Arm, JointVec};
-use dynimp::physics::Surface;
 use dynimp::physics::contact::pad_contact;
 use dynimp::physics::pad::Pad;
+use dynimp::physics::{QueryHints, Surface};
 
 mod step_cases;
 use step_cases::{Case, STEPS_PER_RUN, build_world, check_contact, pose, press_torque, wall};
@@ -57,6 +57,7 @@ fn bench(c: &mut Criterion) {
     let surfaces: Vec<Box<dyn Surface>> = vec![Box::new(wall(&model, &q))];
     let pad = Pad::default();
     let x_wt = forward_kinematics(&model, &q).tool;
+    let mut hints = QueryHints::default();
     c.bench_function("step/part/pad_contact_35_points", |b| {
         b.iter(|| {
             black_box(pad_contact(
@@ -66,6 +67,7 @@ fn bench(c: &mut Criterion) {
                 &Vec3::new(1e-3, 0.0, 0.0),
                 &Vec3::new(0.0, 0.0, 1e-3),
                 0.0,
+                &mut hints,
             ))
         })
     });

@@ -5,7 +5,7 @@ use dynimp::math::{Pose, Vec3, Wrench, rot_x};
 use dynimp::physics::contact::pad_contact;
 use dynimp::physics::pad::{N_PAD_POINTS, Pad};
 use dynimp::physics::sensor::{ForceTorqueSensor, SensorParams};
-use dynimp::physics::{Surface, Wall, WallParams};
+use dynimp::physics::{QueryHints, Surface, Wall, WallParams};
 
 /// Relative agreement of a wrench component with its hand formula.
 const REL_TOL: f64 = 1e-12;
@@ -34,6 +34,7 @@ fn pressing_reads_plus_force_along_tool_y() {
         &Vec3::zeros(),
         &Vec3::zeros(),
         0.0,
+        &mut QueryHints::default(),
     );
     assert_eq!(c.n_contact, N_PAD_POINTS);
     // Total stiffness 1e5 N/m x 0.1 mm = 10 N.
@@ -66,6 +67,7 @@ fn tilted_pad_moment_is_the_point_sum() {
         &Vec3::zeros(),
         &Vec3::zeros(),
         0.0,
+        &mut QueryHints::default(),
     );
     assert_eq!(c.n_contact, N_PAD_POINTS);
     let m_x = k_point * theta.sin() * theta.cos() * SUM_Z2_M2;

@@ -7,7 +7,7 @@
 
 use super::material::{FrictionParams, PointLaw};
 use super::pad::{N_PAD_POINTS, Pad};
-use super::surface::{Surface, SurfaceContact};
+use super::surface::{QueryHint, Surface, SurfaceContact};
 use crate::math::{Pose, Vec3, Wrench};
 
 /// The friction coefficient at sliding speed `v` (m/s, >= 0), the reading of
@@ -93,6 +93,12 @@ impl ContactState {
     }
 }
 
+/// What the pad's points keep between steps to start their queries from:
+/// one [`QueryHint`] per surface and point. Speed only: the contact is the
+/// same with a fresh one. A run's own (in its `World`), never shared.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct QueryHints(Vec<[QueryHint; N_PAD_POINTS]>);
+
 /// The contact of the pad against `surfaces` at time `t` (s).
 ///
 /// `x_wt` is the tool frame in world; `v_tool_w` (m/s) and `w_tool_w` (rad/s)
@@ -102,6 +108,11 @@ impl ContactState {
 /// depths): its force is [`point_force`] with that surface's material, so
 /// overlapping surfaces never press one point twice; the sensor sums the
 /// points.
+///
+/// A surface the pad's bounding ball cannot touch
+/// ([`Surface::may_touch_ball`]) is skipped without a point query.
+/// `hints` holds each point's last answer per surface (see [`QueryHints`]),
+/// passed the same from step to step with the same `surfaces`.
 pub fn pad_contact(
     surfaces: &[Box<dyn Surface>],
     pad: &Pad,
@@ -109,6 +120,7 @@ pub fn pad_contact(
     v_tool_w: &Vec3,
     w_tool_w: &Vec3,
     t: f64,
+    hints: &mut QueryHints,
 ) -> ContactState {
     let mut state = ContactState::none();
     if surfaces.is_empty() {
@@ -117,11 +129,19 @@ pub fn pad_contact(
     let p_tool = x_wt.translation;
     let lever_w: [Vec3; N_PAD_POINTS] = std::array::from_fn(|k| x_wt.rotation * pad.points_tool[k]);
     let points_w: [Vec3; N_PAD_POINTS] = std::array::from_fn(|k| p_tool + lever_w[k]);
+    let (center_t, radius_m) = pad.bounding_ball_tool();
+    let center_w = x_wt.transform_point(&center_t);
+    hints
+        .0
+        .resize(surfaces.len(), [QueryHint::default(); N_PAD_POINTS]);
     // Each point's deepest contact and the surface it is in.
     let mut deepest: [Option<(SurfaceContact, usize)>; N_PAD_POINTS] = [None; N_PAD_POINTS];
     let mut answers = [None; N_PAD_POINTS];
-    for (i, surface) in surfaces.iter().enumerate() {
-        surface.query_many(&points_w, t, &mut answers);
+    for (i, (surface, surface_hints)) in surfaces.iter().zip(hints.0.iter_mut()).enumerate() {
+        if !surface.may_touch_ball(&center_w, radius_m, t) {
+            continue;
+        }
+        surface.query_many(&points_w, t, surface_hints, &mut answers);
         for (best, answer) in deepest.iter_mut().zip(answers.iter()) {
             let Some(contact) = answer else { continue };
             if best.is_none_or(|(b, _)| contact.depth_m > b.depth_m) {

@@ -12,16 +12,21 @@
 //! the mesh's bounding box cannot touch it and is answered without the BVH;
 //! nearer points ask the BVH for the nearest triangle within
 //! [`QUERY_MAX_DISTANCE_M`] and only fall back to the unbounded projection
-//! when none is (a point deep inside a large closed mesh).
+//! when none is (a point deep inside a large closed mesh). A pad point's
+//! search starts from the triangle it found last step (its
+//! [`QueryHint`]): bounded by that triangle's distance it visits only the
+//! BVH nodes near the point and finds exactly the triangle the full search
+//! would. A pad whose bounding ball is that far from the box skips the mesh
+//! with one test ([`Surface::may_touch_ball`]).
 
 use std::sync::Arc;
 
-use rapier3d_f64::parry::query::PointQueryWithLocation;
+use rapier3d_f64::parry::query::{PointQuery, PointQueryWithLocation};
 use rapier3d_f64::parry::shape::{TriMesh, TriMeshFlags};
 
 use super::material::ContactMaterial;
-use super::placement::Placement;
-use super::surface::{SignedDistance, Surface, SurfaceContact};
+use super::placement::{Placement, box_distance};
+use super::surface::{QueryHint, SignedDistance, Surface, SurfaceContact};
 use super::{from_glam, to_glam};
 use crate::math::{Pose, Vec3};
 
@@ -40,6 +45,12 @@ pub const DEGENERATE_AREA_FRACTION: f64 = 1e-12;
 /// penetration bound, so every point in contact is answered by the bounded
 /// search.
 pub const QUERY_MAX_DISTANCE_M: f64 = 0.05;
+
+/// Slack (m) over the hinted triangle's distance in a warm-started search:
+/// a nanometre, far above the rounding of a distance (~1e-17 m at 0.1 m),
+/// so the bound always holds the hinted triangle, and far below the mesh's
+/// scale, so the search stays local.
+pub const WARM_SLACK_M: f64 = 1e-9;
 
 /// Distance (m) below which a point counts as on the mesh, where the
 /// projection gives no direction and the normal is the triangle's.
@@ -203,23 +214,16 @@ impl MeshSurface {
         self.mesh.num_triangles()
     }
 
-    /// Distance (m) of `p_s` (frame S) from the mesh's bounding box, 0 inside it.
-    fn box_distance(&self, p_s: &Vec3) -> f64 {
-        let (lo, hi) = &self.aabb_s;
-        let gap = Vec3::from_fn(|i, _| (lo[i] - p_s[i]).max(p_s[i] - hi[i]).max(0.0));
-        gap.norm()
-    }
-
     /// Signed distance of `p_s` (m, frame S) and the outward unit normal (S
     /// axes), searching all distances.
     fn solid_distance(&self, p_s: &Vec3) -> (f64, Vec3) {
         self.bounded_distance(p_s, f64::MAX)
-            .unwrap_or((f64::INFINITY, Vec3::z()))
+            .map_or((f64::INFINITY, Vec3::z()), |(d, n, _)| (d, n))
     }
 
-    /// [`Self::solid_distance`] when the nearest triangle is within
-    /// `max_dist_m`, else `None`.
-    fn bounded_distance(&self, p_s: &Vec3, max_dist_m: f64) -> Option<(f64, Vec3)> {
+    /// [`Self::solid_distance`] and the nearest triangle when that triangle
+    /// is within `max_dist_m`, else `None`.
+    fn bounded_distance(&self, p_s: &Vec3, max_dist_m: f64) -> Option<(f64, Vec3, u32)> {
         let pt = to_glam(p_s);
         let (proj, (tri, _)) = self
             .mesh
@@ -228,9 +232,9 @@ impl MeshSurface {
         let dist = d.norm();
         if dist > ON_SURFACE_M {
             return Some(if proj.is_inside {
-                (-dist, -d / dist)
+                (-dist, -d / dist, tri)
             } else {
-                (dist, d / dist)
+                (dist, d / dist, tri)
             });
         }
         let n = self
@@ -238,7 +242,33 @@ impl MeshSurface {
             .triangle(tri)
             .normal()
             .map_or_else(Vec3::z, from_glam);
-        Some((0.0, n))
+        Some((0.0, n, tri))
+    }
+
+    /// [`Self::bounded_distance`] within [`QUERY_MAX_DISTANCE_M`], started
+    /// from the triangle in `hint`, and the triangle found left in `hint`.
+    ///
+    /// The nearest triangle is no farther than the hinted one, so the BVH
+    /// search bounded by the hinted triangle's distance (plus
+    /// [`WARM_SLACK_M`]) prunes every subtree the full search would visit
+    /// in vain and finds the same triangle: parry's search visits the BVH in
+    /// a fixed order and keeps the first triangle of least distance, and a
+    /// subtree beyond the bound holds no triangle at the least distance.
+    fn warm_bounded_distance(&self, p_s: &Vec3, hint: &mut QueryHint) -> Option<(f64, Vec3)> {
+        let bound = hint
+            .0
+            .filter(|&tri| (tri as usize) < self.mesh.num_triangles())
+            .map(|tri| {
+                let pt = to_glam(p_s);
+                let proj = self.mesh.triangle(tri).project_local_point(pt, false);
+                (proj.point - pt).length() + WARM_SLACK_M
+            })
+            .filter(|&b| b < QUERY_MAX_DISTANCE_M);
+        let found = bound
+            .and_then(|b| self.bounded_distance(p_s, b))
+            .or_else(|| self.bounded_distance(p_s, QUERY_MAX_DISTANCE_M));
+        *hint = QueryHint(found.map(|(_, _, tri)| tri));
+        found.map(|(d, n, _)| (d, n))
     }
 }
 
@@ -273,22 +303,34 @@ impl Surface for MeshSurface {
 
     fn query(&self, p_w: &Vec3, t: f64) -> Option<SurfaceContact> {
         let mut out = [None];
-        self.query_many(std::slice::from_ref(p_w), t, &mut out);
+        self.query_many(
+            std::slice::from_ref(p_w),
+            t,
+            &mut [QueryHint::default()],
+            &mut out,
+        );
         out[0]
     }
 
-    fn query_many(&self, points_w: &[Vec3], t: f64, out: &mut [Option<SurfaceContact>]) {
+    fn query_many(
+        &self,
+        points_w: &[Vec3],
+        t: f64,
+        hints: &mut [QueryHint],
+        out: &mut [Option<SurfaceContact>],
+    ) {
         let inside_side = self.placement.side() == super::primitive::Side::Inside;
         let x_ws = self.placement.pose(t);
+        let r_sw = x_ws.rotation.transpose();
         let velocity_w = self.placement.velocity_w(t);
-        for (p_w, o) in points_w.iter().zip(out.iter_mut()) {
-            let p_s = x_ws.rotation.transpose() * (p_w - x_ws.translation);
+        for ((p_w, hint), o) in points_w.iter().zip(hints.iter_mut()).zip(out.iter_mut()) {
+            let p_s = r_sw * (p_w - x_ws.translation);
             // Outside the box by more than the bound: outside the solid, no
             // contact (unless the solid is the complement).
-            let answer = if self.box_distance(&p_s) > QUERY_MAX_DISTANCE_M {
+            let answer = if box_distance(&self.aabb_s, &p_s) > QUERY_MAX_DISTANCE_M {
                 (!inside_side).then_some(None)
             } else {
-                self.bounded_distance(&p_s, QUERY_MAX_DISTANCE_M).map(Some)
+                self.warm_bounded_distance(&p_s, hint).map(Some)
             };
             let (mut distance_m, mut n_s) = match answer {
                 Some(Some(d)) => d,
@@ -308,6 +350,13 @@ impl Surface for MeshSurface {
                 velocity_w,
             });
         }
+    }
+
+    fn may_touch_ball(&self, center_w: &Vec3, radius_m: f64, t: f64) -> bool {
+        // Beyond the box by more than the search bound every point of the
+        // ball is answered "outside" by `query_many`'s own box test.
+        self.placement
+            .ball_may_touch(&self.aabb_s, center_w, radius_m + QUERY_MAX_DISTANCE_M, t)
     }
 
     fn pose(&self, t: f64) -> Pose {

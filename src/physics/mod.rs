@@ -21,14 +21,14 @@ pub mod surface;
 pub mod wall;
 mod world;
 
-pub use contact::ContactState;
+pub use contact::{ContactState, QueryHints};
 pub use material::{ContactMaterial, FrictionParams, PointLaw};
 pub use mesh::{MeshData, MeshError, MeshSurface};
 pub use pad::{N_PAD_POINTS, Pad, pad_points_tool};
 pub use placement::Placement;
 pub use primitive::{PrimitiveShape, PrimitiveSurface, Side};
 pub use sensor::SensorParams;
-pub use surface::{SignedDistance, Surface, SurfaceContact};
+pub use surface::{QueryHint, SignedDistance, Surface, SurfaceContact};
 pub use wall::{Wall, WallMotion, WallParams};
 pub use world::{StepReport, World};
 

@@ -50,4 +50,17 @@ impl Pad {
     pub fn point_law(&self, material: &ContactMaterial) -> PointLaw {
         material.per_point(self.points_tool.len())
     }
+
+    /// A ball holding every point: its centre, the points' centroid (m,
+    /// tool frame), and its radius, the farthest point's distance from it (m).
+    pub fn bounding_ball_tool(&self) -> (Vec3, f64) {
+        let n = self.points_tool.len() as f64;
+        let center = self.points_tool.iter().sum::<Vec3>() / n;
+        let radius = self
+            .points_tool
+            .iter()
+            .map(|p| (p - center).norm())
+            .fold(0.0, f64::max);
+        (center, radius)
+    }
 }

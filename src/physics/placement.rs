@@ -90,4 +90,31 @@ impl Placement {
     pub fn side(&self) -> Side {
         self.side
     }
+
+    /// [`Surface::may_touch_ball`](super::Surface::may_touch_ball) for a
+    /// solid inside the box `aabb_s` (min, max corners, m, frame S): `false`
+    /// when the ball of `radius_m` (m) about `center_w` (m, world) misses
+    /// the box at its pose at `t` (s). A cavity (`side = inside`) is
+    /// unbounded: always `true`.
+    pub fn ball_may_touch(
+        &self,
+        aabb_s: &(Vec3, Vec3),
+        center_w: &Vec3,
+        radius_m: f64,
+        t: f64,
+    ) -> bool {
+        if self.side == Side::Inside {
+            return true;
+        }
+        let x_ws = self.pose(t);
+        let c_s = x_ws.rotation.transpose() * (center_w - x_ws.translation);
+        box_distance(aabb_s, &c_s) <= radius_m
+    }
+}
+
+/// Distance (m) of `p` from the box `aabb` (min, max corners, m, the same
+/// frame), 0 inside it.
+pub(crate) fn box_distance(aabb: &(Vec3, Vec3), p: &Vec3) -> f64 {
+    let (lo, hi) = aabb;
+    Vec3::from_fn(|i, _| (lo[i] - p[i]).max(p[i] - hi[i]).max(0.0)).norm()
 }

@@ -89,7 +89,27 @@ impl ParryShape {
         };
         (from_glam(proj.point), proj.is_inside)
     }
+
+    /// The box (min, max corners, m) holding the shape after the rotation
+    /// `r` from parry's axes: the corners of parry's local box, rotated.
+    fn aabb_rotated(&self, r: &Mat3) -> (Vec3, Vec3) {
+        let aabb = match self {
+            ParryShape::Ball(s) => s.local_aabb(),
+            ParryShape::Cuboid(s) => s.local_aabb(),
+            ParryShape::Cylinder(s) => s.local_aabb(),
+            ParryShape::Capsule(s) => s.local_aabb(),
+        };
+        let corners = aabb.vertices().map(|v| r * from_glam(v));
+        let lo = corners.iter().fold(corners[0], |m, c| m.inf(c));
+        let hi = corners.iter().fold(corners[0], |m, c| m.sup(c));
+        (lo, hi)
+    }
 }
+
+/// Slack (m) added to the ball in [`Surface::may_touch_ball`]: a micrometre,
+/// far above the rounding of the pose transform (~1e-16 m at 1 m) and far
+/// below any distance that matters to a contact.
+const BALL_SLACK_M: f64 = 1e-6;
 
 /// A validated primitive surface.
 #[derive(Debug, Clone)]
@@ -98,6 +118,8 @@ pub struct PrimitiveSurface {
     shape: ParryShape,
     /// Rotation from parry's axes to S (parry's cylinder axis y to S's z).
     r_s_parry: Mat3,
+    /// Box holding the solid in its frame S (min, max corners, m).
+    aabb_s: (Vec3, Vec3),
     placement: Placement,
     material: ContactMaterial,
 }
@@ -155,6 +177,7 @@ impl PrimitiveSurface {
         let placement = Placement::new(pose0, side, motion, direction_w)?;
         Ok(Self {
             name: name.to_string(),
+            aabb_s: shape.aabb_rotated(&r_s_parry),
             shape,
             r_s_parry,
             placement,
@@ -198,6 +221,11 @@ impl Surface for PrimitiveSurface {
     fn signed_distance(&self, p_w: &Vec3, t: f64) -> SignedDistance {
         self.placement
             .signed_distance(p_w, t, |p_s| self.solid_distance(p_s))
+    }
+
+    fn may_touch_ball(&self, center_w: &Vec3, radius_m: f64, t: f64) -> bool {
+        self.placement
+            .ball_may_touch(&self.aabb_s, center_w, radius_m + BALL_SLACK_M, t)
     }
 
     fn pose(&self, t: f64) -> Pose {

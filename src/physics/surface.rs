@@ -53,6 +53,13 @@ impl SignedDistance {
     }
 }
 
+/// What a surface keeps of one pad point's last query to start the next
+/// one from: for a mesh, the triangle it found (the pad moves little in a
+/// step). It only speeds a query up, never changes its answer. The default
+/// remembers nothing.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct QueryHint(pub Option<u32>);
+
 /// A body the pad can press against.
 ///
 /// Implementations must be cheap: the world queries every pad point every
@@ -72,10 +79,31 @@ pub trait Surface: Send + Sync {
 
     /// [`Surface::query`] for many points at one time; implementations may
     /// override it to share per-time work (for example a wall's motion).
-    fn query_many(&self, points_w: &[Vec3], t: f64, out: &mut [Option<SurfaceContact>]) {
+    ///
+    /// `hints[k]` is what the last call left for point `k` (the default at
+    /// first); an implementation may start point `k`'s search from it and
+    /// leave there what the next call should start from, but the answers
+    /// must be exactly those of default hints. The default ignores them.
+    fn query_many(
+        &self,
+        points_w: &[Vec3],
+        t: f64,
+        hints: &mut [QueryHint],
+        out: &mut [Option<SurfaceContact>],
+    ) {
+        let _ = hints;
         for (p, o) in points_w.iter().zip(out.iter_mut()) {
             *o = self.query(p, t);
         }
+    }
+
+    /// Whether a point within `radius_m` (m) of `center_w` (m, world) can be
+    /// inside the surface at time `t` (s): `false` only when none can, so
+    /// the pad can skip a far surface with one test. The default (always
+    /// `true`) suits unbounded surfaces such as the wall.
+    fn may_touch_ball(&self, center_w: &Vec3, radius_m: f64, t: f64) -> bool {
+        let _ = (center_w, radius_m, t);
+        true
     }
 
     /// `X_WS`, the surface's own frame in world at time `t` (s): where a

@@ -6,7 +6,7 @@ use rapier3d_f64::parry::shape::HalfSpace;
 use serde::{Deserialize, Serialize};
 
 use super::material::{ContactMaterial, FrictionParams};
-use super::surface::{SignedDistance, Surface, SurfaceContact};
+use super::surface::{QueryHint, SignedDistance, Surface, SurfaceContact};
 use super::to_glam;
 use crate::math::{Mat3, Pose, Vec3, exp_so3, rotation_from_z};
 use crate::params::{ParamError, check_finite, check_nonneg, check_vector};
@@ -230,7 +230,13 @@ impl Surface for Wall {
         })
     }
 
-    fn query_many(&self, points_w: &[Vec3], t: f64, out: &mut [Option<SurfaceContact>]) {
+    fn query_many(
+        &self,
+        points_w: &[Vec3],
+        t: f64,
+        _hints: &mut [QueryHint],
+        out: &mut [Option<SurfaceContact>],
+    ) {
         let s_w = self.surface_point_w(t);
         let velocity_w = self.velocity_w(t);
         for (p, o) in points_w.iter().zip(out.iter_mut()) {

@@ -23,7 +23,7 @@ use rapier3d_f64::prelude::{
     RigidBodyBuilder, RigidBodyHandle,
 };
 
-use super::contact::{ContactState, pad_contact};
+use super::contact::{ContactState, QueryHints, pad_contact};
 use super::pad::Pad;
 use super::sensor::ForceTorqueSensor;
 use super::surface::Surface;
@@ -72,6 +72,8 @@ pub struct World {
     v: JointVec<6>,
     poses: ChainPoses<6>,
     contact: ContactState,
+    /// The pad points' last query answers, to start the next step's from.
+    hints: QueryHints,
     halted: Option<String>,
 }
 
@@ -194,6 +196,7 @@ impl World {
             v: *v0,
             poses: forward_kinematics(model, q0),
             contact: ContactState::none(),
+            hints: QueryHints::default(),
             halted: None,
         };
         sim.read_state()?;
@@ -409,6 +412,7 @@ impl World {
             &v_tool,
             &w_tool,
             self.time(),
+            &mut self.hints,
         );
         self.sensor
             .sample(&self.contact.wrench_tool, self.params.dt);
