@@ -5,8 +5,8 @@
 
 use dynimp::math::{Mat3, Pose, SplitMix64, Vec3};
 use dynimp::physics::{
-    ContactMaterial, FrictionParams, MeshData, MeshSurface, Placement, Side, Surface, Wall,
-    WallMotion, WallParams,
+    ContactMaterial, FrictionParams, MeshData, MeshNormals, MeshSurface, Placement, Side, Surface,
+    Wall, WallMotion, WallParams,
 };
 
 /// Agreement (m) of the mesh plane and the half-space: both are one
@@ -142,6 +142,48 @@ fn the_sphere_mesh_is_within_its_tessellation_error_of_the_ball() {
             "{p:?}: {d} not in [0, {bound}]"
         );
     }
+}
+
+/// Largest angle (rad) between the ball's normal and the smooth mesh
+/// normal near the 48-segment UV sphere: the blend of radial vertex
+/// normals at the nearest point q is q / |q|, off p / |p| by about
+/// |p - q| sin(facet tilt) / |q| <= 5 mm x 0.07 / 0.3 m = 1.2e-3 rad; the
+/// vertex pseudo-normals' own tilt (unequal triangles above and below a
+/// latitude ring) adds less. 5e-3 rad, against the facets' ~0.065 rad.
+const SMOOTH_NORMAL_TOL_RAD: f64 = 5e-3;
+/// The facet normals are off by up to half the 2 pi / 48 = 0.13 rad
+/// facet angle; 0.03 rad shows they are (the smooth tolerance is 6x below).
+const FACET_NORMAL_MIN_RAD: f64 = 0.03;
+
+#[test]
+fn smooth_normals_follow_the_ball_that_facets_only_approximate() {
+    let r = 0.3;
+    let data = uv_sphere(r, 48);
+    let centre = Vec3::new(0.0, 0.67, 0.6);
+    let facets = mesh(&data, centre);
+    let smooth = mesh(&data, centre).with_normals(MeshNormals::Smooth);
+    let mut rng = SplitMix64::new(3);
+    let (mut worst_facet, mut worst_smooth) = (0.0_f64, 0.0_f64);
+    for _ in 0..2000 {
+        let dir = Vec3::new(rng.normal(), rng.normal(), rng.normal()).normalize();
+        let p = centre + dir * (r + rng.range(-5e-3, 5e-3));
+        let (f, s) = (
+            facets.signed_distance(&p, 0.0),
+            smooth.signed_distance(&p, 0.0),
+        );
+        // Only the normal differs: the distance is the mesh's own.
+        assert_eq!(f.distance_m, s.distance_m, "{p:?}");
+        worst_facet = worst_facet.max(f.normal_w.angle(&dir));
+        worst_smooth = worst_smooth.max(s.normal_w.angle(&dir));
+    }
+    assert!(
+        worst_smooth < SMOOTH_NORMAL_TOL_RAD,
+        "smooth normals off by {worst_smooth} rad"
+    );
+    assert!(
+        worst_facet > FACET_NORMAL_MIN_RAD,
+        "facet normals off by {worst_facet} rad"
+    );
 }
 
 /// The one-line error of a scenario whose wall is the mesh `stl`.

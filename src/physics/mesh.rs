@@ -22,7 +22,8 @@
 use std::sync::Arc;
 
 use rapier3d_f64::parry::query::{PointQuery, PointQueryWithLocation};
-use rapier3d_f64::parry::shape::{TriMesh, TriMeshFlags};
+use rapier3d_f64::parry::shape::{TriMesh, TriMeshFlags, TrianglePointLocation};
+use serde::{Deserialize, Serialize};
 
 use super::material::ContactMaterial;
 use super::placement::{Placement, box_distance};
@@ -56,6 +57,22 @@ pub const WARM_SLACK_M: f64 = 1e-9;
 /// projection gives no direction and the normal is the triangle's.
 const ON_SURFACE_M: f64 = 1e-12;
 
+/// Which normal a mesh reports for contact and for a path following it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MeshNormals {
+    /// The normal of the feature found: the triangle's own on its face, the
+    /// direction to the nearest edge or vertex point off it (the mesh is
+    /// the surface; the normal jumps from facet to facet).
+    #[default]
+    Facets,
+    /// Interpolated vertex normals (Phong): the nearest point's barycentric
+    /// blend of parry's angle-weighted vertex pseudo-normals, normalised. A
+    /// modelling choice for a mesh that stands for a smooth surface; the
+    /// distance (so the depth) is the mesh's own either way.
+    Smooth,
+}
+
 /// Why a mesh was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{0}")]
@@ -70,6 +87,7 @@ pub struct MeshSurface {
     aabb_s: (Vec3, Vec3),
     placement: Placement,
     material: ContactMaterial,
+    normals: MeshNormals,
 }
 
 impl std::fmt::Debug for MeshSurface {
@@ -206,7 +224,14 @@ impl MeshSurface {
             aabb_s,
             placement,
             material,
+            normals: MeshNormals::Facets,
         })
+    }
+
+    /// The same surface reporting `normals` (default [`MeshNormals::Facets`]).
+    pub fn with_normals(mut self, normals: MeshNormals) -> Self {
+        self.normals = normals;
+        self
     }
 
     /// Number of triangles.
@@ -225,11 +250,15 @@ impl MeshSurface {
     /// is within `max_dist_m`, else `None`.
     fn bounded_distance(&self, p_s: &Vec3, max_dist_m: f64) -> Option<(f64, Vec3, u32)> {
         let pt = to_glam(p_s);
-        let (proj, (tri, _)) = self
+        let (proj, (tri, location)) = self
             .mesh
             .project_local_point_and_get_location_with_max_dist(pt, false, max_dist_m)?;
         let d = p_s - from_glam(proj.point);
         let dist = d.norm();
+        if let Some(n) = self.smooth_normal(tri, &location) {
+            let signed = if proj.is_inside { -dist } else { dist };
+            return Some((if dist > ON_SURFACE_M { signed } else { 0.0 }, n, tri));
+        }
         if dist > ON_SURFACE_M {
             return Some(if proj.is_inside {
                 (-dist, -d / dist, tri)
@@ -243,6 +272,21 @@ impl MeshSurface {
             .normal()
             .map_or_else(Vec3::z, from_glam);
         Some((0.0, n, tri))
+    }
+
+    /// With [`MeshNormals::Smooth`], the interpolated vertex normal at
+    /// `location` on triangle `tri` (S axes); else `None`.
+    fn smooth_normal(&self, tri: u32, location: &TrianglePointLocation) -> Option<Vec3> {
+        if self.normals != MeshNormals::Smooth {
+            return None;
+        }
+        let pseudo = self.mesh.pseudo_normals_if_oriented()?;
+        let bc = location.barycentric_coordinates()?;
+        let corners = self.mesh.indices()[tri as usize];
+        let n: Vec3 = (0..3)
+            .map(|k| from_glam(pseudo.vertices_pseudo_normal[corners[k] as usize]) * bc[k])
+            .sum();
+        n.try_normalize(0.0)
     }
 
     /// [`Self::bounded_distance`] within [`QUERY_MAX_DISTANCE_M`], started

@@ -23,7 +23,7 @@ mod world;
 
 pub use contact::{ContactState, QueryHints};
 pub use material::{ContactMaterial, FrictionParams, PointLaw};
-pub use mesh::{MeshData, MeshError, MeshSurface};
+pub use mesh::{MeshData, MeshError, MeshNormals, MeshSurface};
 pub use pad::{N_PAD_POINTS, Pad, pad_points_tool};
 pub use placement::Placement;
 pub use primitive::{PrimitiveShape, PrimitiveSurface, Side};

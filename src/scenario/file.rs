@@ -8,7 +8,9 @@ use crate::control::HybridParams;
 use crate::control::impedance::ImpedanceParams;
 use crate::control::posture::AxisMask;
 use crate::metrics::MetricsParams;
-use crate::physics::{ContactParams, FrictionParams, PhysicsParams, Side, WallMotion, WallParams};
+use crate::physics::{
+    ContactParams, FrictionParams, MeshNormals, PhysicsParams, Side, WallMotion, WallParams,
+};
 
 /// The task: `[task]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -199,6 +201,11 @@ pub struct SurfaceFile {
     /// only for `mesh`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub file: Option<String>,
+    /// The normal a mesh reports (`facets`, default: the mesh is the
+    /// surface; `smooth`: interpolated vertex normals for a mesh standing
+    /// for a smooth surface); only for `mesh`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normals: Option<MeshNormals>,
     /// Origin of the surface frame S (m, world; default 0).
     #[serde(default)]
     pub position_m: [f64; 3],

@@ -109,7 +109,7 @@ pub fn build(
 /// Fails with `surface[i].KEY` when a size key is given that `shape` does not take.
 fn only_for(i: usize, s: &SurfaceFile) -> Result<(), ParamError> {
     use SurfaceShapeKind as K;
-    let given: [(&str, bool, &[K]); 4] = [
+    let given: [(&str, bool, &[K]); 5] = [
         ("half_extents_m", s.half_extents_m.is_some(), &[K::Box]),
         (
             "radius_m",
@@ -122,6 +122,7 @@ fn only_for(i: usize, s: &SurfaceFile) -> Result<(), ParamError> {
             &[K::Cylinder, K::Capsule],
         ),
         ("file", s.file.is_some(), &[K::Mesh]),
+        ("normals", s.normals.is_some(), &[K::Mesh]),
     ];
     for (name, present, shapes) in given {
         if present && !shapes.contains(&s.shape) {
@@ -200,6 +201,7 @@ fn build_one(
                 .map_err(|e| ParamError::new(key(i, "file"), file, e))?;
             let data = MeshData::from_bytes(&bytes, file)
                 .and_then(|d| MeshSurface::new(&s.name, &d, placement, material))
+                .map(|m| m.with_normals(s.normals.unwrap_or_default()))
                 .map_err(|e| {
                     ParamError::new(key(i, "file"), &shown, format!("a valid mesh: {e}"))
                 })?;
