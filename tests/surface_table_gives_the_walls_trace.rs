@@ -82,6 +82,23 @@ fn a_bad_surface_key_is_named_with_its_index() {
     assert!(e.contains("surface[1].radius_m = -0.2"), "{e}");
 }
 
+#[test]
+fn mesh_normals_on_another_shape_are_refused_by_name() {
+    let text = dynimp::builtins::scenario_text("tuned/wipe_dynamic").expect("built-in");
+    let bad = format!(
+        "{text}\n[[surface]]\nname = \"ball\"\nshape = \"sphere\"\nradius_m = 0.1\nposition_m = [0.0, 1.0, 0.6]\nnormals = \"smooth\"\n"
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("bad.toml");
+    std::fs::write(&path, bad).unwrap();
+    let e = dynimp::scenario::Scenario::load(&path)
+        .unwrap_err()
+        .to_string();
+    assert!(!e.contains('\n'), "{e}");
+    assert!(e.contains("surface[0].normals"), "{e}");
+    assert!(e.contains("omitted for shape sphere"), "{e}");
+}
+
 /// Agreement of the two-triangle mesh wall with `[wall]` (N): the issue's
 /// 1e-6 N. The mesh's projection rounds differently from the half-space's
 /// dot product, by ~1e-17 m, i.e. ~1e-12 N per point at 1e5 N/m.
