@@ -12,16 +12,22 @@
 //! the mesh's bounding box cannot touch it and is answered without the BVH;
 //! nearer points ask the BVH for the nearest triangle within
 //! [`QUERY_MAX_DISTANCE_M`] and only fall back to the unbounded projection
-//! when none is (a point deep inside a large closed mesh).
+//! when none is (a point deep inside a large closed mesh). A pad point's
+//! search starts from the triangle it found last step (its
+//! [`QueryHint`]): bounded by that triangle's distance it visits only the
+//! BVH nodes near the point and finds exactly the triangle the full search
+//! would. A pad whose bounding ball is that far from the box skips the mesh
+//! with one test ([`Surface::may_touch_ball`]).
 
 use std::sync::Arc;
 
-use rapier3d_f64::parry::query::PointQueryWithLocation;
-use rapier3d_f64::parry::shape::{TriMesh, TriMeshFlags};
+use rapier3d_f64::parry::query::{PointQuery, PointQueryWithLocation};
+use rapier3d_f64::parry::shape::{TriMesh, TriMeshFlags, TrianglePointLocation};
+use serde::{Deserialize, Serialize};
 
 use super::material::ContactMaterial;
-use super::placement::Placement;
-use super::surface::{SignedDistance, Surface, SurfaceContact};
+use super::placement::{Placement, box_distance};
+use super::surface::{QueryHint, SignedDistance, Surface, SurfaceContact};
 use super::{from_glam, to_glam};
 use crate::math::{Pose, Vec3};
 
@@ -41,9 +47,31 @@ pub const DEGENERATE_AREA_FRACTION: f64 = 1e-12;
 /// search.
 pub const QUERY_MAX_DISTANCE_M: f64 = 0.05;
 
+/// Slack (m) over the hinted triangle's distance in a warm-started search:
+/// a nanometre, far above the rounding of a distance (~1e-17 m at 0.1 m),
+/// so the bound always holds the hinted triangle, and far below the mesh's
+/// scale, so the search stays local.
+pub const WARM_SLACK_M: f64 = 1e-9;
+
 /// Distance (m) below which a point counts as on the mesh, where the
 /// projection gives no direction and the normal is the triangle's.
 const ON_SURFACE_M: f64 = 1e-12;
+
+/// Which normal a mesh reports for contact and for a path following it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MeshNormals {
+    /// The normal of the feature found: the triangle's own on its face, the
+    /// direction to the nearest edge or vertex point off it (the mesh is
+    /// the surface; the normal jumps from facet to facet).
+    #[default]
+    Facets,
+    /// Interpolated vertex normals (Phong): the nearest point's barycentric
+    /// blend of parry's angle-weighted vertex pseudo-normals, normalised. A
+    /// modelling choice for a mesh that stands for a smooth surface; the
+    /// distance (so the depth) is the mesh's own either way.
+    Smooth,
+}
 
 /// Why a mesh was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -59,6 +87,7 @@ pub struct MeshSurface {
     aabb_s: (Vec3, Vec3),
     placement: Placement,
     material: ContactMaterial,
+    normals: MeshNormals,
 }
 
 impl std::fmt::Debug for MeshSurface {
@@ -195,7 +224,14 @@ impl MeshSurface {
             aabb_s,
             placement,
             material,
+            normals: MeshNormals::Facets,
         })
+    }
+
+    /// The same surface reporting `normals` (default [`MeshNormals::Facets`]).
+    pub fn with_normals(mut self, normals: MeshNormals) -> Self {
+        self.normals = normals;
+        self
     }
 
     /// Number of triangles.
@@ -203,34 +239,31 @@ impl MeshSurface {
         self.mesh.num_triangles()
     }
 
-    /// Distance (m) of `p_s` (frame S) from the mesh's bounding box, 0 inside it.
-    fn box_distance(&self, p_s: &Vec3) -> f64 {
-        let (lo, hi) = &self.aabb_s;
-        let gap = Vec3::from_fn(|i, _| (lo[i] - p_s[i]).max(p_s[i] - hi[i]).max(0.0));
-        gap.norm()
-    }
-
     /// Signed distance of `p_s` (m, frame S) and the outward unit normal (S
     /// axes), searching all distances.
     fn solid_distance(&self, p_s: &Vec3) -> (f64, Vec3) {
         self.bounded_distance(p_s, f64::MAX)
-            .unwrap_or((f64::INFINITY, Vec3::z()))
+            .map_or((f64::INFINITY, Vec3::z()), |(d, n, _)| (d, n))
     }
 
-    /// [`Self::solid_distance`] when the nearest triangle is within
-    /// `max_dist_m`, else `None`.
-    fn bounded_distance(&self, p_s: &Vec3, max_dist_m: f64) -> Option<(f64, Vec3)> {
+    /// [`Self::solid_distance`] and the nearest triangle when that triangle
+    /// is within `max_dist_m`, else `None`.
+    fn bounded_distance(&self, p_s: &Vec3, max_dist_m: f64) -> Option<(f64, Vec3, u32)> {
         let pt = to_glam(p_s);
-        let (proj, (tri, _)) = self
+        let (proj, (tri, location)) = self
             .mesh
             .project_local_point_and_get_location_with_max_dist(pt, false, max_dist_m)?;
         let d = p_s - from_glam(proj.point);
         let dist = d.norm();
+        if let Some(n) = self.smooth_normal(tri, &location) {
+            let signed = if proj.is_inside { -dist } else { dist };
+            return Some((if dist > ON_SURFACE_M { signed } else { 0.0 }, n, tri));
+        }
         if dist > ON_SURFACE_M {
             return Some(if proj.is_inside {
-                (-dist, -d / dist)
+                (-dist, -d / dist, tri)
             } else {
-                (dist, d / dist)
+                (dist, d / dist, tri)
             });
         }
         let n = self
@@ -238,7 +271,48 @@ impl MeshSurface {
             .triangle(tri)
             .normal()
             .map_or_else(Vec3::z, from_glam);
-        Some((0.0, n))
+        Some((0.0, n, tri))
+    }
+
+    /// With [`MeshNormals::Smooth`], the interpolated vertex normal at
+    /// `location` on triangle `tri` (S axes); else `None`.
+    fn smooth_normal(&self, tri: u32, location: &TrianglePointLocation) -> Option<Vec3> {
+        if self.normals != MeshNormals::Smooth {
+            return None;
+        }
+        let pseudo = self.mesh.pseudo_normals_if_oriented()?;
+        let bc = location.barycentric_coordinates()?;
+        let corners = self.mesh.indices()[tri as usize];
+        let n: Vec3 = (0..3)
+            .map(|k| from_glam(pseudo.vertices_pseudo_normal[corners[k] as usize]) * bc[k])
+            .sum();
+        n.try_normalize(0.0)
+    }
+
+    /// [`Self::bounded_distance`] within [`QUERY_MAX_DISTANCE_M`], started
+    /// from the triangle in `hint`, and the triangle found left in `hint`.
+    ///
+    /// The nearest triangle is no farther than the hinted one, so the BVH
+    /// search bounded by the hinted triangle's distance (plus
+    /// [`WARM_SLACK_M`]) prunes every subtree the full search would visit
+    /// in vain and finds the same triangle: parry's search visits the BVH in
+    /// a fixed order and keeps the first triangle of least distance, and a
+    /// subtree beyond the bound holds no triangle at the least distance.
+    fn warm_bounded_distance(&self, p_s: &Vec3, hint: &mut QueryHint) -> Option<(f64, Vec3)> {
+        let bound = hint
+            .0
+            .filter(|&tri| (tri as usize) < self.mesh.num_triangles())
+            .map(|tri| {
+                let pt = to_glam(p_s);
+                let proj = self.mesh.triangle(tri).project_local_point(pt, false);
+                (proj.point - pt).length() + WARM_SLACK_M
+            })
+            .filter(|&b| b < QUERY_MAX_DISTANCE_M);
+        let found = bound
+            .and_then(|b| self.bounded_distance(p_s, b))
+            .or_else(|| self.bounded_distance(p_s, QUERY_MAX_DISTANCE_M));
+        *hint = QueryHint(found.map(|(_, _, tri)| tri));
+        found.map(|(d, n, _)| (d, n))
     }
 }
 
@@ -273,22 +347,34 @@ impl Surface for MeshSurface {
 
     fn query(&self, p_w: &Vec3, t: f64) -> Option<SurfaceContact> {
         let mut out = [None];
-        self.query_many(std::slice::from_ref(p_w), t, &mut out);
+        self.query_many(
+            std::slice::from_ref(p_w),
+            t,
+            &mut [QueryHint::default()],
+            &mut out,
+        );
         out[0]
     }
 
-    fn query_many(&self, points_w: &[Vec3], t: f64, out: &mut [Option<SurfaceContact>]) {
+    fn query_many(
+        &self,
+        points_w: &[Vec3],
+        t: f64,
+        hints: &mut [QueryHint],
+        out: &mut [Option<SurfaceContact>],
+    ) {
         let inside_side = self.placement.side() == super::primitive::Side::Inside;
         let x_ws = self.placement.pose(t);
+        let r_sw = x_ws.rotation.transpose();
         let velocity_w = self.placement.velocity_w(t);
-        for (p_w, o) in points_w.iter().zip(out.iter_mut()) {
-            let p_s = x_ws.rotation.transpose() * (p_w - x_ws.translation);
+        for ((p_w, hint), o) in points_w.iter().zip(hints.iter_mut()).zip(out.iter_mut()) {
+            let p_s = r_sw * (p_w - x_ws.translation);
             // Outside the box by more than the bound: outside the solid, no
             // contact (unless the solid is the complement).
-            let answer = if self.box_distance(&p_s) > QUERY_MAX_DISTANCE_M {
+            let answer = if box_distance(&self.aabb_s, &p_s) > QUERY_MAX_DISTANCE_M {
                 (!inside_side).then_some(None)
             } else {
-                self.bounded_distance(&p_s, QUERY_MAX_DISTANCE_M).map(Some)
+                self.warm_bounded_distance(&p_s, hint).map(Some)
             };
             let (mut distance_m, mut n_s) = match answer {
                 Some(Some(d)) => d,
@@ -308,6 +394,13 @@ impl Surface for MeshSurface {
                 velocity_w,
             });
         }
+    }
+
+    fn may_touch_ball(&self, center_w: &Vec3, radius_m: f64, t: f64) -> bool {
+        // Beyond the box by more than the search bound every point of the
+        // ball is answered "outside" by `query_many`'s own box test.
+        self.placement
+            .ball_may_touch(&self.aabb_s, center_w, radius_m + QUERY_MAX_DISTANCE_M, t)
     }
 
     fn pose(&self, t: f64) -> Pose {
