@@ -25,6 +25,7 @@ pub mod overrides;
 pub mod surfaces;
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use crate::control::impedance::{ImpedanceParams, ScheduleParams};
 use crate::control::{ControllerSpec, HybridAxes};
@@ -94,10 +95,12 @@ pub struct Scenario {
     pub path: PathBuf,
     /// The file with every default filled in.
     pub file: ScenarioFile,
-    /// The arm.
-    pub arm: Arm,
-    /// The URDF text the arm was built from (the built-in's when `urdf` is omitted).
-    pub urdf_text: String,
+    /// The arm, shared by every scenario derived from this one with the
+    /// same URDF ([`Self::with_overrides`]): a sweep parses its URDF once.
+    pub arm: Arc<Arm>,
+    /// The URDF text the arm was built from (the built-in's when `urdf` is
+    /// omitted), shared like [`Self::arm`].
+    pub urdf_text: Arc<str>,
     /// The wall as the physics builds it, if the scenario has one.
     pub wall: Option<WallParams>,
     /// Every surface, built: the wall first (if any), then `[[surface]]` in order.
@@ -155,9 +158,21 @@ impl Scenario {
     /// Validates a parsed scenario read from `path` (which relative paths
     /// are resolved against): resolve paths -> validate -> reachability.
     pub fn from_file(
+        file: ScenarioFile,
+        name: String,
+        path: &Path,
+    ) -> Result<Scenario, ScenarioError> {
+        Self::from_file_sharing(file, name, path, None)
+    }
+
+    /// [`Self::from_file`], reusing `known`'s URDF text and arm when the
+    /// file's resolved `urdf` is the one `known` was built from (so
+    /// overrides that leave `urdf` alone never re-read or re-parse it).
+    fn from_file_sharing(
         mut file: ScenarioFile,
         name: String,
         path: &Path,
+        known: Option<&Scenario>,
     ) -> Result<Scenario, ScenarioError> {
         let bad = |e: ParamError| ScenarioError::param(path, e);
         let urdf = resolve_urdf(file.urdf.as_deref(), path);
@@ -171,24 +186,21 @@ impl Scenario {
         check_task_surface(&file.task, &built_surfaces).map_err(bad)?;
         let name = file.name.clone().unwrap_or(name);
         file.name = Some(name.clone());
-        let urdf_text = match &urdf {
-            Some(urdf) => crate::params::read_limited(Path::new(urdf)).map_err(|e| {
-                bad(ParamError::new(
-                    "urdf",
-                    urdf,
-                    format!("a readable file ({e})"),
-                ))
-            })?,
-            None => crate::builtins::ARM_URDF.to_string(),
+        let (urdf_text, arm) = match known.filter(|k| k.file.urdf == urdf) {
+            Some(k) => (Arc::clone(&k.urdf_text), Arc::clone(&k.arm)),
+            None => {
+                let text = read_urdf(urdf.as_deref()).map_err(bad)?;
+                let arm = Arm::from_urdf_str(&text).map_err(|e| {
+                    let shown = urdf.as_deref().unwrap_or("(built-in)");
+                    bad(ParamError::new(
+                        "urdf",
+                        shown,
+                        format!("a valid arm URDF ({e})"),
+                    ))
+                })?;
+                (Arc::from(text), Arc::new(arm))
+            }
         };
-        let arm = Arm::from_urdf_str(&urdf_text).map_err(|e| {
-            let shown = urdf.as_deref().unwrap_or("(built-in)");
-            bad(ParamError::new(
-                "urdf",
-                shown,
-                format!("a valid arm URDF ({e})"),
-            ))
-        })?;
         let reference = make_reference(&file.task, geometry.task_rotation, &built_surfaces);
         let q0 = check_reachable(&file, &arm, &geometry, &reference).map_err(bad)?;
         let t = &file.task;
@@ -263,7 +275,7 @@ impl Scenario {
     /// `scenario.resolved.toml` ([`Self::run_folder_toml`]), the URDF it
     /// ran with ([`RUN_URDF`]) and its mesh files ([`MeshFile::run_folder_name`]).
     pub fn write_run_folder_files(&self, dir: &Path) -> std::io::Result<()> {
-        std::fs::write(dir.join(RUN_URDF), &self.urdf_text)?;
+        std::fs::write(dir.join(RUN_URDF), self.urdf_text.as_bytes())?;
         for m in &self.meshes {
             if let Some(f) = &self.file.surface[m.surface].file {
                 std::fs::write(dir.join(m.run_folder_name(f)), m.bytes.as_slice())?;
@@ -290,7 +302,16 @@ impl Scenario {
             value: e.value,
             message: e.message,
         })?;
-        Scenario::from_file(file, self.name.clone(), &self.path)
+        Scenario::from_file_sharing(file, self.name.clone(), &self.path, Some(self))
+    }
+}
+
+/// The URDF text at the resolved path `urdf`, the built-in arm's without one.
+fn read_urdf(urdf: Option<&str>) -> Result<String, ParamError> {
+    match urdf {
+        Some(urdf) => crate::params::read_limited(Path::new(urdf))
+            .map_err(|e| ParamError::new("urdf", urdf, format!("a readable file ({e})"))),
+        None => Ok(crate::builtins::ARM_URDF.to_string()),
     }
 }
 
