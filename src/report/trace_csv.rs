@@ -27,19 +27,28 @@ pub fn number_text(v: f64) -> String {
     String::from_utf8(out).unwrap_or_default()
 }
 
+/// From this magnitude on Rust's `{}` takes std's own path. ryu and Rust
+/// pick the same shortest digits except when the value lies exactly halfway
+/// between two shortest candidates (ryu rounds the tie to even, Rust up:
+/// 1.3085487957268623e15 is `...862.25`); that needs an ulp of at least
+/// about 1/8, so |v| >= 2^49 = 5.6e14. 1e13 leaves a margin; no trace value
+/// comes near it.
+const TIES_POSSIBLE_FROM: f64 = 1e13;
+
 /// Most digits of a shortest round-trip `f64` (17) plus slack.
 const MAX_DIGITS: usize = 24;
 
 /// Appends [`number_text`] of `v` to `out`, allocation-free: the digits
 /// from `ryu` (the shortest round-trip digits, as Rust's `{}` finds them),
 /// laid out as Rust's `{}` lays them out (never an exponent, no trailing
-/// `.0`: `100`, `0.00001`); `NaN`, `inf`, `-inf` as Rust writes them.
+/// `.0`: `100`, `0.00001`); `NaN`, `inf`, `-inf` and magnitudes from
+/// [`TIES_POSSIBLE_FROM`] on through Rust's `{}` itself.
 pub fn push_number_text(out: &mut Vec<u8>, v: f64) {
     if v == 0.0 {
         out.push(b'0');
         return;
     }
-    if !v.is_finite() {
+    if !v.is_finite() || v.abs() >= TIES_POSSIBLE_FROM {
         // Writing to a Vec cannot fail.
         let _ = write!(out, "{v}");
         return;
@@ -238,6 +247,8 @@ mod tests {
             1e-7,
             123456789.0,
             0.30000000000000004,
+            // A tie between two shortest candidates (ryu and Rust differ).
+            1.3085487957268623e15,
             f64::MAX,
             f64::MIN,
             f64::MIN_POSITIVE,
