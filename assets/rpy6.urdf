@@ -20,10 +20,16 @@
     direction), tool x = link 6's x (the 4 cm side, the wiping direction),
     tool z = the 12 cm side. In the wiping posture the tool axes equal the
     world axes.
+  - Collision geometry (<collision>, checked against every surface each
+    physics step; a link inside one is a health problem, never a force):
+    the visual cylinders, except link 6's, which stops 5 mm short of the pad
+    face with a 2 cm radius (the pad's contact is the paper's law). The pad
+    (link `tool`) has none.
 -->
 <robot name="rpy6">
   <link name="base_link">
     <visual><geometry><cylinder radius="0.08" length="0.02"/></geometry></visual>
+    <collision><geometry><cylinder radius="0.08" length="0.02"/></geometry></collision>
   </link>
   <joint name="joint1" type="revolute">
     <parent link="base_link"/>
@@ -43,6 +49,10 @@
       <origin xyz="0 0 0.0875" rpy="0 0 0"/>
       <geometry><cylinder radius="0.05" length="0.175"/></geometry>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.0875" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.05" length="0.175"/></geometry>
+    </collision>
   </link>
   <joint name="joint2" type="revolute">
     <parent link="link1"/>
@@ -62,6 +72,10 @@
       <origin xyz="0 0 0.1" rpy="0 0 0"/>
       <geometry><cylinder radius="0.04" length="0.2"/></geometry>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04" length="0.2"/></geometry>
+    </collision>
   </link>
   <joint name="joint3" type="revolute">
     <parent link="link2"/>
@@ -81,6 +95,10 @@
       <origin xyz="0 0 0.09" rpy="0 0 0"/>
       <geometry><cylinder radius="0.04" length="0.18"/></geometry>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.09" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04" length="0.18"/></geometry>
+    </collision>
   </link>
   <joint name="joint4" type="revolute">
     <parent link="link3"/>
@@ -100,6 +118,10 @@
       <origin xyz="0 0 0.0525" rpy="0 0 0"/>
       <geometry><cylinder radius="0.035" length="0.105"/></geometry>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.0525" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.035" length="0.105"/></geometry>
+    </collision>
   </link>
   <joint name="joint5" type="revolute">
     <parent link="link4"/>
@@ -119,6 +141,10 @@
       <origin xyz="0 0 0.035" rpy="0 0 0"/>
       <geometry><cylinder radius="0.035" length="0.07"/></geometry>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.035" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.035" length="0.07"/></geometry>
+    </collision>
   </link>
   <joint name="joint6" type="revolute">
     <parent link="link5"/>
@@ -138,6 +164,13 @@
       <origin xyz="0 0 0.087" rpy="0 0 0"/>
       <geometry><cylinder radius="0.03" length="0.174"/></geometry>
     </visual>
+    <!-- Shorter and thinner than the visual: it stops 5 mm short of the pad
+         face (z = 0.169 m) with a 2 cm radius, because the pad's own contact
+         is the paper's 35-point law, not this shape. -->
+    <collision>
+      <origin xyz="0 0 0.0845" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.02" length="0.169"/></geometry>
+    </collision>
   </link>
   <joint name="tool_joint" type="fixed">
     <parent link="link6"/>

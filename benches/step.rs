@@ -1,7 +1,8 @@
 //! One physics step of the arm pressing the wall with the 35-point contact,
 //! dt = 1e-4, and the parts of that step; the same step with obstacles
 //! (issue 10): a few primitives and the ~10k-triangle panel mesh 0.5 m from
-//! the pad beside the wall, and the pad pressing the panel mesh itself.
+//! the pad beside the wall, and the pad pressing the panel mesh itself;
+//! and the check of the arm's links against those surfaces alone.
 //!
 //! `cargo bench --bench step -- --warm-up-time 1 --measurement-time 3`
 
@@ -16,9 +17,9 @@ use dynimp::model::{Arm, JointVec};
 use dynimp::physics::contact::pad_contact;
 use dynimp::physics::pad::Pad;
 use dynimp::physics::{
-    ContactMaterial, ContactParams, FrictionParams, MeshData, MeshSurface, PhysicsParams,
-    Placement, PrimitiveShape, PrimitiveSurface, Side, Surface, Wall, WallMotion, WallParams,
-    World,
+    ContactMaterial, ContactParams, FrictionParams, LinkCheck, MeshData, MeshSurface,
+    PhysicsParams, Placement, PrimitiveShape, PrimitiveSurface, Side, Surface, Wall, WallMotion,
+    WallParams, World,
 };
 
 /// Steps per freshly built simulation (0.2 s of pressing; the arm stays pressed).
@@ -199,6 +200,25 @@ fn bench(c: &mut Criterion) {
             ))
         })
     });
+    // The links' check alone (issue 10, section 4), part of every step above.
+    let links = LinkCheck::new(&model.collisions);
+    let mut hits = Vec::new();
+    c.bench_function("step/part/link_check_7_shapes_wall", |b| {
+        b.iter(|| {
+            links.check(black_box(&poses), &surfaces, 0.0, &mut hits);
+            black_box(hits.len())
+        })
+    });
+    let obstacles = wall_and_far_obstacles(&model, &q);
+    c.bench_function(
+        "step/part/link_check_7_shapes_wall_primitives_10k_mesh",
+        |b| {
+            b.iter(|| {
+                links.check(black_box(&poses), &obstacles, 0.0, &mut hits);
+                black_box(hits.len())
+            })
+        },
+    );
 }
 
 criterion_group!(benches, bench);

@@ -21,8 +21,8 @@ use rapier3d_f64::parry::shape::{TriMesh, TriMeshFlags};
 
 use super::material::ContactMaterial;
 use super::placement::Placement;
-use super::surface::{SignedDistance, Surface, SurfaceContact};
-use super::{from_glam, to_glam};
+use super::surface::{CollisionView, SignedDistance, Surface, SurfaceContact};
+use super::{from_glam, to_glam, to_glam_pose};
 use crate::math::{Pose, Vec3};
 
 /// Most triangles a mesh may have: 1e6 triangles are ~100 MB of parry mesh
@@ -316,5 +316,13 @@ impl Surface for MeshSurface {
 
     fn material(&self) -> &ContactMaterial {
         &self.material
+    }
+
+    fn collision(&self, t: f64) -> Option<CollisionView<'_>> {
+        Some(CollisionView {
+            shape: self.mesh.as_ref(),
+            x_w_shape: to_glam_pose(&self.placement.pose(t)),
+            inside: self.placement.side() == super::primitive::Side::Inside,
+        })
     }
 }

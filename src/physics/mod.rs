@@ -8,9 +8,10 @@
 //! integrate ([`World::step`]). Physics never calls control.
 //!
 //! Dependencies inside: `material` <- `pad`, `surface` <- `wall`,
-//! `placement` <- `primitive`, `mesh`; `contact` <- `world`; no cycle.
+//! `placement` <- `primitive`, `mesh`; `contact`, `links` <- `world`; no cycle.
 
 pub mod contact;
+pub mod links;
 pub mod material;
 pub mod mesh;
 pub mod pad;
@@ -22,20 +23,21 @@ pub mod wall;
 mod world;
 
 pub use contact::ContactState;
+pub use links::{LinkCheck, LinkHit};
 pub use material::{ContactMaterial, FrictionParams, PointLaw};
 pub use mesh::{MeshData, MeshError, MeshSurface};
 pub use pad::{N_PAD_POINTS, Pad, pad_points_tool};
 pub use placement::Placement;
 pub use primitive::{PrimitiveShape, PrimitiveSurface, Side};
 pub use sensor::SensorParams;
-pub use surface::{SignedDistance, Surface, SurfaceContact};
+pub use surface::{CollisionView, SignedDistance, Surface, SurfaceContact};
 pub use wall::{Wall, WallMotion, WallParams};
 pub use world::{StepReport, World};
 
-use rapier3d_f64::math::Vector as GVec;
+use rapier3d_f64::math::{Pose as GPose, Rotation as GRot, Vector as GVec};
 use serde::{Deserialize, Serialize};
 
-use crate::math::Vec3;
+use crate::math::{Mat3, Pose, Vec3};
 use crate::params::{ParamError, check_nonneg, check_positive};
 
 /// Default physics time step (s).
@@ -193,4 +195,19 @@ pub(crate) fn to_glam(v: &Vec3) -> GVec {
 /// glam -> nalgebra.
 pub(crate) fn from_glam(v: GVec) -> Vec3 {
     Vec3::new(v.x, v.y, v.z)
+}
+
+/// nalgebra 3x3 -> glam.
+pub(crate) fn to_glam_mat(m: &Mat3) -> rapier3d_f64::math::Matrix {
+    rapier3d_f64::math::Matrix::from_cols(
+        to_glam(&m.column(0).into_owned()),
+        to_glam(&m.column(1).into_owned()),
+        to_glam(&m.column(2).into_owned()),
+    )
+}
+
+/// The project's pose -> glam.
+pub(crate) fn to_glam_pose(x: &Pose) -> GPose {
+    let r = to_glam_mat(&x.rotation);
+    GPose::from_parts(to_glam(&x.translation), GRot::from_mat3(&r))
 }

@@ -9,14 +9,14 @@
 //! `side = inside` the solid is the complement: distance and normal flip.
 
 use rapier3d_f64::parry::query::PointQuery;
-use rapier3d_f64::parry::shape::{Ball, Capsule, Cuboid, Cylinder};
+use rapier3d_f64::parry::shape::{Ball, Capsule, Cuboid, Cylinder, Shape};
 use serde::{Deserialize, Serialize};
 
 use super::material::ContactMaterial;
 use super::placement::Placement;
-use super::surface::{SignedDistance, Surface};
+use super::surface::{CollisionView, SignedDistance, Surface};
 use super::wall::WallMotion;
-use super::{from_glam, to_glam};
+use super::{from_glam, to_glam, to_glam_pose};
 use crate::math::{Mat3, Pose, Vec3, rot_x};
 use crate::params::{ParamError, check_positive};
 
@@ -79,6 +79,15 @@ enum ParryShape {
 }
 
 impl ParryShape {
+    fn as_shape(&self) -> &dyn Shape {
+        match self {
+            ParryShape::Ball(s) => s,
+            ParryShape::Cuboid(s) => s,
+            ParryShape::Cylinder(s) => s,
+            ParryShape::Capsule(s) => s,
+        }
+    }
+
     fn project(&self, p: Vec3) -> (Vec3, bool) {
         let pt = to_glam(&p);
         let proj = match self {
@@ -206,5 +215,14 @@ impl Surface for PrimitiveSurface {
 
     fn material(&self) -> &ContactMaterial {
         &self.material
+    }
+
+    fn collision(&self, t: f64) -> Option<CollisionView<'_>> {
+        let x_ws = self.placement.pose(t);
+        Some(CollisionView {
+            shape: self.shape.as_shape(),
+            x_w_shape: to_glam_pose(&Pose::new(x_ws.rotation * self.r_s_parry, x_ws.translation)),
+            inside: self.placement.side() == Side::Inside,
+        })
     }
 }

@@ -13,8 +13,23 @@
 //! set: the pad's contact forces come from the paper's penalty law, not from
 //! Rapier's contact solver.
 
+use rapier3d_f64::math::Pose as GPose;
+use rapier3d_f64::parry::shape::Shape;
+
 use super::material::ContactMaterial;
 use crate::math::{Pose, Vec3};
+
+/// A surface's parry shape where it is at one time, for the check of the
+/// arm's links against it ([`super::links`]). Only this crate's surfaces
+/// can make one (its fields are the physics module's own, parry types).
+pub struct CollisionView<'a> {
+    /// The shape (a half-space, a primitive or a triangle mesh).
+    pub(crate) shape: &'a dyn Shape,
+    /// The shape's frame in world.
+    pub(crate) x_w_shape: GPose,
+    /// Whether the solid is the shape's complement (`side = "inside"`).
+    pub(crate) inside: bool,
+}
 
 /// What a surface reports for a point inside it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -85,4 +100,11 @@ pub trait Surface: Send + Sync {
 
     /// The pad-surface material.
     fn material(&self) -> &ContactMaterial;
+
+    /// The surface's parry shape at time `t` (s), for the check of the
+    /// arm's links against it; `None` (the default): links are not checked
+    /// against this surface.
+    fn collision(&self, _t: f64) -> Option<CollisionView<'_>> {
+        None
+    }
 }

@@ -6,8 +6,8 @@ use rapier3d_f64::parry::shape::HalfSpace;
 use serde::{Deserialize, Serialize};
 
 use super::material::{ContactMaterial, FrictionParams};
-use super::surface::{SignedDistance, Surface, SurfaceContact};
-use super::to_glam;
+use super::surface::{CollisionView, SignedDistance, Surface, SurfaceContact};
+use super::{to_glam, to_glam_pose};
 use crate::math::{Mat3, Pose, Vec3, exp_so3, rotation_from_z};
 use crate::params::{ParamError, check_finite, check_nonneg, check_vector};
 
@@ -249,5 +249,14 @@ impl Surface for Wall {
 
     fn material(&self) -> &ContactMaterial {
         &self.material
+    }
+
+    fn collision(&self, t: f64) -> Option<CollisionView<'_>> {
+        // The half-space's normal is in world axes: only its point moves.
+        Some(CollisionView {
+            shape: &self.shape,
+            x_w_shape: to_glam_pose(&Pose::new(Mat3::identity(), self.surface_point_w(t))),
+            inside: false,
+        })
     }
 }

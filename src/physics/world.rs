@@ -14,8 +14,8 @@
 //! and `-tau a_i` on the parent (world axes), apply the pad's contact wrench
 //! computed at the current state and time, step Rapier once (semi-implicit
 //! Euler), then check for Rapier's silent quarantine, non-finite state and
-//! excessive penetration, and compute the contact and sensor reading of the
-//! new state.
+//! excessive penetration, and compute the contact, the sensor reading and
+//! the links inside a surface ([`super::links`]) of the new state.
 
 use rapier3d_f64::math::{Pose as GPose, Rotation as GRot, Vector as GVec};
 use rapier3d_f64::prelude::{
@@ -24,11 +24,13 @@ use rapier3d_f64::prelude::{
 };
 
 use super::contact::{ContactState, pad_contact};
+use super::links::{LinkCheck, LinkHit};
 use super::pad::Pad;
 use super::sensor::ForceTorqueSensor;
 use super::surface::Surface;
 use super::{
     ContactParams, MAX_JOINT_SPEED_RAD_S, PhysicsError, PhysicsParams, from_glam, to_glam,
+    to_glam_mat, to_glam_pose,
 };
 use crate::kinematics::{ChainPoses, forward_kinematics, tool_jacobian_from};
 use crate::math::{Mat3, Pose, Vec3, Wrench};
@@ -72,6 +74,8 @@ pub struct World {
     v: JointVec<6>,
     poses: ChainPoses<6>,
     contact: ContactState,
+    link_check: LinkCheck,
+    link_hits: Vec<LinkHit>,
     halted: Option<String>,
 }
 
@@ -194,6 +198,8 @@ impl World {
             v: *v0,
             poses: forward_kinematics(model, q0),
             contact: ContactState::none(),
+            link_check: LinkCheck::new(&model.collisions),
+            link_hits: Vec::new(),
             halted: None,
         };
         sim.read_state()?;
@@ -273,6 +279,17 @@ impl World {
     /// forces, penetration); computed once per step.
     pub fn contact(&self) -> &ContactState {
         &self.contact
+    }
+
+    /// The arm's links inside a surface at the current state and time
+    /// (computed once per step; links feel no force from them).
+    pub fn link_hits(&self) -> &[LinkHit] {
+        &self.link_hits
+    }
+
+    /// The arm's collision shapes (names of the links in [`Self::link_hits`]).
+    pub fn link_check(&self) -> &LinkCheck {
+        &self.link_check
     }
 
     /// The F/T sensor's reading at the current state (tool axes, about the
@@ -412,6 +429,12 @@ impl World {
         );
         self.sensor
             .sample(&self.contact.wrench_tool, self.params.dt);
+        self.link_check.check(
+            &self.poses,
+            &self.surfaces,
+            self.time(),
+            &mut self.link_hits,
+        );
         if self.contact.max_penetration_m > self.max_penetration_m {
             return Err(PhysicsError::Penetration {
                 time_s: self.time(),
@@ -448,19 +471,4 @@ fn check_state(
         }),
         None => Ok(()),
     }
-}
-
-/// nalgebra 3x3 -> glam.
-fn to_glam_mat(m: &Mat3) -> rapier3d_f64::math::Matrix {
-    rapier3d_f64::math::Matrix::from_cols(
-        to_glam(&m.column(0).into_owned()),
-        to_glam(&m.column(1).into_owned()),
-        to_glam(&m.column(2).into_owned()),
-    )
-}
-
-/// The project's pose -> glam.
-fn to_glam_pose(x: &Pose) -> GPose {
-    let r = to_glam_mat(&x.rotation);
-    GPose::from_parts(to_glam(&x.translation), GRot::from_mat3(&r))
 }

@@ -3,7 +3,8 @@
 //! [`super::Scenario::with_overrides`]).
 //!
 //! KEY is a dotted scenario key (`wall.stiffness_n_per_m`,
-//! `contact.sensor.seed`); VALUE is TOML (`2e5`, `[0, 20, 0]`, `"dls"`; a
+//! `contact.sensor.seed`, `surface[0].radius_m`: an entry of an array of
+//! tables by its index from 0, which must exist); VALUE is TOML (`2e5`, `[0, 20, 0]`, `"dls"`; a
 //! bare word that is not TOML is taken as a string). An override replaces
 //! the key's value in the scenario's table before it is deserialised and
 //! validated like the file, so a bad value gets the same error as in a
@@ -92,23 +93,52 @@ pub fn apply(table: &mut Table, overrides: &[Override]) -> Result<(), OverrideEr
         check_key(&schema, o)?;
         let parts: Vec<&str> = o.key.split('.').map(str::trim).collect();
         let (last, parents) = parts.split_last().expect("a non-empty key");
+        let bad = |message: String| OverrideError {
+            key: o.key.clone(),
+            value: o.value.to_string(),
+            message,
+        };
+        if indexed(last).is_some() {
+            return Err(bad(format!("name a key inside `{last}`")));
+        }
         let mut at = &mut *table;
         for part in parents {
-            let entry = at
-                .entry(part.to_string())
-                .or_insert_with(|| Value::Table(Table::new()));
-            at = entry.as_table_mut().ok_or_else(|| OverrideError {
-                key: o.key.clone(),
-                value: o.value.to_string(),
-                message: format!("`{part}` is not a table in the scenario"),
-            })?;
+            let entry = match indexed(part) {
+                Some((name, index)) => {
+                    let index = index.map_err(|()| {
+                        bad(format!("the index in `{part}` must be a whole number"))
+                    })?;
+                    let entries = at.get_mut(name).and_then(Value::as_array_mut);
+                    let count = entries.as_ref().map_or(0, |a| a.len());
+                    entries.and_then(|a| a.get_mut(index)).ok_or_else(|| {
+                        bad(format!(
+                            "`{part}` does not exist: the scenario has {count} [[{name}]] entr{}",
+                            if count == 1 { "y" } else { "ies" }
+                        ))
+                    })?
+                }
+                None => at
+                    .entry(part.to_string())
+                    .or_insert_with(|| Value::Table(Table::new())),
+            };
+            at = entry
+                .as_table_mut()
+                .ok_or_else(|| bad(format!("`{part}` is not a table in the scenario")))?;
         }
         at.insert(last.to_string(), o.value.clone());
     }
     Ok(())
 }
 
-/// Checks that `o.key` names a scenario key.
+/// `NAME[I]` as (NAME, I), I `Err` when not a whole number; `None` for a plain key.
+fn indexed(part: &str) -> Option<(&str, Result<usize, ()>)> {
+    let (name, rest) = part.strip_suffix(']')?.split_once('[')?;
+    Some((name.trim(), rest.trim().parse().map_err(|_| ())))
+}
+
+/// Checks that `o.key` names a scenario key. Past an indexed part
+/// (`surface[0]`) the entry's own keys are checked when it is deserialised
+/// (its `deny_unknown_fields` names the key).
 fn check_key(schema: &Table, o: &Override) -> Result<(), OverrideError> {
     if OPTIONAL_KEYS.contains(&o.key.as_str()) {
         return Ok(());
@@ -117,6 +147,9 @@ fn check_key(schema: &Table, o: &Override) -> Result<(), OverrideError> {
     let mut path = String::new();
     let parts: Vec<&str> = o.key.split('.').map(str::trim).collect();
     for (i, part) in parts.iter().enumerate() {
+        if indexed(part).is_some() {
+            return Ok(());
+        }
         let last = i + 1 == parts.len();
         let known = |t: &Table| t.keys().cloned().collect::<Vec<_>>().join(", ");
         let unknown = |t: &Table, path: &str| OverrideError {
@@ -215,6 +248,25 @@ mod tests {
         assert!(e.to_string().contains("stiffness_n_per_m"), "{e}");
         let o: Override = "task.force_n.x=1".parse().unwrap();
         assert!(apply(&mut t, &[o]).is_err());
+    }
+
+    #[test]
+    fn surface_entries_are_reached_by_index_and_errors_name_them() {
+        let mut t: Table = "[[surface]]\nname = \"ball\"\nshape = \"sphere\"\nradius_m = 0.3\n"
+            .parse()
+            .unwrap();
+        let set = |s: &str| -> Override { s.parse().unwrap() };
+        let file = file_with_overrides(t.clone(), &[set("surface[0].radius_m=0.4")]).unwrap();
+        assert_eq!(file.surface[0].radius_m, Some(0.4));
+        let e = apply(&mut t, &[set("surface[1].radius_m=0.4")]).unwrap_err();
+        assert_eq!(e.key, "surface[1].radius_m");
+        assert!(e.message.contains("1 [[surface]] entry"), "{e}");
+        let e = apply(&mut t, &[set("surface[x].radius_m=0.4")]).unwrap_err();
+        assert!(e.message.contains("whole number"), "{e}");
+        let e = file_with_overrides(t.clone(), &[set("surface[0].radus_m=0.4")]).unwrap_err();
+        assert_eq!(e.key, "surface[0].radus_m");
+        assert!(e.message.contains("radus_m"), "{e}");
+        assert!(apply(&mut t, &[set("surface[0]=1")]).is_err());
     }
 
     #[test]

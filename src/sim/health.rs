@@ -30,7 +30,8 @@ pub enum ProblemKind {
     IkFailing,
     /// A force error after the transient above [`MAX_FORCE_ERROR_PCT`] of its reference.
     ForceError,
-    /// A link inside a surface (reserved: no geometry check reports it yet).
+    /// A link's collision shape inside a surface at any step
+    /// ([`crate::physics::links`]); links feel no force from it.
     LinkInSurface,
     /// A non-finite controller output.
     NonFinite,
@@ -106,6 +107,23 @@ pub struct HealthInputs {
     pub force_errors: Vec<(String, Option<f64>, Option<f64>)>,
     /// First step with a non-finite torque command (s), and the value.
     pub first_non_finite_s: Option<f64>,
+    /// Every (link, surface) pair found inside each other, in the order first found.
+    pub links_in_surfaces: Vec<LinkInSurface>,
+}
+
+/// A link found inside a surface over a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkInSurface {
+    /// URDF link name.
+    pub link: String,
+    /// Surface name.
+    pub surface: String,
+    /// First time it was inside (s).
+    pub first_s: f64,
+    /// Deepest (m).
+    pub max_depth_m: f64,
+    /// Physics steps it was inside on.
+    pub steps: u64,
 }
 
 impl Health {
@@ -162,6 +180,20 @@ impl Health {
                     t_s: *t,
                 });
             }
+        }
+        for l in &h.links_in_surfaces {
+            problems.push(Problem {
+                kind: ProblemKind::LinkInSurface,
+                message: format!(
+                    "link '{}' is inside surface '{}' from t = {:.4} s on {} steps, {:.2} mm deep at most (links feel no contact force)",
+                    l.link,
+                    l.surface,
+                    l.first_s,
+                    l.steps,
+                    l.max_depth_m * 1e3
+                ),
+                t_s: Some(l.first_s),
+            });
         }
         if let Some(t) = h.first_non_finite_s {
             problems.push(Problem {

@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-use super::health::{Health, HealthInputs};
+use super::health::{Health, HealthInputs, LinkInSurface};
 use super::{Recorder, Simulation, StepView};
 use crate::control::ControllerStats;
 use crate::control::impedance::ImpedanceStats;
@@ -78,6 +78,8 @@ pub struct MetricsRecorder {
     first_loss: Option<f64>,
     first_saturation: Option<f64>,
     first_non_finite: Option<f64>,
+    /// Links found inside surfaces: (shape index, surface index, record).
+    links: Vec<(usize, usize, LinkInSurface)>,
 }
 
 /// Most samples preallocated per channel (2^20, 8 MB per channel and
@@ -104,6 +106,7 @@ impl MetricsRecorder {
             first_loss: None,
             first_saturation: None,
             first_non_finite: None,
+            links: Vec::new(),
         }
     }
 
@@ -171,6 +174,7 @@ impl MetricsRecorder {
             ik_failures: diagnostics.stats.ik_failures,
             force_errors,
             first_non_finite_s: self.first_non_finite,
+            links_in_surfaces: self.links.iter().map(|(_, _, l)| l.clone()).collect(),
         });
         RunSummary {
             steps,
@@ -209,6 +213,29 @@ impl Recorder for MetricsRecorder {
         if self.first_saturation.is_none() && view.world.clip_torque(view.tau_cmd) != *view.tau_cmd
         {
             self.first_saturation = Some(view.t);
+        }
+        for hit in view.world.link_hits() {
+            match self
+                .links
+                .iter_mut()
+                .find(|(k, j, _)| (*k, *j) == (hit.link, hit.surface))
+            {
+                Some((_, _, l)) => {
+                    l.max_depth_m = l.max_depth_m.max(hit.depth_m);
+                    l.steps += 1;
+                }
+                None => self.links.push((
+                    hit.link,
+                    hit.surface,
+                    LinkInSurface {
+                        link: view.world.link_check().link_name(hit.link).to_string(),
+                        surface: view.world.surfaces()[hit.surface].name().to_string(),
+                        first_s: view.t,
+                        max_depth_m: hit.depth_m,
+                        steps: 1,
+                    },
+                )),
+            }
         }
         self.min_manipulability = self
             .min_manipulability

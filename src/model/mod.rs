@@ -12,6 +12,10 @@
 //! [0, 0], a link without `<inertial>` gets mass 0) and accepts `nan`; the
 //! loader rejects all of those with an error naming the joint or link.
 
+mod collision;
+
+pub use collision::{CollisionGeometry, LinkCollision};
+
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -113,6 +117,8 @@ pub struct RobotModel<const N: usize> {
     pub joints: [Joint; N],
     /// `X_BT`: the `tool` frame in the last body's frame.
     pub tool: Pose,
+    /// Every link's `<collision>` shapes, in root-to-tip order.
+    pub collisions: Vec<LinkCollision>,
 }
 
 /// The paper's 6-DOF arm.
@@ -223,6 +229,14 @@ pub enum ModelError {
     /// No unique root link, or a joint naming an unknown link.
     #[error("{0}")]
     Structure(String),
+    /// A `<collision>` block that cannot be checked (a mesh, a bad size or origin).
+    #[error("link '{link}': {message}")]
+    Collision {
+        /// The link.
+        link: String,
+        /// What is wrong.
+        message: String,
+    },
 }
 
 fn pose_of(p: &urdf_rs::Pose) -> Pose {
@@ -280,12 +294,7 @@ fn link_inertia(link: &urdf_rs::Link, moving: bool) -> Result<BodyInertia, Model
         });
     }
     let frame = pose_of(&inertial.origin);
-    if !frame
-        .translation
-        .iter()
-        .chain(frame.rotation.iter())
-        .all(|v| v.is_finite())
-    {
+    if !collision::finite_pose(&frame) {
         return Err(ModelError::Structure(format!(
             "link '{}': non-finite <inertial><origin>",
             link.name
@@ -353,6 +362,7 @@ impl<const N: usize> RobotModel<N> {
         let mut tool: Option<Pose> = None;
         let mut link_name: &str = root;
         let mut visited = 0usize;
+        let mut collisions = Vec::new();
         loop {
             visited += 1;
             if visited > robot.links.len() {
@@ -361,6 +371,11 @@ impl<const N: usize> RobotModel<N> {
             if link_name == TOOL_FRAME {
                 tool = Some(x_body_link);
             }
+            collisions.extend(collision::link_collisions(
+                links[link_name],
+                joints.len().checked_sub(1),
+                &x_body_link,
+            )?);
             let kids = children.get(link_name).map(Vec::as_slice).unwrap_or(&[]);
             let joint = match kids {
                 [] => break,
@@ -379,12 +394,7 @@ impl<const N: usize> RobotModel<N> {
             };
             let child = links[joint.child.link.as_str()];
             let origin = pose_of(&joint.origin);
-            if !origin
-                .translation
-                .iter()
-                .chain(origin.rotation.iter())
-                .all(|v| v.is_finite())
-            {
+            if !collision::finite_pose(&origin) {
                 return Err(ModelError::BadJoint {
                     joint: joint.name.clone(),
                     message: "non-finite <origin>".into(),
@@ -488,6 +498,7 @@ impl<const N: usize> RobotModel<N> {
             root_link: root.to_string(),
             joints,
             tool,
+            collisions,
         })
     }
 
