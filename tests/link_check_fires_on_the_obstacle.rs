@@ -9,7 +9,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use dynimp::builtins;
 use dynimp::kinematics::{ChainPoses, forward_kinematics};
-use dynimp::math::{Pose, Vec3, rot_x, rot_y};
+use dynimp::math::{Mat3, Pose, Vec3, rot_x, rot_y};
 use dynimp::model::{Arm, CollisionGeometry, LinkCollision, ModelError};
 use dynimp::physics::links::RIM_SAMPLES;
 use dynimp::physics::{
@@ -56,7 +56,7 @@ fn primitive(shape: PrimitiveShape, at: Vec3, side: Side, motion: WallMotion) ->
         PrimitiveSurface::new(
             "s",
             shape,
-            Pose::new(Default::default(), at),
+            Pose::new(Mat3::identity(), at),
             side,
             motion,
             [0.0, 0.0, -1.0],
@@ -195,10 +195,10 @@ fn a_link_inside_a_pipe_is_fine_and_one_through_its_wall_is_in_the_solid() {
     // An upright cylinder whose axis is rho from the pipe's: it reaches
     // rho + r from the axis, rho + r - R beyond the wall. The angle puts
     // the deepest point between two rim samples.
-    let (rho, phi) = (0.47, 0.3);
+    let (rho, phi): (f64, f64) = (0.47, 0.3);
     let at = Vec3::new(rho * phi.cos(), rho * phi.sin(), 0.0);
     let found = hits(
-        &cylinder(Pose::new(Default::default(), at), r, 0.2),
+        &cylinder(Pose::new(Mat3::identity(), at), r, 0.2),
         pipe(),
         0.0,
     );
@@ -212,7 +212,7 @@ fn a_link_inside_a_pipe_is_fine_and_one_through_its_wall_is_in_the_solid() {
         "{d} vs {expected}"
     );
     // Well inside the pipe: nothing.
-    let inside = Pose::new(Default::default(), Vec3::new(0.2, 0.0, 0.0));
+    let inside = Pose::new(Mat3::identity(), Vec3::new(0.2, 0.0, 0.0));
     assert!(hits(&cylinder(inside, r, 0.2), pipe(), 0.0).is_empty());
 }
 
