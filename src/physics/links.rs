@@ -7,7 +7,9 @@
 //!
 //! Per link-surface pair, cheapest first:
 //! - the world AABBs of the two shapes are disjoint: no hit (a half-space's
-//!   AABB is unbounded, so a plane always goes on);
+//!   AABB is unbounded, so a plane always goes on); for a triangle mesh,
+//!   also the signed distance of the link's centre beyond its bounding
+//!   ball's radius;
 //! - a surface touched from outside (`side = "outside"`, planes): parry's
 //!   `contact` query between the link's shape and the surface's (GJK/EPA
 //!   for convex pairs, the support point for a half-space, the BVH for a
@@ -68,6 +70,8 @@ struct LinkShape {
     /// surfaces touched from inside.
     extremes: Vec<Vec3>,
     widen_m: f64,
+    /// Radius (m) of the shape's bounding ball about its frame's origin.
+    radius_m: f64,
 }
 
 /// The arm's collision shapes and their check against surfaces.
@@ -135,6 +139,7 @@ impl LinkCheck {
                     name: c.link.clone(),
                     body: c.body,
                     origin,
+                    radius_m: shape.compute_local_bounding_sphere().radius,
                     shape,
                     extremes,
                     widen_m,
@@ -198,6 +203,12 @@ impl LinkCheck {
                     {
                         continue;
                     }
+                    // A mesh's triangles are many: its distance at the centre first.
+                    if view.shape.as_composite_shape().is_some()
+                        && surface.signed_distance(&x_wl.translation, t).distance_m > link.radius_m
+                    {
+                        continue;
+                    }
                     outside_depth(link, &g_wl, &x_wl, view, surface.as_ref(), t)
                 };
                 if let Some(depth_m) = depth_m.filter(|d| *d > 0.0) {
@@ -237,8 +248,7 @@ fn outside_depth(
 /// Depth of a link in a surface touched from inside: its extreme points'
 /// deepest (see the module doc); `None` when its bounding ball is clear.
 fn inside_depth(link: &LinkShape, x_wl: &Pose, surface: &dyn Surface, t: f64) -> Option<f64> {
-    let radius = link.shape.compute_local_bounding_sphere().radius;
-    if surface.signed_distance(&x_wl.translation, t).distance_m > radius {
+    if surface.signed_distance(&x_wl.translation, t).distance_m > link.radius_m {
         return None;
     }
     link.extremes
