@@ -3,7 +3,8 @@
 //! (issue 10): a few primitives and the ~10k-triangle panel mesh 0.5 m from
 //! the pad beside the wall, and the pad pressing the panel mesh itself
 //! (the cases in `step_cases`; `step_ir` steps them a fixed number of times
-//! for callgrind).
+//! for callgrind); and the check of the arm's links against those surfaces
+//! alone.
 //!
 //! `cargo bench --bench step -- --warm-up-time 1 --measurement-time 3`
 
@@ -16,10 +17,13 @@ use dynimp::math::Vec3;
 use dynimp::model::{Arm, JointVec};
 use dynimp::physics::contact::pad_contact;
 use dynimp::physics::pad::Pad;
-use dynimp::physics::{QueryHints, Surface};
+use dynimp::physics::{LinkCheck, QueryHints, Surface};
 
 mod step_cases;
-use step_cases::{Case, STEPS_PER_RUN, build_world, check_contact, pose, press_torque, wall};
+use step_cases::{
+    Case, STEPS_PER_RUN, build_world, check_contact, pose, press_torque, wall,
+    wall_and_far_obstacles,
+};
 
 /// Times `iters` steps, rebuilding the simulation every `STEPS_PER_RUN` steps.
 fn time_steps(model: &Arm, case: Case, iters: u64) -> Duration {
@@ -71,6 +75,25 @@ fn bench(c: &mut Criterion) {
             ))
         })
     });
+    // The links' check alone (issue 10, section 4), part of every step above.
+    let links = LinkCheck::new(&model.collisions);
+    let mut hits = Vec::new();
+    c.bench_function("step/part/link_check_7_shapes_wall", |b| {
+        b.iter(|| {
+            links.check(black_box(&poses), &surfaces, 0.0, &mut hits);
+            black_box(hits.len())
+        })
+    });
+    let obstacles = wall_and_far_obstacles(&model, &q);
+    c.bench_function(
+        "step/part/link_check_7_shapes_wall_primitives_10k_mesh",
+        |b| {
+            b.iter(|| {
+                links.check(black_box(&poses), &obstacles, 0.0, &mut hits);
+                black_box(hits.len())
+            })
+        },
+    );
 }
 
 criterion_group!(benches, bench);
