@@ -3,8 +3,9 @@
 //! A [`Reference`] gives, at each instant, the task frame (the pose of the
 //! reference frame in world), its twist, and the force and moment references
 //! in that frame. [`StraightPath`] is the paper's wipe (Table 4): the tool
-//! origin moves linearly from a start to an end point at constant speed,
-//! with a fixed posture, pressing a constant force along the tool axes.
+//! origin moves linearly from a start to an end point at constant speed
+//! (after an optional velocity ramp, [`path_progress`]), with a fixed
+//! posture, pressing a constant force along the tool axes.
 //! [`SurfacePath`] follows a curved surface, its frame turning with the
 //! surface normal (issue 10).
 
@@ -32,7 +33,8 @@ pub trait Reference: Send + Sync {
 }
 
 /// The paper's straight wipe (Table 4): the tool origin moves from `start_w`
-/// to `end_w` (m, world) over `duration_s` at constant speed and then stays;
+/// to `end_w` (m, world) over `duration_s` at constant speed (after the
+/// velocity ramp `ramp_s`, [`path_progress`]) and then stays;
 /// the posture is `rotation` (tool axes in world) throughout; the force
 /// reference `force_tool` (N, tool axes) ramps linearly from 0 over
 /// `force_ramp_s` (a step at t = 0 when 0); the moment reference
@@ -53,6 +55,30 @@ pub struct StraightPath {
     pub moment_tool: Vec3,
     /// Ramp time of the force reference (s, >= 0; 0: a step).
     pub force_ramp_s: f64,
+    /// Ramp time of the path's speed (s, in [0, `duration_s`]; 0: the
+    /// paper's velocity step at t = 0), [`path_progress`].
+    pub ramp_s: f64,
+}
+
+/// The path's progress at `t` (s): the fraction of the path covered, in
+/// [0, 1], and its rate (1/s). The speed ramps linearly from 0 over `ramp_s`
+/// (s, in [0, `duration_s`]), then stays at the cruise rate
+/// `1 / (duration_s - ramp_s / 2)`, so the path still ends at `duration_s`;
+/// `ramp_s` = 0 is the paper's constant speed from t = 0 (a velocity step).
+/// Before 0 and after `duration_s` the path is at rest.
+pub fn path_progress(t: f64, duration_s: f64, ramp_s: f64) -> (f64, f64) {
+    if t < 0.0 {
+        return (0.0, 0.0);
+    }
+    if t >= duration_s {
+        return (1.0, 0.0);
+    }
+    let cruise = 1.0 / (duration_s - ramp_s / 2.0);
+    if t < ramp_s {
+        (cruise * t * t / (2.0 * ramp_s), cruise * t / ramp_s)
+    } else {
+        ((cruise * (t - ramp_s / 2.0)).min(1.0), cruise)
+    }
 }
 
 /// The force reference's ramp factor at `t` (s): linear from 0 at t = 0
@@ -67,17 +93,12 @@ fn force_ramp(t: f64, ramp_s: f64) -> f64 {
 
 impl Reference for StraightPath {
     fn at(&self, t: f64) -> TaskTarget {
-        let s = (t / self.duration_s).clamp(0.0, 1.0);
+        let (s, rate) = path_progress(t, self.duration_s, self.ramp_s);
         let p = self.start_w + (self.end_w - self.start_w) * s;
-        let moving = (0.0..self.duration_s).contains(&t);
         let ramp = force_ramp(t, self.force_ramp_s);
         TaskTarget {
             pose: Pose::new(self.rotation, p),
-            velocity_w: if moving {
-                (self.end_w - self.start_w) / self.duration_s
-            } else {
-                Vec3::zeros()
-            },
+            velocity_w: (self.end_w - self.start_w) * rate,
             angular_velocity_w: Vec3::zeros(),
             force_tool: self.force_tool * ramp,
             moment_tool: self.moment_tool,
@@ -100,7 +121,8 @@ pub trait Projection: Send + Sync {
 const TWIST_STEP_S: f64 = 1e-5;
 
 /// A wipe that follows a surface (issue 10): the polyline `waypoints_w`
-/// (m, world) is traversed at constant speed over `duration_s` and then
+/// (m, world) is traversed over `duration_s` at constant speed after the
+/// velocity ramp `ramp_s` ([`path_progress`]) and then
 /// stays at its end; each point is projected onto the surface at that
 /// time. The frame R at the projected point has y = the inward surface
 /// normal and x = the polyline's tangent (direction of travel) made normal
@@ -122,6 +144,8 @@ pub struct SurfacePath {
     pub moment_tool: Vec3,
     /// Ramp time of the force reference (s, >= 0; 0: a step).
     pub force_ramp_s: f64,
+    /// Ramp time of the path's speed (s; [`StraightPath::ramp_s`]).
+    pub ramp_s: f64,
 }
 
 impl SurfacePath {
@@ -130,7 +154,7 @@ impl SurfacePath {
         let w = &self.waypoints_w;
         let lengths: Vec<f64> = w.windows(2).map(|s| (s[1] - s[0]).norm()).collect();
         let total: f64 = lengths.iter().sum();
-        let mut s = total * (t / self.duration_s).clamp(0.0, 1.0);
+        let mut s = total * path_progress(t, self.duration_s, self.ramp_s).0;
         for (k, &l) in lengths.iter().enumerate() {
             let last = k + 1 == lengths.len();
             if s <= l || last {
@@ -186,6 +210,43 @@ impl Reference for ScenarioReference {
         match self {
             ScenarioReference::Straight(r) => r.at(t),
             ScenarioReference::Surface(r) => r.at(t),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::path_progress;
+
+    /// Tolerance of the integrated progress against the closed form: the
+    /// trapezoid rule is exact for the piecewise-linear rate except in the
+    /// one interval holding the kink at `ramp_s` (error <= rate jump x h).
+    const PROGRESS_TOL: f64 = 1e-6;
+
+    #[test]
+    fn progress_is_the_integral_of_its_rate_and_ends_on_time() {
+        for ramp in [0.0, 0.1, 0.4, 0.8] {
+            let (d, n) = (0.8, 80_000);
+            let h = d / n as f64;
+            let mut integral = 0.0;
+            for k in 0..n {
+                let (t0, t1) = (k as f64 * h, (k + 1) as f64 * h);
+                // Rates just inside the step, so the end's jump to rest is not sampled.
+                let r0 = path_progress(t0, d, ramp).1;
+                let r1 = path_progress(t1.min(d - 1e-12), d, ramp).1;
+                integral += 0.5 * (r0 + r1) * h;
+                let u = path_progress(t1.min(d - 1e-12), d, ramp).0;
+                assert!((u - integral).abs() < PROGRESS_TOL, "ramp {ramp}: t {t1}");
+            }
+            assert_eq!(path_progress(d, d, ramp), (1.0, 0.0));
+            assert_eq!(path_progress(0.0, d, ramp).0, 0.0);
+            // The ramp starts from rest; the step (ramp 0) at cruise 1/d.
+            let start_rate = path_progress(0.0, d, ramp).1;
+            if ramp > 0.0 {
+                assert_eq!(start_rate, 0.0);
+            } else {
+                assert_eq!(start_rate, 1.0 / d);
+            }
         }
     }
 }

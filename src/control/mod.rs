@@ -209,6 +209,22 @@ pub struct HybridParams {
     pub moment_kp: f64,
     /// Moment integral gain Kmi (N m per N m s).
     pub moment_ki: f64,
+    /// Moment admittance A_i per tool rotation axis (rad/s per N m): while
+    /// the sensor feels contact, the moment error drives a rotation-rate
+    /// reference `w_cmd,i = A_i m_err,i` about each moment-controlled axis,
+    /// clamped to `moment_rate_limit_rad_s`, which the joint damping tracks
+    /// (the posture's free axes have no stiffness). Moment control through
+    /// the posture target, like the force through x_e; 0 turns it off.
+    /// Rule (docs/paper-config.md, "Tilted walls"): `A_i = w_max / (F a_i)`,
+    /// the edge moment of the reference force F on the pad's half-extent a_i
+    /// commands the rate bound.
+    pub moment_admittance_rad_per_n_m_s: [f64; 3],
+    /// Bound on each component of the moment admittance's rate (rad/s).
+    pub moment_rate_limit_rad_s: f64,
+    /// Cut-off (Hz) of the first-order low-pass through which the moment
+    /// admittance's rate reference passes: the admittance's inertia, which
+    /// keeps its loop gain below the pad's contact modes.
+    pub moment_rate_filter_hz: f64,
     /// Anti-windup: bound on each component of the force integral's
     /// contribution `Kfi int(f_err)` (N). A project addition: without it
     /// the integral winds up whenever contact is lost.
@@ -241,6 +257,9 @@ impl Default for HybridParams {
             force_ki: 50000.0,
             moment_kp: 160.0,
             moment_ki: 4000.0,
+            moment_admittance_rad_per_n_m_s: [0.0; 3],
+            moment_rate_limit_rad_s: 0.0,
+            moment_rate_filter_hz: 10.0,
             force_integral_limit_n: 300.0,
             moment_integral_limit_n_m: 10.0,
             contact_force_threshold_n: 0.05,
@@ -261,6 +280,12 @@ impl HybridParams {
                 check_nonneg(&format!("controller.{name}[{i}]"), g)?;
             }
         }
+        for (i, &a) in self.moment_admittance_rad_per_n_m_s.iter().enumerate() {
+            check_nonneg(
+                &format!("controller.moment_admittance_rad_per_n_m_s[{i}]"),
+                a,
+            )?;
+        }
         for (name, g) in [
             ("force_kp", self.force_kp),
             ("force_ki", self.force_ki),
@@ -269,11 +294,13 @@ impl HybridParams {
             ("force_integral_limit_n", self.force_integral_limit_n),
             ("moment_integral_limit_n_m", self.moment_integral_limit_n_m),
             ("contact_force_threshold_n", self.contact_force_threshold_n),
+            ("moment_rate_limit_rad_s", self.moment_rate_limit_rad_s),
         ] {
             check_nonneg(&format!("controller.{name}"), g)?;
         }
         for (name, v) in [
             ("accel_filter_hz", self.accel_filter_hz),
+            ("moment_rate_filter_hz", self.moment_rate_filter_hz),
             ("control_dt_s", self.control_dt_s),
         ] {
             check_positive(&format!("controller.{name}"), v)?;
@@ -318,7 +345,10 @@ pub struct HybridController {
     /// holds the wrench felt then (a pressed start at rest): with e = 0 and
     /// q' = 0 the first command is then the static balance
     /// `g(q) + J^T [R F; R M]`, so the controller starts in equilibrium
-    /// (bumpless transfer). Joints with ki = 0 get no preload.
+    /// (bumpless transfer). About the moment-controlled axes M is the
+    /// reference moment, not the felt one: an edge-first start on a tilted
+    /// wall is out of balance by the edge moment, which moment control
+    /// turns flush. Joints with ki = 0 get no preload.
     pub hold_start_wrench: bool,
     // State.
     q_hat: Option<JointVec<6>>,
@@ -326,6 +356,8 @@ pub struct HybridController {
     joint_integral: JointVec<6>,
     force_integral: Vec3,
     moment_integral: Vec3,
+    /// The moment admittance's filtered rate reference (rad/s, tool axes).
+    moment_rate: Vec3,
     prev_v: Option<JointVec<6>>,
     accel: JointVec<6>,
     // Diagnostics.
@@ -370,6 +402,7 @@ impl HybridController {
             joint_integral: JointVec::zeros(),
             force_integral: Vec3::zeros(),
             moment_integral: Vec3::zeros(),
+            moment_rate: Vec3::zeros(),
             prev_v: None,
             accel: JointVec::zeros(),
             updates: 0,
@@ -453,9 +486,14 @@ impl Controller for HybridController {
         let jacobian = tool_jacobian_from(poses);
         let (p, r) = (poses.tool.translation, poses.tool.rotation);
         if self.hold_start_wrench && self.updates == 1 {
+            // The felt force, and the felt moment except about the moment
+            // axes, where the reference moment is held: an edge-first start
+            // is not held edge-first, moment control turns it flush.
             let w = &sensors.wrench_tool;
+            let moment = select_complement(&self.axes.moment, &w.moment)
+                + select(&self.axes.moment, &target.moment_tool);
             let hold = jacobian.fixed_rows::<3>(0).transpose() * (r * w.force)
-                + jacobian.fixed_rows::<3>(3).transpose() * (r * w.moment);
+                + jacobian.fixed_rows::<3>(3).transpose() * (r * moment);
             self.joint_integral = JointVec::<6>::from_fn(|i, _| {
                 let ki = self.params.ki[i];
                 if ki > 0.0 { hold[i] / ki } else { 0.0 }
@@ -550,7 +588,25 @@ impl Controller for HybridController {
         };
         let v_free =
             r * select_complement(&self.axes.force, &(r.transpose() * p_ref_dot)) + v_force;
-        let twist = nalgebra::Vector6::new(v_free.x, v_free.y, v_free.z, 0.0, 0.0, 0.0);
+        // The admittance is at its rate bound on some axis: an edge contact.
+        let limit = self.params.moment_rate_limit_rad_s;
+        let turning = (0..3).any(|i| {
+            let a = self.params.moment_admittance_rad_per_n_m_s[i];
+            a > 0.0 && (a * m_err[i]).abs() >= limit
+        });
+        // Moment admittance: while touching, the moment error sets the
+        // rotation-rate reference about the moment axes (tool axes), bounded.
+        self.moment_rate = if touching {
+            let raw = Vec3::from_fn(|i, _| {
+                (self.params.moment_admittance_rad_per_n_m_s[i] * m_err[i]).clamp(-limit, limit)
+            });
+            let tau = 1.0 / (std::f64::consts::TAU * self.params.moment_rate_filter_hz);
+            self.moment_rate + (raw - self.moment_rate) * (self.dt / (tau + self.dt))
+        } else {
+            Vec3::zeros()
+        };
+        let w_cmd = r * self.moment_rate;
+        let twist = nalgebra::Vector6::new(v_free.x, v_free.y, v_free.z, w_cmd.x, w_cmd.y, w_cmd.z);
         let e_dot = jacobian.lu().solve(&twist).unwrap_or_else(JointVec::zeros) - sensors.v;
         self.joint_integral += e * self.dt;
         let pid = |i: usize| {
@@ -570,7 +626,15 @@ impl Controller for HybridController {
         // Without contact no moment can be felt: the moment loop is off and
         // its integral held, or the free rotations run away (an unflush
         // start on a tilted wall bounces off the edge).
-        let m_integrated = if touching { m_err } else { Vec3::zeros() };
+        // Nor while the moment admittance turns the pad at its rate bound (an
+        // edge-first contact): the moment PI is for the flush contact, and
+        // integrating the edge moment would wind it up (conditional
+        // integration).
+        let m_integrated = if touching && !turning {
+            m_err
+        } else {
+            Vec3::zeros()
+        };
         self.moment_integral = clamp_integral(
             self.moment_integral + m_integrated * self.dt,
             self.params.moment_ki,

@@ -27,6 +27,11 @@ pub struct TaskParams {
     /// Time over which the force reference ramps linearly from 0 (s; default
     /// 0: a step at t = 0, the paper's case).
     pub force_ramp_s: f64,
+    /// Time over which the wipe's speed ramps linearly from 0 (s, at most
+    /// `duration_s`; default 0: the paper's velocity step at t = 0). The
+    /// path still ends at `duration_s` (`task::path_progress`). A departure
+    /// from the paper where set (the tuned configuration).
+    pub ramp_s: f64,
     /// Diagonal of S_f, force-controlled tool axes (default y).
     pub force_axes: AxisMask,
     /// Diagonal of S_m, moment-controlled tool rotation axes (default x, z).
@@ -80,6 +85,7 @@ impl Default for TaskParams {
             force_n: [0.0, 10.0, 0.0],
             moment_n_m: [0.0; 3],
             force_ramp_s: 0.0,
+            ramp_s: 0.0,
             force_axes: [false, true, false],
             moment_axes: [true, false, true],
             start_seed_rad: [0.0, 0.2, -0.85, 0.0, -0.95, 0.0],

@@ -471,6 +471,14 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     let t = &file.task;
     check_positive("task.duration_s", t.duration_s)?;
     check_nonneg("task.force_ramp_s", t.force_ramp_s)?;
+    check_nonneg("task.ramp_s", t.ramp_s)?;
+    if t.ramp_s > t.duration_s {
+        return Err(ParamError::new(
+            "task.ramp_s",
+            t.ramp_s,
+            "<= task.duration_s (the speed ramp must end within the wipe)",
+        ));
+    }
     let start = check_vector("task.start_m", t.start_m, false)?;
     check_vector("task.end_m", t.end_m, false)?;
     check_vector("task.force_n", t.force_n, false)?;
@@ -722,6 +730,7 @@ fn make_reference(
             force_tool: Vec3::from(t.force_n),
             moment_tool: Vec3::from(t.moment_n_m),
             force_ramp_s: t.force_ramp_s,
+            ramp_s: t.ramp_s,
         }),
         None => ScenarioReference::Straight(StraightPath {
             start_w: Vec3::from(t.start_m),
@@ -731,6 +740,7 @@ fn make_reference(
             force_tool: Vec3::from(t.force_n),
             moment_tool: Vec3::from(t.moment_n_m),
             force_ramp_s: t.force_ramp_s,
+            ramp_s: t.ramp_s,
         }),
     }
 }
