@@ -16,12 +16,14 @@
 //! R_hat   = R_ref R_free(angles_free + S_m x_e,rot)   virtual target posture
 //! q_hat   = IK(p_hat, R_hat)                          warm-started at the last q_hat
 //! tau_po  = Kp e + Ki int(e) + Kd (q_f' - q')        joint PID (Section 3.1), e = q_hat - q
-//! q_f'    = J^-1 [R S_p R^T p_ref' + R S_f R^T J_v q'; 0]  reference velocity fed forward,
+//! q_f'    = J^-1 [R S_p R^T p_ref' + R S_f R^T J_v q'; R w_m]  reference velocity fed forward,
 //!                                                     force-axis motion left undamped
 //!                                                     while the sensor feels contact
+//! w_m     = LPF(clamp(A m_err, +-w_max))              moment admittance: the rate the
+//!                                                     moment axes are damped toward
 //! f_err   = S_f (f_ref - f),  m_err = S_m (m_ref - m) tool axes
 //! tau_f   = J_v^T R (Kfp f_err + Kfi int(f_err))      Section 3.3 (integral clamped)
-//! tau_m   = J_w^T R (Kmp m_err + Kmi int(m_err))
+//! tau_m   = J_w^T R (Kmp m_err + Kmi int(m_err))      int held while w_m is at its bound
 //! tau     = tau_po + tau_f + tau_m + g(q)
 //! ```
 //!

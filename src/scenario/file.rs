@@ -45,9 +45,8 @@ pub struct TaskParams {
     /// wall is a disturbance that moment control must absorb.
     pub rpy_ref_deg: [f64; 3],
     /// Turn the reference posture with the wall's tilt (default false, the
-    /// paper's reading). A stop-gap kept for the tilted cases: with the
-    /// nominal posture the pad's edge-first start on a 30 degree wall is not
-    /// yet held by either configuration (docs/paper-config.md).
+    /// paper's reading). A departure kept for comparison; no shipped file
+    /// sets it: moment control turns the pad flush (docs/paper-config.md).
     pub rpy_ref_follows_wall: bool,
     /// The surface to follow (`[[surface]]` name or `wall`): the reference
     /// then follows `path_m` projected onto it, its y axis the inward normal

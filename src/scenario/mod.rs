@@ -17,7 +17,8 @@
 //! along its normal so that the pad's deepest corner just touches at t = 0
 //! (plus `wall.offset_m`), and moment control must turn the pad flush.
 //! `task.rpy_ref_follows_wall = true` turns the reference with the tilt
-//! instead (the pad then starts flush; a stop-gap, see docs/paper-config.md).
+//! instead (the pad then starts flush; a departure no shipped file uses,
+//! see docs/paper-config.md).
 //! Position references do not tilt.
 
 pub mod file;
