@@ -142,18 +142,18 @@ fn tilted_wall_about_x() {
     let fy = spike_free_max(&out, "Fy") / FORCE_REF_N * 100.0;
     let mx = spike_free_max(&out, "Mx");
     let mz = spike_free_max(&out, "Mz");
-    // NOT MET since the pad starts edge-first in the paper's posture and
-    // turns flush over about 0.27 s, far longer than the 20 ms spike rule
-    // (docs/paper-config.md, "Tilted walls"); so reported, not asserted.
-    measured(case, "Fy excluding spikes (%)", fy, TILTED_FY_PCT);
-    measured(case, "Mx excluding spikes (N m)", mx, TILTED_MX_NM);
+    let fy_met = measured(case, "Fy excluding spikes (%)", fy, TILTED_FY_PCT);
+    let mx_met = measured(case, "Mx excluding spikes (N m)", mx, TILTED_MX_NM);
+    // NOT MET, so reported, not asserted: the run reaches about 1.3e-3 N m
+    // against the paper's 0.0007 (issue 9; helper-tests4 note).
     measured(case, "Mz excluding spikes (N m)", mz, TILTED_MZ_NM);
-    // The pad does turn flush: roll within the issue's 1.5 deg of the tilt
-    // over the late window.
+    // NOT MET since the pad starts edge-first and turns flush over about
+    // 0.27 s, longer than the 20 ms spike rule (docs/paper-config.md,
+    // "Tilted walls"), so reported, not asserted. The pad does turn flush:
+    let _ = (fy_met, mx_met);
     let t = out.trace.column("t").unwrap();
     let roll = out.trace.column("roll").unwrap();
-    let late_roll = t.iter().zip(&roll).filter(|(t, _)| **t >= LATE_START_S);
-    for (t, r) in late_roll {
+    for (t, r) in t.iter().zip(&roll).filter(|(t, _)| **t >= LATE_START_S) {
         assert!(
             (r - TILT_DEG).abs() <= FLUSH_TOL_DEG,
             "{case}: roll {r} deg at {t} s"
@@ -168,13 +168,16 @@ fn tilted_wall_about_z_tracks_the_inclined_surface() {
     let case = "30 deg wall about z";
     let fy = spike_free_max(&out, "Fy") / FORCE_REF_N * 100.0;
     let mx = spike_free_max(&out, "Mx");
-    // NOT MET since the edge-first turn (see tilted_wall_about_x), so
-    // reported, not asserted.
-    measured(case, "Fy excluding spikes (%)", fy, TILTED_FY_PCT);
+    let fy_met = measured(case, "Fy excluding spikes (%)", fy, TILTED_FY_PCT);
+    // NOT MET, so reported, not asserted: the run reaches about 1.25e-2 N m
+    // against the paper's 0.0058 (issue 9; helper-tests4 note).
     measured(case, "Mx excluding spikes (N m)", mx, TILTED_MX_NM);
-    let t = out.trace.column("t").unwrap();
+    // NOT MET since the edge-first turn (see tilted_wall_about_x), so
+    // reported, not asserted. The pad does turn flush:
+    let _ = fy_met;
+    let tt = out.trace.column("t").unwrap();
     let yaw = out.trace.column("yaw").unwrap();
-    for (t, y) in t.iter().zip(&yaw).filter(|(t, _)| **t >= LATE_START_S) {
+    for (t, y) in tt.iter().zip(&yaw).filter(|(t, _)| **t >= LATE_START_S) {
         assert!(
             (y - TILT_DEG).abs() <= FLUSH_TOL_DEG,
             "{case}: yaw {y} deg at {t} s"

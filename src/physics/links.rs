@@ -91,7 +91,9 @@ pub const MAX_CORE_BALLS: usize = 64;
 /// (fewer if [`MAX_CORE_BALLS`] would be exceeded).
 fn segment_balls(a: Vec3, b: Vec3, spacing_m: f64) -> Vec<Vec3> {
     let n = (((b - a).norm() / spacing_m).ceil() as usize).clamp(1, MAX_CORE_BALLS - 1);
-    (0..=n).map(|k| a + (b - a) * (k as f64 / n as f64)).collect()
+    (0..=n)
+        .map(|k| a + (b - a) * (k as f64 / n as f64))
+        .collect()
 }
 
 /// The arm's collision shapes and their check against surfaces.
@@ -260,7 +262,10 @@ fn core_balls(geometry: &CollisionGeometry) -> (Vec<Vec3>, f64) {
             // Along the longest side, the smaller other half-side as radius.
             let h = Vec3::from(size_m) / 2.0;
             let i = h.imax();
-            let r = (0..3).filter(|&j| j != i).map(|j| h[j]).fold(f64::INFINITY, f64::min);
+            let r = (0..3)
+                .filter(|&j| j != i)
+                .map(|j| h[j])
+                .fold(f64::INFINITY, f64::min);
             along(Vec3::ith(i, 1.0), h[i], r)
         }
         CollisionGeometry::Cylinder { radius_m, length_m } => {
@@ -268,7 +273,14 @@ fn core_balls(geometry: &CollisionGeometry) -> (Vec<Vec3>, f64) {
         }
         CollisionGeometry::Capsule { radius_m, length_m } => {
             // A capsule's core is its own segment: its balls fill it exactly.
-            (segment_balls(Vec3::z() * -length_m / 2.0, Vec3::z() * length_m / 2.0, radius_m), radius_m)
+            (
+                segment_balls(
+                    Vec3::z() * -length_m / 2.0,
+                    Vec3::z() * length_m / 2.0,
+                    radius_m,
+                ),
+                radius_m,
+            )
         }
         CollisionGeometry::Sphere { radius_m } => (vec![Vec3::zeros()], radius_m),
     }
@@ -280,7 +292,11 @@ fn mesh_depth(link: &LinkShape, x_wl: &Pose, surface: &dyn Surface, t: f64) -> O
     let (centres, r) = &link.core;
     centres
         .iter()
-        .map(|p| r - surface.signed_distance(&x_wl.transform_point(p), t).distance_m)
+        .map(|p| {
+            r - surface
+                .signed_distance(&x_wl.transform_point(p), t)
+                .distance_m
+        })
         .max_by(f64::total_cmp)
 }
 
