@@ -62,11 +62,13 @@ pub struct StraightPath {
 
 /// The path's progress at `t` (s): the fraction of the path covered, in
 /// [0, 1], and its rate (1/s). The speed ramps linearly from 0 over `ramp_s`
-/// (s, in [0, `duration_s`]), then stays at the cruise rate
-/// `1 / (duration_s - ramp_s / 2)`, so the path still ends at `duration_s`;
-/// `ramp_s` = 0 is the paper's constant speed from t = 0 (a velocity step).
-/// Before 0 and after `duration_s` the path is at rest.
+/// (s, >= 0; a wipe shorter than its ramp ramps over its whole duration),
+/// then stays at the cruise rate `1 / (duration_s - ramp_s / 2)`, so the
+/// path still ends at `duration_s`; `ramp_s` = 0 is the paper's constant
+/// speed from t = 0 (a velocity step). Before 0 and after `duration_s` the
+/// path is at rest.
 pub fn path_progress(t: f64, duration_s: f64, ramp_s: f64) -> (f64, f64) {
+    let ramp_s = ramp_s.min(duration_s);
     if t < 0.0 {
         return (0.0, 0.0);
     }

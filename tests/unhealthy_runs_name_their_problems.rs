@@ -36,11 +36,12 @@ fn the_nominal_wipe_is_healthy() {
 
 #[test]
 fn a_stiff_wall_loses_contact() {
-    // 1e6 N/m, ten times the default: the pad bounces off.
+    // 1e7 N/m, a hundred times the default and ten times the tuned
+    // configuration's envelope (issue 9: it holds 1e6): the pad bounces off.
     let (kinds, h) = kinds_of(|f| {
         f.wall
             .get_or_insert_with(Default::default)
-            .stiffness_n_per_m = 1e6
+            .stiffness_n_per_m = 1e7
     });
     assert!(!h.ok);
     assert!(kinds.contains(&ProblemKind::ContactLost), "{h:?}");
@@ -73,9 +74,13 @@ fn no_force_gains_give_a_force_error() {
     let (kinds, h) = kinds_of(|f| {
         f.controller.force_kp = 0.0;
         f.controller.force_ki = 0.0;
+        f.impedance = toml::from_str("mode = \"none\"").unwrap();
+        // From the pressed start the preloaded joint integral alone holds the
+        // press; from touching nothing pushes the pad.
+        f.task.start = dynimp::scenario::StartMode::Touching;
     });
-    // Without any force regulation the pad also drifts off the wall now and
-    // then (contact_lost may come too); the force error must be named.
+    // Without any force regulation the pad never presses (contact_lost may
+    // come too); the force error must be named.
     assert!(kinds.contains(&ProblemKind::ForceError), "{h:?}");
 }
 

@@ -29,8 +29,9 @@ pub struct TaskParams {
     /// Time over which the force reference ramps linearly from 0 (s; default
     /// 0: a step at t = 0, the paper's case).
     pub force_ramp_s: f64,
-    /// Time over which the wipe's speed ramps linearly from 0 (s, at most
-    /// `duration_s`; default 0: the paper's velocity step at t = 0). The
+    /// Time over which the wipe's speed ramps linearly from 0 (s, >= 0; a
+    /// wipe shorter than it ramps over its whole duration; default 0: the
+    /// paper's velocity step at t = 0). The
     /// path still ends at `duration_s` (`task::path_progress`). A departure
     /// from the paper where set (the tuned configuration).
     pub ramp_s: f64,

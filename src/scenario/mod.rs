@@ -494,13 +494,6 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     check_positive("task.duration_s", t.duration_s)?;
     check_nonneg("task.force_ramp_s", t.force_ramp_s)?;
     check_nonneg("task.ramp_s", t.ramp_s)?;
-    if t.ramp_s > t.duration_s {
-        return Err(ParamError::new(
-            "task.ramp_s",
-            t.ramp_s,
-            "<= task.duration_s (the speed ramp must end within the wipe)",
-        ));
-    }
     let start = check_vector("task.start_m", t.start_m, false)?;
     check_vector("task.end_m", t.end_m, false)?;
     check_vector("task.force_n", t.force_n, false)?;
