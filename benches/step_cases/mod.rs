@@ -57,11 +57,14 @@ pub fn pressed_panel(model: &Arm, q: &JointVec<6>) -> MeshSurface {
 }
 
 /// The wall, a sphere, a box, a cylinder and the panel, every obstacle
-/// 0.5 m from the pad (behind it, along -y of the tool).
+/// 0.5 m from the pad and clear of the arm: beyond the tool, horizontally
+/// away from the base's vertical axis (the links all lie between the base
+/// and the tool), so the links' check has nothing to find either.
 pub fn wall_and_far_obstacles(model: &Arm, q: &JointVec<6>) -> Vec<Box<dyn Surface>> {
     let x_wt = forward_kinematics(model, q).tool;
-    let y = x_wt.rotation.column(1).into_owned();
-    let away = |d: f64| Pose::new(Mat3::identity(), x_wt.translation - y * d);
+    let p = x_wt.translation;
+    let out = Vec3::new(p.x, p.y, 0.0).normalize();
+    let away = |d: f64| Pose::new(Mat3::identity(), p + out * d);
     let primitive = |name: &str, shape, d| -> Box<dyn Surface> {
         Box::new(
             PrimitiveSurface::new(
@@ -94,7 +97,7 @@ pub fn wall_and_far_obstacles(model: &Arm, q: &JointVec<6>) -> Vec<Box<dyn Surfa
             },
             0.6,
         ),
-        Box::new(panel(Pose::new(x_wt.rotation, x_wt.translation - y * 0.5))),
+        Box::new(panel(Pose::new(x_wt.rotation, p + out * 0.5))),
     ]
 }
 
