@@ -1,6 +1,7 @@
 //! The arm's links against the surfaces (issue 10, section 4): the URDF's
 //! collision shapes as read, hand-placed links against a plane, a box (also
 //! moving) and a pipe's inner wall with depths from hand formulas, and the
+//! the mesh branch against a mesh plane, and the
 //! shipped `obstacle_in_the_way` scenario reporting `link_in_surface` for
 //! link 6 in the box when the tool's path says it enters it, while the
 //! nominal wipe reports none.
@@ -13,8 +14,8 @@ use dynimp::math::{Mat3, Pose, Vec3, rot_x, rot_y};
 use dynimp::model::{Arm, CollisionGeometry, LinkCollision, ModelError};
 use dynimp::physics::links::RIM_SAMPLES;
 use dynimp::physics::{
-    ContactMaterial, FrictionParams, LinkCheck, LinkHit, PrimitiveShape, PrimitiveSurface, Side,
-    Surface, Wall, WallMotion, WallParams,
+    ContactMaterial, FrictionParams, LinkCheck, LinkHit, MeshData, MeshSurface, Placement,
+    PrimitiveShape, PrimitiveSurface, Side, Surface, Wall, WallMotion, WallParams,
 };
 use dynimp::sim::health::ProblemKind;
 use dynimp::sim::{self, Recorder, RunOptions, StepView};
@@ -328,4 +329,50 @@ fn the_nominal_wipe_reports_no_link() {
     let out = sim::run_with(&scenario, &RunOptions::default(), &mut [&mut watch]).unwrap();
     assert!(watch.first_hit.is_none(), "{:?}", watch.first_hit);
     assert!(out.summary.health.ok, "{:?}", out.summary.health);
+}
+
+/// A link against the nominal wall as a two-triangle mesh
+/// (`assets/meshes/plane.stl`, the plane y = 0.37 m, its solid at y > 0.37):
+/// the mesh branch samples the link's inscribed capsule, so for a cylinder
+/// lying along the plane or standing through it the deepest ball is exactly
+/// as deep as the cylinder.
+fn mesh_wall() -> Box<dyn Surface> {
+    let bytes = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/meshes/plane.stl"
+    ))
+    .unwrap();
+    let data = MeshData::from_bytes(&bytes, "plane.stl").unwrap();
+    let at = Pose::new(Mat3::identity(), Vec3::new(0.0, 0.37, 0.6));
+    let placement = Placement::new(at, Side::Outside, WallMotion::default(), [0.0; 3]).unwrap();
+    let material = ContactMaterial {
+        stiffness_n_per_m: 1e5,
+        damping_n_s_per_m: 300.0,
+        friction: FrictionParams::default(),
+    };
+    Box::new(MeshSurface::new("plane", &data, placement, material).unwrap())
+}
+
+#[test]
+fn a_cylinder_along_or_through_a_mesh_plane_is_as_deep_as_by_hand() {
+    let wall = || Box::new(Wall::new(&WallParams::default()).unwrap()) as Box<dyn Surface>;
+    let (r, l, delta) = (0.03, 0.2, 4e-3);
+    // Lying along world x, its side delta into the solid.
+    let lying = Pose::new(rot_y(FRAC_PI_2), Vec3::new(0.0, 0.37 - r + delta, 0.6));
+    // Standing along world y through the plane, its centre on it: half its
+    // length is in the solid.
+    let through = Pose::new(rot_x(FRAC_PI_2), Vec3::new(0.0, 0.37, 0.6));
+    for (origin, expected) in [(lying, delta), (through, l / 2.0)] {
+        for (what, surface) in [("mesh", mesh_wall()), ("half-space", wall())] {
+            let found = hits(&cylinder(origin, r, l), surface, 0.0);
+            assert_eq!(found.len(), 1, "{what}: {found:?}");
+            assert!(
+                (found[0].depth_m - expected).abs() < PLANE_DEPTH_TOL_M,
+                "{what}: {found:?} vs {expected}"
+            );
+        }
+    }
+    // Moved back clear of the plane: no hit on the mesh either.
+    let clear = Pose::new(rot_y(FRAC_PI_2), Vec3::new(0.0, 0.37 - r - 1e-3, 0.6));
+    assert!(hits(&cylinder(clear, r, l), mesh_wall(), 0.0).is_empty());
 }
