@@ -20,7 +20,7 @@
 //!   contact visits every triangle the link's box overlaps (25-59 ms for a
 //!   link across the 10k-triangle panel), so instead the link's inscribed
 //!   capsule is sampled: balls of the link's radius on its axis, at most one
-//!   radius apart and kept inside the link ([`LinkShape::core`]). The depth
+//!   radius apart and kept inside the link (at most [`MAX_CORE_BALLS`]). The depth
 //!   is the deepest ball's, radius minus the signed distance of its centre
 //!   (one BVH point query each, also inside a closed mesh). Every ball lies
 //!   in the link, so this is a lower bound of the link's depth, short by at
