@@ -52,6 +52,15 @@ fn hits(check: &LinkCheck, surface: Box<dyn Surface>, t: f64) -> Vec<LinkHit> {
     out
 }
 
+/// The default wall's material (1e5 N/m, 300 N s/m in total).
+fn material() -> ContactMaterial {
+    ContactMaterial {
+        stiffness_n_per_m: 1e5,
+        damping_n_s_per_m: 300.0,
+        friction: FrictionParams::default(),
+    }
+}
+
 fn primitive(shape: PrimitiveShape, at: Vec3, side: Side, motion: WallMotion) -> Box<dyn Surface> {
     Box::new(
         PrimitiveSurface::new(
@@ -61,11 +70,7 @@ fn primitive(shape: PrimitiveShape, at: Vec3, side: Side, motion: WallMotion) ->
             side,
             motion,
             [0.0, 0.0, -1.0],
-            ContactMaterial {
-                stiffness_n_per_m: 1e5,
-                damping_n_s_per_m: 300.0,
-                friction: FrictionParams::default(),
-            },
+            material(),
         )
         .unwrap(),
     )
@@ -345,12 +350,7 @@ fn mesh_wall() -> Box<dyn Surface> {
     let data = MeshData::from_bytes(&bytes, "plane.stl").unwrap();
     let at = Pose::new(Mat3::identity(), Vec3::new(0.0, 0.37, 0.6));
     let placement = Placement::new(at, Side::Outside, WallMotion::default(), [0.0; 3]).unwrap();
-    let material = ContactMaterial {
-        stiffness_n_per_m: 1e5,
-        damping_n_s_per_m: 300.0,
-        friction: FrictionParams::default(),
-    };
-    Box::new(MeshSurface::new("plane", &data, placement, material).unwrap())
+    Box::new(MeshSurface::new("plane", &data, placement, material()).unwrap())
 }
 
 #[test]

@@ -65,36 +65,34 @@ fn a_wall_and_the_same_plane_surface_give_identical_traces() {
     assert!(ta == tb, "the traces differ");
 }
 
-#[test]
-fn a_bad_surface_key_is_named_with_its_index() {
+/// The error of loading the tuned nominal scenario with `surfaces` (TOML)
+/// appended, from a file named `bad.toml`; it must be one line.
+fn load_error(surfaces: &str) -> String {
     let text = dynimp::builtins::scenario_text("tuned/wipe_dynamic").expect("built-in");
-    let bad = format!(
-        "{text}\n[[surface]]\nname = \"ball\"\nshape = \"sphere\"\nradius_m = 0.1\nposition_m = [0.0, 1.0, 0.6]\n\n[[surface]]\nname = \"post\"\nshape = \"cylinder\"\nradius_m = -0.2\nhalf_height_m = 0.3\n"
-    );
     let tmp = tempfile::tempdir().unwrap();
     let path = tmp.path().join("bad.toml");
-    std::fs::write(&path, bad).unwrap();
+    std::fs::write(&path, format!("{text}\n{surfaces}")).unwrap();
     let e = dynimp::scenario::Scenario::load(&path)
         .unwrap_err()
         .to_string();
     assert!(!e.contains('\n'), "{e}");
+    e
+}
+
+#[test]
+fn a_bad_surface_key_is_named_with_its_index() {
+    let e = load_error(
+        "[[surface]]\nname = \"ball\"\nshape = \"sphere\"\nradius_m = 0.1\nposition_m = [0.0, 1.0, 0.6]\n\n[[surface]]\nname = \"post\"\nshape = \"cylinder\"\nradius_m = -0.2\nhalf_height_m = 0.3\n",
+    );
     assert!(e.contains("bad.toml"), "{e}");
     assert!(e.contains("surface[1].radius_m = -0.2"), "{e}");
 }
 
 #[test]
 fn mesh_normals_on_another_shape_are_refused_by_name() {
-    let text = dynimp::builtins::scenario_text("tuned/wipe_dynamic").expect("built-in");
-    let bad = format!(
-        "{text}\n[[surface]]\nname = \"ball\"\nshape = \"sphere\"\nradius_m = 0.1\nposition_m = [0.0, 1.0, 0.6]\nnormals = \"smooth\"\n"
+    let e = load_error(
+        "[[surface]]\nname = \"ball\"\nshape = \"sphere\"\nradius_m = 0.1\nposition_m = [0.0, 1.0, 0.6]\nnormals = \"smooth\"\n",
     );
-    let tmp = tempfile::tempdir().unwrap();
-    let path = tmp.path().join("bad.toml");
-    std::fs::write(&path, bad).unwrap();
-    let e = dynimp::scenario::Scenario::load(&path)
-        .unwrap_err()
-        .to_string();
-    assert!(!e.contains('\n'), "{e}");
     assert!(e.contains("surface[0].normals"), "{e}");
     assert!(e.contains("omitted for shape sphere"), "{e}");
 }
