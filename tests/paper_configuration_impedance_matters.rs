@@ -48,8 +48,8 @@ fn switching_the_impedance_mode_changes_the_late_force_error() {
     let fixed = late_fy_pct("wipe_fixed.toml", None);
     let dynamic = late_fy_pct("wipe_dynamic.toml", None);
     eprintln!("late Fy max error (%): none {none}, fixed {fixed}, dynamic {dynamic}");
-    // From the pressed start, Table 5's fixed impedance and none differ by
-    // only about 19 % (3.34 % against 2.71 %): the claim is about dynamic.
+    // Table 5's fixed impedance and none differ less (3.42 % against
+    // 2.54 %): the claim is about dynamic.
     assert!(differ(none, dynamic), "none {none} vs dynamic {dynamic}");
     assert!(differ(fixed, dynamic), "fixed {fixed} vs dynamic {dynamic}");
 }

@@ -112,6 +112,11 @@ pub struct Scenario {
     pub task_rotation: Mat3,
     /// Joint angles at t = 0 (rad): IK of the start pose.
     pub q0: JointVec<6>,
+    /// Joint rates at t = 0 (rad/s): zero, except on a pressed start against
+    /// a moving `[wall]`, where the tool moves with the wall
+    /// (`J(q0) v0 = [v_wall(0); 0]`, world axes), so the pad starts at rest
+    /// relative to the surface it presses ([`start_rates`]).
+    pub v0: JointVec<6>,
     /// Force- and moment-controlled axes.
     pub axes: HybridAxes,
 }
@@ -204,6 +209,7 @@ impl Scenario {
         };
         let reference = make_reference(&file.task, geometry.task_rotation, &built_surfaces);
         let q0 = check_reachable(&file, &arm, &geometry, &reference).map_err(bad)?;
+        let v0 = start_rates(&file, &arm, geometry.wall.as_ref(), &q0).map_err(bad)?;
         let t = &file.task;
         Ok(Scenario {
             name,
@@ -219,6 +225,7 @@ impl Scenario {
             meshes,
             task_rotation: geometry.task_rotation,
             q0,
+            v0,
             file,
         })
     }
@@ -758,6 +765,40 @@ fn make_reference(
             ramp_s: t.ramp_s,
         }),
     }
+}
+
+/// The joint rates at t = 0 (rad/s): on a pressed start against a `[wall]`
+/// that moves, those that give the tool the wall's velocity at t = 0 and no
+/// rotation (the wall translates), so the pad presses it at rest relative to
+/// it, as a steady contact would; otherwise zero. The paper's vibrating-wall
+/// figure (Section 6.3) has no start spike, which a pad at rest in the world
+/// against a wall moving at full speed would give (the contact damper alone:
+/// C_w |v_w|, about 94 N at 0.31 m/s and 300 N s/m).
+fn start_rates(
+    file: &ScenarioFile,
+    arm: &Arm,
+    wall: Option<&WallParams>,
+    q0: &JointVec<6>,
+) -> Result<JointVec<6>, ParamError> {
+    let Some(wall) = wall.filter(|_| file.task.start == StartMode::Pressed) else {
+        return Ok(JointVec::zeros());
+    };
+    let v_wall = Wall::new(wall)?.velocity_w(0.0);
+    if v_wall == Vec3::zeros() {
+        return Ok(JointVec::zeros());
+    }
+    let mut twist = JointVec::<6>::zeros();
+    twist.fixed_rows_mut::<3>(0).copy_from(&v_wall);
+    crate::kinematics::tool_jacobian(arm, q0)
+        .lu()
+        .solve(&twist)
+        .ok_or_else(|| {
+            ParamError::new(
+                "task.start",
+                "\"pressed\"",
+                "a start configuration away from a singularity: the tool cannot move with the moving wall there",
+            )
+        })
 }
 
 /// IK of the reference's pose along the whole run, warm-started along it,

@@ -274,7 +274,7 @@ pub fn build(scenario: &Scenario) -> Result<Simulation, PhysicsError> {
     let world = World::new(
         &scenario.arm,
         &scenario.q0,
-        &JointVec::zeros(),
+        &scenario.v0,
         &file.physics,
         scenario.surfaces()?,
         &file.contact,
