@@ -3,8 +3,8 @@
 //! A [`Reference`] gives, at each instant, the task frame (the pose of the
 //! reference frame in world), its twist, and the force and moment references
 //! in that frame. [`StraightPath`] is the paper's wipe (Table 4): the tool
-//! origin moves linearly from a start to an end point at constant speed
-//! (after an optional velocity ramp, [`path_progress`]), with a fixed
+//! origin moves along a straight line from a start to an end point at
+//! constant speed (after an optional smooth speed ramp, [`path_progress`]), with a fixed
 //! posture, pressing a constant force along the tool axes.
 //! [`SurfacePath`] follows a curved surface, its frame turning with the
 //! surface normal (issue 10).
@@ -61,12 +61,14 @@ pub struct StraightPath {
 }
 
 /// The path's progress at `t` (s): the fraction of the path covered, in
-/// [0, 1], and its rate (1/s). The speed ramps linearly from 0 over `ramp_s`
-/// (s, >= 0; a wipe shorter than its ramp ramps over its whole duration),
-/// then stays at the cruise rate `1 / (duration_s - ramp_s / 2)`, so the
-/// path still ends at `duration_s`; `ramp_s` = 0 is the paper's constant
-/// speed from t = 0 (a velocity step). Before 0 and after `duration_s` the
-/// path is at rest.
+/// [0, 1], and its rate (1/s). The speed ramps up from 0 over `ramp_s`
+/// (s, >= 0; a wipe shorter than its ramp ramps over its whole duration) as
+/// a raised cosine, `rate = cruise (1 - cos(pi t / ramp_s)) / 2`, so the
+/// acceleration is continuous at both ends of the ramp (no jerk impulse),
+/// then stays at the cruise rate `1 / (duration_s - ramp_s / 2)`: the ramp
+/// covers half the distance a cruise would, so the path still ends at
+/// `duration_s`. `ramp_s` = 0 is the paper's constant speed from t = 0 (a
+/// velocity step). Before 0 and after `duration_s` the path is at rest.
 pub fn path_progress(t: f64, duration_s: f64, ramp_s: f64) -> (f64, f64) {
     let ramp_s = ramp_s.min(duration_s);
     if t < 0.0 {
@@ -77,7 +79,11 @@ pub fn path_progress(t: f64, duration_s: f64, ramp_s: f64) -> (f64, f64) {
     }
     let cruise = 1.0 / (duration_s - ramp_s / 2.0);
     if t < ramp_s {
-        (cruise * t * t / (2.0 * ramp_s), cruise * t / ramp_s)
+        let phase = std::f64::consts::PI * t / ramp_s;
+        (
+            cruise * (t - ramp_s * phase.sin() / std::f64::consts::PI) / 2.0,
+            cruise * (1.0 - phase.cos()) / 2.0,
+        )
     } else {
         ((cruise * (t - ramp_s / 2.0)).min(1.0), cruise)
     }
@@ -221,9 +227,15 @@ mod tests {
     use super::path_progress;
 
     /// Tolerance of the integrated progress against the closed form: the
-    /// trapezoid rule is exact for the piecewise-linear rate except in the
-    /// one interval holding the kink at `ramp_s` (error <= rate jump x h).
+    /// trapezoid rule's error on the smooth rate, h^2 / 12 x the rate's
+    /// curvature (pi^2 / ramp^2 x cruise / 2) x the ramp, is below 1e-9.
     const PROGRESS_TOL: f64 = 1e-6;
+    /// Probe interval at the ramp's ends, as a fraction of the ramp.
+    const END_PROBE: f64 = 1e-6;
+    /// The speed's slope over that interval at the ramp's ends, as a
+    /// fraction of a linear ramp's slope cruise / ramp: the raised cosine's
+    /// is pi^2 / 4 x END_PROBE (2.5e-6); a linear ramp's is 1.
+    const END_SLOPE_TOL: f64 = 1e-4;
 
     #[test]
     fn progress_is_the_integral_of_its_rate_and_ends_on_time() {
@@ -246,6 +258,20 @@ mod tests {
             let start_rate = path_progress(0.0, d, ramp).1;
             if ramp > 0.0 {
                 assert_eq!(start_rate, 0.0);
+                // Continuous acceleration: the speed leaves rest and reaches
+                // cruise with zero slope.
+                let cruise = 1.0 / (d - ramp / 2.0);
+                let dt = END_PROBE * ramp;
+                let start_slope = (path_progress(dt, d, ramp).1 - start_rate) / dt;
+                let end_t = ramp.min(d - 1e-12);
+                let end_slope =
+                    (path_progress(end_t, d, ramp).1 - path_progress(end_t - dt, d, ramp).1) / dt;
+                for slope in [start_slope, end_slope] {
+                    assert!(
+                        slope.abs() < END_SLOPE_TOL * cruise / ramp,
+                        "ramp {ramp}: {slope}"
+                    );
+                }
             } else {
                 assert_eq!(start_rate, 1.0 / d);
             }
