@@ -83,6 +83,7 @@ const HELD: &[&str] = &[
     "vibration 1 Hz 5 cm cosine",
     "vibration 2 Hz 1.25 cm sine",
     "vibration 2 Hz 1.25 cm cosine",
+    "force 5 N",
     "force 30 N",
     "touching start",
 ];
