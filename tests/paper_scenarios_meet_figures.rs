@@ -12,17 +12,21 @@
 
 use std::path::Path;
 
+use dynimp::physics::{N_PAD_POINTS, pad_points_tool};
 use dynimp::report::reproduce::spikes::excluding_spikes;
 use dynimp::scenario::Scenario;
 use dynimp::sim::{RunOptions, RunOutput, RunSummary, run};
 
-fn run_scenario(file: &str) -> RunOutput {
+fn tuned_scenario(file: &str) -> Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("scenarios")
         .join("tuned")
         .join(file);
-    let scenario = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
-    run(&scenario, &RunOptions::default()).unwrap_or_else(|e| panic!("{file}: {e}"))
+    Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn run_scenario(file: &str) -> RunOutput {
+    run(&tuned_scenario(file), &RunOptions::default()).unwrap_or_else(|e| panic!("{file}: {e}"))
 }
 
 /// max |error| of a trace channel over the whole run, excluding spikes by
@@ -185,29 +189,42 @@ fn tilted_wall_about_z_tracks_the_inclined_surface() {
     }
     // Geometry: S_p acts in the tool frame, so the pad holds the tool-x
     // part of the reference offset at zero while sliding on the wall, whose
-    // tool x is world x turned 30 deg about z. The reference travels L along
-    // world x; the pad travels L cos(t) along the wall: L cos^2(t) in world
-    // x and L cos(t) sin(t) in world y. The final errors (reference minus
-    // measurement) are L sin^2(t) in x and -L sin(t) cos(t) in y, in size.
-    let x_expected = WIPE_LENGTH_M * TILT_RAD.sin().powi(2);
-    let y_expected = WIPE_LENGTH_M * TILT_RAD.sin() * TILT_RAD.cos();
-    // Measured, not asserted, since the stop-gap went: from the edge-first
-    // start the tuned run ends with the pad about 9.5 mm behind its target
-    // along the wall, the tool-x part of the error not yet zero (|x error|
-    // 0.0552 m against 0.0600 m, |y error| 0.0957 m against 0.1039 m;
-    // issue 9, left open).
+    // tool x is world x turned 30 deg about z; the whole final error lies
+    // along the wall's normal n. The reference travels L along world x, L
+    // sin(t) of it along n. The pad starts at the reference, edge-first:
+    // its face turned t from the wall, its edge row (the points at tool
+    // x = +-a) pressed d_edge deep, so its centre stands h0 = a sin(t) -
+    // d_edge off the wall. It ends flush, pressed d_flush = F / K_w deep.
+    // So the final normal error is e_n = L sin(t) - (h0 + d_flush), and in
+    // world axes |x error| = e_n sin(t), |y error| = e_n cos(t). The edge
+    // carries F along tool y: F = n_edge (K_w / N) d_edge cos(t).
+    let points = pad_points_tool();
+    let a = points.iter().map(|p| p.x.abs()).fold(0.0_f64, f64::max);
+    let n_edge = points.iter().filter(|p| p.x == a).count() as f64;
+    let k_w = tuned_scenario("tilted_wall_30_about_z.toml")
+        .wall
+        .unwrap()
+        .stiffness_n_per_m;
+    let d_edge = FORCE_REF_N * N_PAD_POINTS as f64 / (n_edge * k_w * TILT_RAD.cos());
+    let d_flush = FORCE_REF_N / k_w;
+    let h0 = a * TILT_RAD.sin() - d_edge;
+    let e_n = WIPE_LENGTH_M * TILT_RAD.sin() - (h0 + d_flush);
     let (x, y) = (metric(s, "x").final_error, metric(s, "y").final_error);
-    measured(
+    let x_met = measured(
         case,
-        "| |x error| - L sin^2 | (m)",
-        (x.abs() - x_expected).abs(),
+        "| |x error| - e_n sin | (m)",
+        (x.abs() - e_n * TILT_RAD.sin()).abs(),
         TILTED_Z_GEOMETRY_TOL_M,
     );
-    measured(
+    let y_met = measured(
         case,
-        "| |y error| - L sin cos | (m)",
-        (y.abs() - y_expected).abs(),
+        "| |y error| - e_n cos | (m)",
+        (y.abs() - e_n * TILT_RAD.cos()).abs(),
         TILTED_Z_GEOMETRY_TOL_M,
+    );
+    assert!(
+        x_met && y_met,
+        "{case}: final error ({x}, {y}) m, e_n {e_n} m"
     );
 }
 
