@@ -22,7 +22,8 @@
 //! w_m     = LPF(clamp(A m_err, +-w_max))              moment admittance: the rate the
 //!                                                     moment axes are damped toward
 //! f_err   = S_f (f_ref - f),  m_err = S_m (m_ref - m) tool axes
-//! tau_f   = J_v^T R (Kfp f_err + Kfi int(f_err))      Section 3.3 (integral clamped)
+//! tau_f   = J_v^T R (Kfp f_err + Kfi int(f_err) + Kfd LPF(f_err'))  Section 3.3 (integral
+//!                                                     clamped; the derivative a project addition)
 //! tau_m   = J_w^T R (Kmp m_err + Kmi int(m_err))      int held while w_m is at its bound
 //! tau     = tau_po + tau_f + tau_m + g(q)
 //! ```
@@ -207,6 +208,15 @@ pub struct HybridParams {
     pub force_kp: f64,
     /// Force integral gain Kfi (N per N s).
     pub force_ki: f64,
+    /// Force derivative gain Kfd (s, N per N/s): `Kfd d(f_err)/dt` along the
+    /// force axes (tool axes), the derivative low-passed at
+    /// `force_rate_filter_hz`. With the contact's stiffness k it is a damping
+    /// `Kfd k` relative to the surface, which the force integral needs on a
+    /// soft, lightly damped contact (an edge). 0 (default) turns it off.
+    pub force_kd_s: f64,
+    /// Cut-off (Hz) of the first-order low-pass on the force error's
+    /// derivative (`force_kd_s`).
+    pub force_rate_filter_hz: f64,
     /// Moment proportional gain Kmp (N m per N m).
     pub moment_kp: f64,
     /// Moment integral gain Kmi (N m per N m s).
@@ -257,6 +267,8 @@ impl Default for HybridParams {
             kd: [180.0, 120.0, 80.0, 12.0, 12.0, 9.0],
             force_kp: 16.0,
             force_ki: 50000.0,
+            force_kd_s: 0.0,
+            force_rate_filter_hz: 300.0,
             moment_kp: 160.0,
             moment_ki: 4000.0,
             moment_admittance_rad_per_n_m_s: [0.0; 3],
@@ -291,6 +303,7 @@ impl HybridParams {
         for (name, g) in [
             ("force_kp", self.force_kp),
             ("force_ki", self.force_ki),
+            ("force_kd_s", self.force_kd_s),
             ("moment_kp", self.moment_kp),
             ("moment_ki", self.moment_ki),
             ("force_integral_limit_n", self.force_integral_limit_n),
@@ -303,6 +316,7 @@ impl HybridParams {
         for (name, v) in [
             ("accel_filter_hz", self.accel_filter_hz),
             ("moment_rate_filter_hz", self.moment_rate_filter_hz),
+            ("force_rate_filter_hz", self.force_rate_filter_hz),
             ("control_dt_s", self.control_dt_s),
         ] {
             check_positive(&format!("controller.{name}"), v)?;
@@ -360,6 +374,10 @@ pub struct HybridController {
     moment_integral: Vec3,
     /// The moment admittance's filtered rate reference (rad/s, tool axes).
     moment_rate: Vec3,
+    /// The force error at the last update (N, tool axes; None before the first).
+    prev_f_err: Option<Vec3>,
+    /// The force error's low-passed derivative (N/s, tool axes).
+    force_rate: Vec3,
     prev_v: Option<JointVec<6>>,
     accel: JointVec<6>,
     // Diagnostics.
@@ -405,6 +423,8 @@ impl HybridController {
             force_integral: Vec3::zeros(),
             moment_integral: Vec3::zeros(),
             moment_rate: Vec3::zeros(),
+            prev_f_err: None,
+            force_rate: Vec3::zeros(),
             prev_v: None,
             accel: JointVec::zeros(),
             updates: 0,
@@ -418,9 +438,7 @@ impl HybridController {
     fn estimate_acceleration(&mut self, v: &JointVec<6>) {
         if let Some(prev) = self.prev_v {
             let raw = (v - prev) / self.dt;
-            let tau = 1.0 / (std::f64::consts::TAU * self.params.accel_filter_hz);
-            let alpha = self.dt / (tau + self.dt);
-            self.accel += (raw - self.accel) * alpha;
+            self.accel += (raw - self.accel) * lowpass_alpha(self.params.accel_filter_hz, self.dt);
         }
         self.prev_v = Some(*v);
     }
@@ -459,6 +477,13 @@ pub fn schedule_s(
             [lin.x, lin.y, lin.z, ang.x, ang.y, ang.z]
         }
     }
+}
+
+/// The step weight of a first-order low-pass of cut-off `hz` (Hz) updated
+/// every `dt` (s): `y += (x - y) * alpha`.
+fn lowpass_alpha(hz: f64, dt: f64) -> f64 {
+    let tau = 1.0 / (std::f64::consts::TAU * hz);
+    dt / (tau + dt)
 }
 
 /// Clamps an integral state so that each component of `gain * integral`
@@ -602,8 +627,9 @@ impl Controller for HybridController {
             let raw = Vec3::from_fn(|i, _| {
                 (self.params.moment_admittance_rad_per_n_m_s[i] * m_err[i]).clamp(-limit, limit)
             });
-            let tau = 1.0 / (std::f64::consts::TAU * self.params.moment_rate_filter_hz);
-            self.moment_rate + (raw - self.moment_rate) * (self.dt / (tau + self.dt))
+            self.moment_rate
+                + (raw - self.moment_rate)
+                    * lowpass_alpha(self.params.moment_rate_filter_hz, self.dt)
         } else {
             Vec3::zeros()
         };
@@ -642,8 +668,21 @@ impl Controller for HybridController {
             self.params.moment_ki,
             self.params.moment_integral_limit_n_m,
         );
-        let f_cmd_w =
-            r * (f_err * self.params.force_kp + self.force_integral * self.params.force_ki);
+        // The force error's derivative, low-passed; held at 0 without contact.
+        if touching {
+            let raw = self
+                .prev_f_err
+                .map_or(Vec3::zeros(), |prev| (f_err - prev) / self.dt);
+            self.force_rate +=
+                (raw - self.force_rate) * lowpass_alpha(self.params.force_rate_filter_hz, self.dt);
+        } else {
+            self.force_rate = Vec3::zeros();
+        }
+        self.prev_f_err = Some(f_err);
+        let f_cmd_w = r
+            * (f_err * self.params.force_kp
+                + self.force_integral * self.params.force_ki
+                + self.force_rate * self.params.force_kd_s);
         let m_cmd_w = if touching {
             r * (m_err * self.params.moment_kp + self.moment_integral * self.params.moment_ki)
         } else {
