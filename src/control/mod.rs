@@ -747,3 +747,97 @@ impl Controller for HybridController {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::forward_kinematics;
+    use crate::math::Mat3;
+
+    /// Agreement of the derivative term with its hand formula (N m).
+    const TORQUE_TOL_NM: f64 = 1e-9;
+
+    fn arm() -> Arm {
+        Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap()
+    }
+
+    #[test]
+    fn force_derivative_keys_are_validated_by_name() {
+        let mut p = HybridParams {
+            force_kd_s: -1.0,
+            ..HybridParams::default()
+        };
+        assert_eq!(p.validate().unwrap_err().key, "controller.force_kd_s");
+        p.force_kd_s = 0.04;
+        p.force_rate_filter_hz = 0.0;
+        assert_eq!(
+            p.validate().unwrap_err().key,
+            "controller.force_rate_filter_hz"
+        );
+        p.force_rate_filter_hz = 300.0;
+        assert!(p.validate().is_ok());
+    }
+
+    /// Two controllers alike but for `force_kd_s` see the same two updates;
+    /// their torques differ by `J_v^T R (0, Kfd alpha (f_err,2 - f_err,1) / dt, 0)`:
+    /// the first update has no previous error (no derivative), the second a
+    /// first-order low-pass step `alpha = dt / (1 / (2 pi f_c) + dt)` from 0.
+    /// Only the force axis (tool y) counts: the x and z force changes are
+    /// position-controlled axes.
+    #[test]
+    fn the_force_derivative_adds_its_low_passed_rate_on_the_force_axes() {
+        let arm = arm();
+        let axes = HybridAxes {
+            force: [false, true, false],
+            moment: [true, false, true],
+        };
+        let kfd = 0.04;
+        let f_c = 300.0;
+        let base = HybridParams::default();
+        let with = HybridParams {
+            force_kd_s: kfd,
+            force_rate_filter_hz: f_c,
+            ..base.clone()
+        };
+        let g = Vec3::new(0.0, 0.0, -9.81);
+        let mut c0 =
+            HybridController::new(&arm, base.clone(), ImpedanceParams::None, axes, g, None);
+        let mut c1 = HybridController::new(&arm, with, ImpedanceParams::None, axes, g, None);
+        let q = JointVec::<6>::from([-0.4718, 0.1160, -0.7691, 0.0, -0.9177, -0.4718]);
+        let poses = forward_kinematics(&arm, &q);
+        let target = TaskTarget {
+            pose: Pose::new(Mat3::identity(), poses.tool.translation),
+            velocity_w: Vec3::zeros(),
+            angular_velocity_w: Vec3::zeros(),
+            force_tool: Vec3::new(0.0, 10.0, 0.0),
+            moment_tool: Vec3::zeros(),
+        };
+        let forces = [Vec3::new(0.5, 9.0, -0.3), Vec3::new(-0.2, 9.4, 0.6)];
+        let dt = base.control_dt_s;
+        for (k, f) in forces.iter().enumerate() {
+            let sensors = Sensors {
+                q,
+                v: JointVec::zeros(),
+                wrench_tool: Wrench {
+                    force: *f,
+                    moment: Vec3::zeros(),
+                },
+            };
+            let diff = c1.step(&sensors, &poses, &target) - c0.step(&sensors, &poses, &target);
+            let rate_y = if k == 0 {
+                0.0
+            } else {
+                let alpha = dt / (1.0 / (std::f64::consts::TAU * f_c) + dt);
+                // f_err = f_ref - f, so its change is minus the force's.
+                alpha * -(forces[1].y - forces[0].y) / dt
+            };
+            let j = tool_jacobian_from(&poses);
+            let expected = j.fixed_rows::<3>(0).transpose()
+                * (poses.tool.rotation * Vec3::new(0.0, kfd * rate_y, 0.0));
+            assert!(
+                (diff - expected).amax() < TORQUE_TOL_NM,
+                "update {k}: {diff:?} against {expected:?}"
+            );
+        }
+    }
+}
