@@ -75,6 +75,9 @@ fn finished(dir: &Path) -> Vec<(PathBuf, SystemTime)> {
     let mut out: Vec<_> = entries
         .flatten()
         .map(|e| e.path())
+        // A staging folder (`.ID.tmp-HOST-PID`) holds the marker just before
+        // its rename into place: it is not a finished run yet.
+        .filter(|p| !p.file_name().unwrap().to_string_lossy().starts_with('.'))
         .filter(|p| p.join(".dynimp-output").is_file())
         .map(|p| {
             let t = std::fs::metadata(p.join("summary.json"))

@@ -34,6 +34,20 @@ const CELL_H: f64 = 34.0;
 const LEFT: f64 = 190.0;
 const TOP: f64 = 40.0;
 const NOTE_H: f64 = 16.0;
+/// Title font size (px).
+const TITLE_PX: f64 = 15.0;
+/// Note font size (px).
+const NOTE_PX: f64 = 12.0;
+/// Width of one character (em) assumed when sizing the canvas: wider than
+/// DejaVu Sans's mean advance (about 0.6 em), so a title always fits.
+const CHAR_WIDTH_EM: f64 = 0.7;
+/// Margin (px) left and right of the widest title or note line.
+const TEXT_MARGIN: f64 = 20.0;
+
+/// The estimated width (px) of `text` at `size_px`.
+fn text_width(text: &str, size_px: f64) -> f64 {
+    text.chars().count() as f64 * CHAR_WIDTH_EM * size_px
+}
 const BOTTOM: f64 = 90.0;
 /// Colour scale stops (low -> high): viridis' ends and middle.
 const STOPS: [[f64; 3]; 3] = [
@@ -69,7 +83,14 @@ impl Heatmap {
     pub fn to_svg(&self) -> String {
         let (rows, cols) = (self.y_ticks.len(), self.x_ticks.len());
         let top = TOP + NOTE_H * self.notes.len() as f64;
-        let width = LEFT + CELL_W * cols.max(1) as f64 + 30.0;
+        // Wide enough for the grid and for the title and notes, which are
+        // centred on the canvas.
+        let text_w = self
+            .notes
+            .iter()
+            .map(|n| text_width(n, NOTE_PX))
+            .fold(text_width(&self.title, TITLE_PX), f64::max);
+        let width = (LEFT + CELL_W * cols.max(1) as f64 + 30.0).max(text_w + 2.0 * TEXT_MARGIN);
         let height = top + CELL_H * rows.max(1) as f64 + BOTTOM;
         let finite: Vec<f64> = self.values.iter().flatten().flatten().copied().collect();
         let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
@@ -82,7 +103,7 @@ impl Heatmap {
         );
         let _ = write!(
             s,
-            r#"<rect width="100%" height="100%" fill="white"/><text x="{}" y="22" font-size="15" text-anchor="middle">{}</text>"#,
+            r#"<rect width="100%" height="100%" fill="white"/><text x="{}" y="22" font-size="{TITLE_PX}" text-anchor="middle">{}</text>"#,
             width / 2.0,
             escape(&self.title)
         );
@@ -189,6 +210,37 @@ mod tests {
         assert_eq!(colour(0.0), "#440154");
         assert_eq!(colour(1.0), "#fde725");
         assert_eq!(colour(0.5), "#21918c");
+    }
+
+    #[test]
+    fn a_long_title_and_notes_fit_the_canvas() {
+        let h = Heatmap {
+            title: "metrics.Fy.max_abs_error_after_transient_pct over a and b".into(),
+            notes: vec![
+                "each cell: the worst case over wall.tilt_axis, wall.motion.frequency_hz".into(),
+            ],
+            x_ticks: vec!["a".into()],
+            y_ticks: vec!["b".into()],
+            values: vec![vec![Some(1.0)]],
+            marked: vec![vec![false]],
+            ..Heatmap::default()
+        };
+        let svg = h.to_svg();
+        let width: f64 = svg
+            .split("width=\"")
+            .nth(1)
+            .and_then(|w| w.split('"').next())
+            .and_then(|w| w.parse().ok())
+            .unwrap();
+        // Centred texts: each half-width must fit on either side.
+        for (text, size) in [(&h.title, TITLE_PX), (&h.notes[0], NOTE_PX)] {
+            assert!(
+                text_width(text, size) + 2.0 * TEXT_MARGIN <= width,
+                "{text}: {width}"
+            );
+        }
+        // One cell alone is far narrower than the title.
+        assert!(width > LEFT + CELL_W + 30.0);
     }
 
     #[test]
