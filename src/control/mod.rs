@@ -19,12 +19,15 @@
 //! q_f'    = J^-1 [R S_p R^T p_ref' + R S_f R^T J_v q'; R w_m]  reference velocity fed forward,
 //!                                                     force-axis motion left undamped
 //!                                                     while the sensor feels contact
-//! w_m     = LPF(clamp(A m_err, +-w_max))              moment admittance: the rate the
+//! w_m     = W LPF(clamp(A m_err, +-w_max))            moment admittance: the rate the
 //!                                                     moment axes are damped toward
+//! W       = diag(w(cop)), cop = (-Mx/Fy, ., Mz/Fy)    centre-of-pressure gate, 1 on an
+//!                                                     edge, 0 flush (I without the gate)
 //! f_err   = S_f (f_ref - f),  m_err = S_m (m_ref - m) tool axes
 //! tau_f   = J_v^T R (Kfp f_err + Kfi int(f_err) + Kfd LPF(f_err'))  Section 3.3 (integral
 //!                                                     clamped; the derivative a project addition)
-//! tau_m   = J_w^T R (Kmp m_err + Kmi int(m_err))      int held while w_m is at its bound
+//! tau_m   = J_w^T R (Kmp (I - W) m_err + Kmi int(m_err))  int held while w_m is at its
+//!                                                     bound (gate: while W_i > 0)
 //! tau     = tau_po + tau_f + tau_m + g(q)
 //! ```
 //!
@@ -88,6 +91,7 @@ use crate::kinematics::{ChainPoses, tool_jacobian_from};
 use crate::math::{Mat3, Pose, Vec3, Wrench, wrap_angle};
 use crate::model::{Arm, JointVec};
 use crate::params::{ParamError, check_nonneg, check_positive};
+use crate::physics::pad::{PAD_LENGTH_M, PAD_WIDTH_M};
 use crate::task::TaskTarget;
 
 use impedance::{
@@ -237,6 +241,22 @@ pub struct HybridParams {
     /// admittance's rate reference passes: the admittance's inertia, which
     /// keeps its loop gain below the pad's contact modes.
     pub moment_rate_filter_hz: f64,
+    /// Centre-of-pressure gate `[f0, f1]` of the moment admittance (fractions
+    /// of the pad's half-extent, 0 <= f0 < f1 <= 1; absent: no gate, the
+    /// admittance and the moment PI act together as without this key).
+    /// From the sensor's reading (tool axes, moments about the tool origin at
+    /// the pad face's centre, tool y the pad normal) the centre of pressure is
+    /// `cop_z = -Mx / Fy` (m, the lever of the moment about tool x) and
+    /// `cop_x = Mz / Fy` (m, about tool z); the half-extents are
+    /// `a_x = PAD_LENGTH_M / 2` (6 cm, across tool x) and
+    /// `a_z = PAD_WIDTH_M / 2` (2 cm, across tool z). Per moment axis the
+    /// weight [`cop_weight`] is `w = clamp((|cop| / a - f0) / (f1 - f0), 0, 1)`,
+    /// 0 while `Fy <= contact_force_threshold_n`: 1 on an edge contact, 0 on
+    /// a flush one. The admittance's rate is `w LPF(clamp(A m_err, +-w_max))`,
+    /// the moment PI's proportional term is scaled by `1 - w` and its
+    /// integral held while `w > 0`; with `w = 0` the law is the moment PI alone.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub moment_admittance_cop_fraction: Option<[f64; 2]>,
     /// Anti-windup: bound on each component of the force integral's
     /// contribution `Kfi int(f_err)` (N). A project addition: without it
     /// the integral winds up whenever contact is lost.
@@ -274,6 +294,7 @@ impl Default for HybridParams {
             moment_admittance_rad_per_n_m_s: [0.0; 3],
             moment_rate_limit_rad_s: 0.0,
             moment_rate_filter_hz: 10.0,
+            moment_admittance_cop_fraction: None,
             force_integral_limit_n: 300.0,
             moment_integral_limit_n_m: 10.0,
             contact_force_threshold_n: 0.05,
@@ -312,6 +333,15 @@ impl HybridParams {
             ("moment_rate_limit_rad_s", self.moment_rate_limit_rad_s),
         ] {
             check_nonneg(&format!("controller.{name}"), g)?;
+        }
+        if let Some([f0, f1]) = self.moment_admittance_cop_fraction {
+            if !(f0.is_finite() && f1.is_finite() && 0.0 <= f0 && f0 < f1 && f1 <= 1.0) {
+                return Err(ParamError::new(
+                    "controller.moment_admittance_cop_fraction",
+                    format!("[{f0}, {f1}]"),
+                    "[f0, f1] with 0 <= f0 < f1 <= 1",
+                ));
+            }
         }
         for (name, v) in [
             ("accel_filter_hz", self.accel_filter_hz),
@@ -479,6 +509,43 @@ pub fn schedule_s(
     }
 }
 
+/// The pad's half-extent (m) across each tool rotation axis: the lever an
+/// edge contact's moment about that axis has. About x the pad's length
+/// (tool z), about z its width (tool x); about the normal y none (0).
+const PAD_HALF_EXTENT_M: [f64; 3] = [PAD_LENGTH_M / 2.0, 0.0, PAD_WIDTH_M / 2.0];
+
+/// The centre of pressure's lever (m) per tool rotation axis from the
+/// sensor's `wrench` (tool axes, moment about the tool origin at the pad
+/// face's centre, tool y the pad normal): for normal point forces f_k at
+/// (x_k, 0, z_k), `Mx = -sum z_k f_k` and `Mz = sum x_k f_k`, so about x it
+/// is `cop_z = -Mx / Fy` and about z `cop_x = Mz / Fy`; about y 0.
+/// Only meaningful while `Fy > 0` (the caller checks).
+pub fn cop_lever(wrench: &Wrench) -> Vec3 {
+    let fy = wrench.force.y;
+    Vec3::new(-wrench.moment.x / fy, 0.0, wrench.moment.z / fy)
+}
+
+/// The admittance's weight per tool rotation axis, in [0, 1], from the
+/// sensor's `wrench`, the gate `[f0, f1]`
+/// (`controller.moment_admittance_cop_fraction`) and the contact threshold
+/// `threshold_n` (N): `w_i = clamp((|cop_i| / a_i - f0) / (f1 - f0), 0, 1)`
+/// with `cop` from [`cop_lever`] and `a_i` the pad's half-extent across
+/// axis i; 0 about the normal y and while `Fy <= threshold_n`.
+pub fn cop_weight(wrench: &Wrench, [f0, f1]: [f64; 2], threshold_n: f64) -> Vec3 {
+    if wrench.force.y <= threshold_n {
+        return Vec3::zeros();
+    }
+    let cop = cop_lever(wrench);
+    Vec3::from_fn(|i, _| {
+        let a = PAD_HALF_EXTENT_M[i];
+        if a > 0.0 {
+            ((cop[i].abs() / a - f0) / (f1 - f0)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
+    })
+}
+
 /// The step weight of a first-order low-pass of cut-off `hz` (Hz) updated
 /// every `dt` (s): `y += (x - y) * alpha`.
 fn lowpass_alpha(hz: f64, dt: f64) -> f64 {
@@ -621,6 +688,16 @@ impl Controller for HybridController {
             let a = self.params.moment_admittance_rad_per_n_m_s[i];
             a > 0.0 && (a * m_err[i]).abs() >= limit
         });
+        // The centre-of-pressure gate: per moment axis, how much of an edge
+        // contact the reading is (1) rather than a flush one (0). Without
+        // the gate, the admittance is all on and the PI unscaled.
+        let gate = self.params.moment_admittance_cop_fraction.map(|f| {
+            cop_weight(
+                &sensors.wrench_tool,
+                f,
+                self.params.contact_force_threshold_n,
+            )
+        });
         // Moment admittance: while touching, the moment error sets the
         // rotation-rate reference about the moment axes (tool axes), bounded.
         self.moment_rate = if touching {
@@ -633,7 +710,16 @@ impl Controller for HybridController {
         } else {
             Vec3::zeros()
         };
-        let w_cmd = r * self.moment_rate;
+        let w_cmd = r * match gate {
+            Some(w) => Vec3::from_fn(|i, _| {
+                if w[i] > 0.0 {
+                    w[i] * self.moment_rate[i]
+                } else {
+                    0.0
+                }
+            }),
+            None => self.moment_rate,
+        };
         let twist = nalgebra::Vector6::new(v_free.x, v_free.y, v_free.z, w_cmd.x, w_cmd.y, w_cmd.z);
         let e_dot = jacobian.lu().solve(&twist).unwrap_or_else(JointVec::zeros) - sensors.v;
         self.joint_integral += e * self.dt;
@@ -658,10 +744,11 @@ impl Controller for HybridController {
         // edge-first contact): the moment PI is for the flush contact, and
         // integrating the edge moment would wind it up (conditional
         // integration).
-        let m_integrated = if touching && !turning {
-            m_err
-        } else {
-            Vec3::zeros()
+        // With the gate, per axis: held while the admittance has any weight.
+        let m_integrated = match gate {
+            Some(w) if touching => Vec3::from_fn(|i, _| if w[i] > 0.0 { 0.0 } else { m_err[i] }),
+            None if touching && !turning => m_err,
+            _ => Vec3::zeros(),
         };
         self.moment_integral = clamp_integral(
             self.moment_integral + m_integrated * self.dt,
@@ -684,7 +771,11 @@ impl Controller for HybridController {
                 + self.force_integral * self.params.force_ki
                 + self.force_rate * self.params.force_kd_s);
         let m_cmd_w = if touching {
-            r * (m_err * self.params.moment_kp + self.moment_integral * self.params.moment_ki)
+            let m_p = match gate {
+                Some(w) => m_err.component_mul(&w.map(|w| 1.0 - w)),
+                None => m_err,
+            };
+            r * (m_p * self.params.moment_kp + self.moment_integral * self.params.moment_ki)
         } else {
             Vec3::zeros()
         };
