@@ -241,9 +241,12 @@ pub struct HybridParams {
     /// admittance's rate reference passes: the admittance's inertia, which
     /// keeps its loop gain below the pad's contact modes.
     pub moment_rate_filter_hz: f64,
-    /// Centre-of-pressure gate `[f0, f1]` of the moment admittance (fractions
-    /// of the pad's half-extent, 0 <= f0 < f1 <= 1; absent: no gate, the
-    /// admittance and the moment PI act together as without this key).
+    /// Gate the moment admittance by the contact's centre of pressure
+    /// (`moment_admittance_cop_fraction`). Off (default): the admittance and
+    /// the moment PI act together, ungated.
+    pub moment_admittance_cop_gate: bool,
+    /// The centre-of-pressure gate `[f0, f1]` (fractions of the pad's
+    /// half-extent, 0 <= f0 < f1 <= 1), used with `moment_admittance_cop_gate`.
     /// From the sensor's reading (tool axes, moments about the tool origin at
     /// the pad face's centre, tool y the pad normal) the centre of pressure is
     /// `cop_z = -Mx / Fy` (m, the lever of the moment about tool x) and
@@ -255,8 +258,7 @@ pub struct HybridParams {
     /// a flush one. The admittance's rate is `w LPF(clamp(A m_err, +-w_max))`,
     /// the moment PI's proportional term is scaled by `1 - w` and its
     /// integral held while `w > 0`; with `w = 0` the law is the moment PI alone.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub moment_admittance_cop_fraction: Option<[f64; 2]>,
+    pub moment_admittance_cop_fraction: [f64; 2],
     /// Anti-windup: bound on each component of the force integral's
     /// contribution `Kfi int(f_err)` (N). A project addition: without it
     /// the integral winds up whenever contact is lost.
@@ -294,7 +296,8 @@ impl Default for HybridParams {
             moment_admittance_rad_per_n_m_s: [0.0; 3],
             moment_rate_limit_rad_s: 0.0,
             moment_rate_filter_hz: 10.0,
-            moment_admittance_cop_fraction: None,
+            moment_admittance_cop_gate: false,
+            moment_admittance_cop_fraction: [0.5, 0.8],
             force_integral_limit_n: 300.0,
             moment_integral_limit_n_m: 10.0,
             contact_force_threshold_n: 0.05,
@@ -334,14 +337,13 @@ impl HybridParams {
         ] {
             check_nonneg(&format!("controller.{name}"), g)?;
         }
-        if let Some([f0, f1]) = self.moment_admittance_cop_fraction {
-            if !(f0.is_finite() && f1.is_finite() && 0.0 <= f0 && f0 < f1 && f1 <= 1.0) {
-                return Err(ParamError::new(
-                    "controller.moment_admittance_cop_fraction",
-                    format!("[{f0}, {f1}]"),
-                    "[f0, f1] with 0 <= f0 < f1 <= 1",
-                ));
-            }
+        let [f0, f1] = self.moment_admittance_cop_fraction;
+        if !(f0.is_finite() && f1.is_finite() && 0.0 <= f0 && f0 < f1 && f1 <= 1.0) {
+            return Err(ParamError::new(
+                "controller.moment_admittance_cop_fraction",
+                format!("[{f0}, {f1}]"),
+                "[f0, f1] with 0 <= f0 < f1 <= 1",
+            ));
         }
         for (name, v) in [
             ("accel_filter_hz", self.accel_filter_hz),
@@ -691,10 +693,10 @@ impl Controller for HybridController {
         // The centre-of-pressure gate: per moment axis, how much of an edge
         // contact the reading is (1) rather than a flush one (0). Without
         // the gate, the admittance is all on and the PI unscaled.
-        let gate = self.params.moment_admittance_cop_fraction.map(|f| {
+        let gate = self.params.moment_admittance_cop_gate.then(|| {
             cop_weight(
                 &sensors.wrench_tool,
-                f,
+                self.params.moment_admittance_cop_fraction,
                 self.params.contact_force_threshold_n,
             )
         });
