@@ -19,7 +19,7 @@
 //! q_f'    = J^-1 [R S_p R^T p_ref' + R S_f R^T J_v q'; R w_m]  reference velocity fed forward,
 //!                                                     force-axis motion left undamped
 //!                                                     while the sensor feels contact
-//! w_m     = W LPF(clamp(A m_err, +-w_max))            moment admittance: the rate the
+//! w_m     = LPF(W clamp(A m_err, +-w_max))            moment admittance: the rate the
 //!                                                     moment axes are damped toward
 //! W       = diag(w(cop)), cop = (-Mx/Fy, ., Mz/Fy)    centre-of-pressure gate, 1 on an
 //!                                                     edge, 0 flush (I without the gate)
@@ -255,7 +255,10 @@ pub struct HybridParams {
     /// `a_z = PAD_WIDTH_M / 2` (2 cm, across tool z). Per moment axis the
     /// weight [`cop_weight`] is `w = clamp((|cop| / a - f0) / (f1 - f0), 0, 1)`,
     /// 0 while `Fy <= contact_force_threshold_n`: 1 on an edge contact, 0 on
-    /// a flush one. The admittance's rate is `w LPF(clamp(A m_err, +-w_max))`,
+    /// a flush one. The admittance's rate is `LPF(w clamp(A m_err, +-w_max))`
+    /// (weighted before the filter, so that the filter's state is never a
+    /// rate the gate has switched off: weighted after it, an overshoot past
+    /// flush met the far edge with the old rate still turning into the wall),
     /// the moment PI's proportional term is scaled by `1 - w` and its
     /// integral held while `w > 0`; with `w = 0` the law is the moment PI alone.
     pub moment_admittance_cop_fraction: [f64; 2],
@@ -704,7 +707,12 @@ impl Controller for HybridController {
         // rotation-rate reference about the moment axes (tool axes), bounded.
         self.moment_rate = if touching {
             let raw = Vec3::from_fn(|i, _| {
-                (self.params.moment_admittance_rad_per_n_m_s[i] * m_err[i]).clamp(-limit, limit)
+                let bounded = (self.params.moment_admittance_rad_per_n_m_s[i] * m_err[i])
+                    .clamp(-limit, limit);
+                match gate {
+                    Some(w) => w[i] * bounded,
+                    None => bounded,
+                }
             });
             self.moment_rate
                 + (raw - self.moment_rate)
@@ -712,16 +720,7 @@ impl Controller for HybridController {
         } else {
             Vec3::zeros()
         };
-        let w_cmd = r * match gate {
-            Some(w) => Vec3::from_fn(|i, _| {
-                if w[i] > 0.0 {
-                    w[i] * self.moment_rate[i]
-                } else {
-                    0.0
-                }
-            }),
-            None => self.moment_rate,
-        };
+        let w_cmd = r * self.moment_rate;
         let twist = nalgebra::Vector6::new(v_free.x, v_free.y, v_free.z, w_cmd.x, w_cmd.y, w_cmd.z);
         let e_dot = jacobian.lu().solve(&twist).unwrap_or_else(JointVec::zeros) - sensors.v;
         self.joint_integral += e * self.dt;
@@ -854,6 +853,165 @@ mod tests {
         Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap()
     }
 
+    /// The wall-wiping task's axes: force along the pad normal (tool y),
+    /// moments about tool x and z.
+    const AXES: HybridAxes = HybridAxes {
+        force: [false, true, false],
+        moment: [true, false, true],
+    };
+
+    fn controller(arm: &Arm, params: HybridParams) -> HybridController {
+        let g = Vec3::new(0.0, 0.0, -9.81);
+        HybridController::new(arm, params, ImpedanceParams::None, AXES, g, None)
+    }
+
+    /// A posture of the arm at the wiping task's start, its chain poses, and
+    /// a target there pressing 10 N along the pad normal.
+    fn pressing(arm: &Arm) -> (JointVec<6>, ChainPoses<6>, TaskTarget) {
+        let q = JointVec::<6>::from([-0.4718, 0.1160, -0.7691, 0.0, -0.9177, -0.4718]);
+        let poses = forward_kinematics(arm, &q);
+        let target = TaskTarget {
+            pose: Pose::new(Mat3::identity(), poses.tool.translation),
+            velocity_w: Vec3::zeros(),
+            angular_velocity_w: Vec3::zeros(),
+            force_tool: Vec3::new(0.0, 10.0, 0.0),
+            moment_tool: Vec3::zeros(),
+        };
+        (q, poses, target)
+    }
+
+    /// The torques of two controllers fed the same two updates of `wrench`.
+    fn two_updates(
+        arm: &Arm,
+        a: HybridParams,
+        b: HybridParams,
+        wrench: Wrench,
+    ) -> [(JointTorques, JointTorques); 2] {
+        let (mut ca, mut cb) = (controller(arm, a), controller(arm, b));
+        let (q, poses, target) = pressing(arm);
+        let sensors = Sensors {
+            q,
+            v: JointVec::zeros(),
+            wrench_tool: wrench,
+        };
+        std::array::from_fn(|_| {
+            (
+                ca.step(&sensors, &poses, &target),
+                cb.step(&sensors, &poses, &target),
+            )
+        })
+    }
+
+    /// Normal point forces `fy_k` (N, pad on surface, tool +y) at pad points
+    /// `(x_k, 0, z_k)`: their wrench about the tool origin by `r x f`.
+    fn point_forces(points: &[(f64, f64, f64)]) -> Wrench {
+        let mut w = Wrench {
+            force: Vec3::zeros(),
+            moment: Vec3::zeros(),
+        };
+        for &(x, z, fy) in points {
+            let f = Vec3::new(0.0, fy, 0.0);
+            w.force += f;
+            w.moment += Vec3::new(x, 0.0, z).cross(&f);
+        }
+        w
+    }
+
+    /// Agreement of a lever or weight with its hand value (m, or 1).
+    const COP_TOL: f64 = 1e-12;
+
+    /// Two rows of normal forces: the centre of pressure is their
+    /// force-weighted mean position, (x, z) = (sum f x, sum f z) / sum f;
+    /// `cop_lever` reports z about tool x and x about tool z.
+    #[test]
+    fn the_centre_of_pressure_is_the_force_weighted_mean_of_the_points() {
+        let w = point_forces(&[(0.02, -0.06, 6.0), (-0.01, 0.04, 2.0)]);
+        let (x, z) = (
+            (6.0 * 0.02 - 2.0 * 0.01) / 8.0,
+            (-6.0 * 0.06 + 2.0 * 0.04) / 8.0,
+        );
+        let cop = cop_lever(&w);
+        assert!((cop.x - z).abs() < COP_TOL, "{cop:?}: z {z}");
+        assert!((cop.z - x).abs() < COP_TOL, "{cop:?}: x {x}");
+        assert_eq!(cop.y, 0.0);
+    }
+
+    /// The weight against its hand formula: the pad's half-extents are 6 cm
+    /// across tool x and 2 cm across tool z.
+    #[test]
+    fn the_gate_weight_rises_linearly_from_f0_to_f1_of_the_half_extent() {
+        let gate = [0.5, 0.8];
+        let threshold = 0.05;
+        // About x: |cop_z| = 4.5 cm = 0.75 a -> (0.75 - 0.5) / 0.3; about z:
+        // |cop_x| = 0.8 cm = 0.4 a -> 0.
+        let w = cop_weight(&point_forces(&[(-0.008, 0.045, 10.0)]), gate, threshold);
+        assert!((w.x - 0.25 / 0.3).abs() < COP_TOL, "{w:?}");
+        assert_eq!((w.y, w.z), (0.0, 0.0));
+        // An edge corner: both at 1.
+        let w = cop_weight(&point_forces(&[(0.02, -0.06, 10.0)]), gate, threshold);
+        assert_eq!(w, Vec3::new(1.0, 0.0, 1.0));
+        // Below the contact threshold: none.
+        let w = cop_weight(&point_forces(&[(0.02, -0.06, 0.04)]), gate, threshold);
+        assert_eq!(w, Vec3::zeros());
+    }
+
+    #[test]
+    fn the_gate_fractions_are_validated_by_name() {
+        for bad in [[0.8, 0.5], [-0.1, 0.5], [0.5, 1.5], [0.5, f64::NAN]] {
+            let p = HybridParams {
+                moment_admittance_cop_fraction: bad,
+                ..HybridParams::default()
+            };
+            assert_eq!(
+                p.validate().unwrap_err().key,
+                "controller.moment_admittance_cop_fraction",
+                "{bad:?}"
+            );
+        }
+    }
+
+    /// A flush contact (the centre of pressure within f0 a): the gated
+    /// controller, admittance and all, commands exactly the torques of the
+    /// ungated moment PI without an admittance.
+    #[test]
+    fn on_a_flush_contact_the_gated_law_is_the_moment_pi() {
+        let arm = arm();
+        let pi = HybridParams::default();
+        let gated = HybridParams {
+            moment_admittance_rad_per_n_m_s: [5.333, 0.0, 16.0],
+            moment_rate_limit_rad_s: 1.6,
+            moment_admittance_cop_gate: true,
+            moment_admittance_cop_fraction: [0.1, 0.3],
+            ..pi.clone()
+        };
+        // cop 3 mm about x (0.05 a), 0.6 mm about z (0.03 a): w = 0.
+        let flush = point_forces(&[(0.0006, -0.003, 9.0)]);
+        for (k, (a, b)) in two_updates(&arm, gated, pi, flush).iter().enumerate() {
+            assert_eq!(a, b, "update {k}");
+        }
+    }
+
+    /// An edge contact (w = 1 about x and z): the gated moment PI is off, its
+    /// proportional term scaled to 0 and its integral held, so the torques
+    /// are those of a controller without moment gains.
+    #[test]
+    fn on_an_edge_contact_the_gated_moment_pi_is_off() {
+        let arm = arm();
+        let gated = HybridParams {
+            moment_admittance_cop_gate: true,
+            ..HybridParams::default()
+        };
+        let none = HybridParams {
+            moment_kp: 0.0,
+            moment_ki: 0.0,
+            ..HybridParams::default()
+        };
+        let edge = point_forces(&[(0.02, -0.06, 9.0)]);
+        for (k, (a, b)) in two_updates(&arm, gated, none, edge).iter().enumerate() {
+            assert_eq!(a, b, "update {k}");
+        }
+    }
+
     #[test]
     fn force_derivative_keys_are_validated_by_name() {
         let mut p = HybridParams {
@@ -880,10 +1038,6 @@ mod tests {
     #[test]
     fn the_force_derivative_adds_its_low_passed_rate_on_the_force_axes() {
         let arm = arm();
-        let axes = HybridAxes {
-            force: [false, true, false],
-            moment: [true, false, true],
-        };
         let kfd = 0.04;
         let f_c = 300.0;
         let base = HybridParams::default();
@@ -892,19 +1046,9 @@ mod tests {
             force_rate_filter_hz: f_c,
             ..base.clone()
         };
-        let g = Vec3::new(0.0, 0.0, -9.81);
-        let mut c0 =
-            HybridController::new(&arm, base.clone(), ImpedanceParams::None, axes, g, None);
-        let mut c1 = HybridController::new(&arm, with, ImpedanceParams::None, axes, g, None);
-        let q = JointVec::<6>::from([-0.4718, 0.1160, -0.7691, 0.0, -0.9177, -0.4718]);
-        let poses = forward_kinematics(&arm, &q);
-        let target = TaskTarget {
-            pose: Pose::new(Mat3::identity(), poses.tool.translation),
-            velocity_w: Vec3::zeros(),
-            angular_velocity_w: Vec3::zeros(),
-            force_tool: Vec3::new(0.0, 10.0, 0.0),
-            moment_tool: Vec3::zeros(),
-        };
+        let mut c0 = controller(&arm, base.clone());
+        let mut c1 = controller(&arm, with);
+        let (q, poses, target) = pressing(&arm);
         let forces = [Vec3::new(0.5, 9.0, -0.3), Vec3::new(-0.2, 9.4, 0.6)];
         let dt = base.control_dt_s;
         for (k, f) in forces.iter().enumerate() {
