@@ -19,12 +19,15 @@
 //! q_f'    = J^-1 [R S_p R^T p_ref' + R S_f R^T J_v q'; R w_m]  reference velocity fed forward,
 //!                                                     force-axis motion left undamped
 //!                                                     while the sensor feels contact
-//! w_m     = LPF(clamp(A m_err, +-w_max))              moment admittance: the rate the
+//! w_m     = LPF(W clamp(A m_err, +-w_max))            moment admittance: the rate the
 //!                                                     moment axes are damped toward
+//! W       = diag(w(cop)), cop = (-Mx/Fy, ., Mz/Fy)    centre-of-pressure gate, 1 on an
+//!                                                     edge, 0 flush (I without the gate)
 //! f_err   = S_f (f_ref - f),  m_err = S_m (m_ref - m) tool axes
 //! tau_f   = J_v^T R (Kfp f_err + Kfi int(f_err) + Kfd LPF(f_err'))  Section 3.3 (integral
 //!                                                     clamped; the derivative a project addition)
-//! tau_m   = J_w^T R (Kmp m_err + Kmi int(m_err))      int held while w_m is at its bound
+//! tau_m   = J_w^T R (Kmp (I - W) m_err + Kmi int(m_err))  int held while w_m is at its
+//!                                                     bound (gate: while W_i > 0)
 //! tau     = tau_po + tau_f + tau_m + g(q)
 //! ```
 //!
@@ -88,6 +91,7 @@ use crate::kinematics::{ChainPoses, tool_jacobian_from};
 use crate::math::{Mat3, Pose, Vec3, Wrench, wrap_angle};
 use crate::model::{Arm, JointVec};
 use crate::params::{ParamError, check_nonneg, check_positive};
+use crate::physics::pad::{PAD_LENGTH_M, PAD_WIDTH_M};
 use crate::task::TaskTarget;
 
 use impedance::{
@@ -237,6 +241,27 @@ pub struct HybridParams {
     /// admittance's rate reference passes: the admittance's inertia, which
     /// keeps its loop gain below the pad's contact modes.
     pub moment_rate_filter_hz: f64,
+    /// Gate the moment admittance by the contact's centre of pressure
+    /// (`moment_admittance_cop_fraction`). Off (default): the admittance and
+    /// the moment PI act together, ungated.
+    pub moment_admittance_cop_gate: bool,
+    /// The centre-of-pressure gate `[f0, f1]` (fractions of the pad's
+    /// half-extent, 0 <= f0 < f1 <= 1), used with `moment_admittance_cop_gate`.
+    /// From the sensor's reading (tool axes, moments about the tool origin at
+    /// the pad face's centre, tool y the pad normal) the centre of pressure is
+    /// `cop_z = -Mx / Fy` (m, the lever of the moment about tool x) and
+    /// `cop_x = Mz / Fy` (m, about tool z); the half-extents are
+    /// `a_x = PAD_LENGTH_M / 2` (6 cm, across tool x) and
+    /// `a_z = PAD_WIDTH_M / 2` (2 cm, across tool z). Per moment axis the
+    /// weight [`cop_weight`] is `w = clamp((|cop| / a - f0) / (f1 - f0), 0, 1)`,
+    /// 0 while `Fy <= contact_force_threshold_n`: 1 on an edge contact, 0 on
+    /// a flush one. The admittance's rate is `LPF(w clamp(A m_err, +-w_max))`
+    /// (weighted before the filter, so that the filter's state is never a
+    /// rate the gate has switched off: weighted after it, an overshoot past
+    /// flush met the far edge with the old rate still turning into the wall),
+    /// the moment PI's proportional term is scaled by `1 - w` and its
+    /// integral held while `w > 0`; with `w = 0` the law is the moment PI alone.
+    pub moment_admittance_cop_fraction: [f64; 2],
     /// Anti-windup: bound on each component of the force integral's
     /// contribution `Kfi int(f_err)` (N). A project addition: without it
     /// the integral winds up whenever contact is lost.
@@ -274,6 +299,8 @@ impl Default for HybridParams {
             moment_admittance_rad_per_n_m_s: [0.0; 3],
             moment_rate_limit_rad_s: 0.0,
             moment_rate_filter_hz: 10.0,
+            moment_admittance_cop_gate: false,
+            moment_admittance_cop_fraction: [0.5, 0.8],
             force_integral_limit_n: 300.0,
             moment_integral_limit_n_m: 10.0,
             contact_force_threshold_n: 0.05,
@@ -312,6 +339,14 @@ impl HybridParams {
             ("moment_rate_limit_rad_s", self.moment_rate_limit_rad_s),
         ] {
             check_nonneg(&format!("controller.{name}"), g)?;
+        }
+        let [f0, f1] = self.moment_admittance_cop_fraction;
+        if !(f0.is_finite() && f1.is_finite() && 0.0 <= f0 && f0 < f1 && f1 <= 1.0) {
+            return Err(ParamError::new(
+                "controller.moment_admittance_cop_fraction",
+                format!("[{f0}, {f1}]"),
+                "[f0, f1] with 0 <= f0 < f1 <= 1",
+            ));
         }
         for (name, v) in [
             ("accel_filter_hz", self.accel_filter_hz),
@@ -479,6 +514,43 @@ pub fn schedule_s(
     }
 }
 
+/// The pad's half-extent (m) across each tool rotation axis: the lever an
+/// edge contact's moment about that axis has. About x the pad's length
+/// (tool z), about z its width (tool x); about the normal y none (0).
+const PAD_HALF_EXTENT_M: [f64; 3] = [PAD_LENGTH_M / 2.0, 0.0, PAD_WIDTH_M / 2.0];
+
+/// The centre of pressure's lever (m) per tool rotation axis from the
+/// sensor's `wrench` (tool axes, moment about the tool origin at the pad
+/// face's centre, tool y the pad normal): for normal point forces f_k at
+/// (x_k, 0, z_k), `Mx = -sum z_k f_k` and `Mz = sum x_k f_k`, so about x it
+/// is `cop_z = -Mx / Fy` and about z `cop_x = Mz / Fy`; about y 0.
+/// Only meaningful while `Fy > 0` (the caller checks).
+pub fn cop_lever(wrench: &Wrench) -> Vec3 {
+    let fy = wrench.force.y;
+    Vec3::new(-wrench.moment.x / fy, 0.0, wrench.moment.z / fy)
+}
+
+/// The admittance's weight per tool rotation axis, in [0, 1], from the
+/// sensor's `wrench`, the gate `[f0, f1]`
+/// (`controller.moment_admittance_cop_fraction`) and the contact threshold
+/// `threshold_n` (N): `w_i = clamp((|cop_i| / a_i - f0) / (f1 - f0), 0, 1)`
+/// with `cop` from [`cop_lever`] and `a_i` the pad's half-extent across
+/// axis i; 0 about the normal y and while `Fy <= threshold_n`.
+pub fn cop_weight(wrench: &Wrench, [f0, f1]: [f64; 2], threshold_n: f64) -> Vec3 {
+    if wrench.force.y <= threshold_n {
+        return Vec3::zeros();
+    }
+    let cop = cop_lever(wrench);
+    Vec3::from_fn(|i, _| {
+        let a = PAD_HALF_EXTENT_M[i];
+        if a > 0.0 {
+            ((cop[i].abs() / a - f0) / (f1 - f0)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
+    })
+}
+
 /// The step weight of a first-order low-pass of cut-off `hz` (Hz) updated
 /// every `dt` (s): `y += (x - y) * alpha`.
 fn lowpass_alpha(hz: f64, dt: f64) -> f64 {
@@ -621,11 +693,26 @@ impl Controller for HybridController {
             let a = self.params.moment_admittance_rad_per_n_m_s[i];
             a > 0.0 && (a * m_err[i]).abs() >= limit
         });
+        // The centre-of-pressure gate: per moment axis, how much of an edge
+        // contact the reading is (1) rather than a flush one (0). Without
+        // the gate, the admittance is all on and the PI unscaled.
+        let gate = self.params.moment_admittance_cop_gate.then(|| {
+            cop_weight(
+                &sensors.wrench_tool,
+                self.params.moment_admittance_cop_fraction,
+                self.params.contact_force_threshold_n,
+            )
+        });
         // Moment admittance: while touching, the moment error sets the
         // rotation-rate reference about the moment axes (tool axes), bounded.
         self.moment_rate = if touching {
             let raw = Vec3::from_fn(|i, _| {
-                (self.params.moment_admittance_rad_per_n_m_s[i] * m_err[i]).clamp(-limit, limit)
+                let bounded = (self.params.moment_admittance_rad_per_n_m_s[i] * m_err[i])
+                    .clamp(-limit, limit);
+                match gate {
+                    Some(w) => w[i] * bounded,
+                    None => bounded,
+                }
             });
             self.moment_rate
                 + (raw - self.moment_rate)
@@ -658,10 +745,11 @@ impl Controller for HybridController {
         // edge-first contact): the moment PI is for the flush contact, and
         // integrating the edge moment would wind it up (conditional
         // integration).
-        let m_integrated = if touching && !turning {
-            m_err
-        } else {
-            Vec3::zeros()
+        // With the gate, per axis: held while the admittance has any weight.
+        let m_integrated = match gate {
+            Some(w) if touching => Vec3::from_fn(|i, _| if w[i] > 0.0 { 0.0 } else { m_err[i] }),
+            None if touching && !turning => m_err,
+            _ => Vec3::zeros(),
         };
         self.moment_integral = clamp_integral(
             self.moment_integral + m_integrated * self.dt,
@@ -684,7 +772,11 @@ impl Controller for HybridController {
                 + self.force_integral * self.params.force_ki
                 + self.force_rate * self.params.force_kd_s);
         let m_cmd_w = if touching {
-            r * (m_err * self.params.moment_kp + self.moment_integral * self.params.moment_ki)
+            let m_p = match gate {
+                Some(w) => m_err.component_mul(&w.map(|w| 1.0 - w)),
+                None => m_err,
+            };
+            r * (m_p * self.params.moment_kp + self.moment_integral * self.params.moment_ki)
         } else {
             Vec3::zeros()
         };
@@ -761,6 +853,165 @@ mod tests {
         Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap()
     }
 
+    /// The wall-wiping task's axes: force along the pad normal (tool y),
+    /// moments about tool x and z.
+    const AXES: HybridAxes = HybridAxes {
+        force: [false, true, false],
+        moment: [true, false, true],
+    };
+
+    fn controller(arm: &Arm, params: HybridParams) -> HybridController {
+        let g = Vec3::new(0.0, 0.0, -9.81);
+        HybridController::new(arm, params, ImpedanceParams::None, AXES, g, None)
+    }
+
+    /// A posture of the arm at the wiping task's start, its chain poses, and
+    /// a target there pressing 10 N along the pad normal.
+    fn pressing(arm: &Arm) -> (JointVec<6>, ChainPoses<6>, TaskTarget) {
+        let q = JointVec::<6>::from([-0.4718, 0.1160, -0.7691, 0.0, -0.9177, -0.4718]);
+        let poses = forward_kinematics(arm, &q);
+        let target = TaskTarget {
+            pose: Pose::new(Mat3::identity(), poses.tool.translation),
+            velocity_w: Vec3::zeros(),
+            angular_velocity_w: Vec3::zeros(),
+            force_tool: Vec3::new(0.0, 10.0, 0.0),
+            moment_tool: Vec3::zeros(),
+        };
+        (q, poses, target)
+    }
+
+    /// The torques of two controllers fed the same two updates of `wrench`.
+    fn two_updates(
+        arm: &Arm,
+        a: HybridParams,
+        b: HybridParams,
+        wrench: Wrench,
+    ) -> [(JointTorques, JointTorques); 2] {
+        let (mut ca, mut cb) = (controller(arm, a), controller(arm, b));
+        let (q, poses, target) = pressing(arm);
+        let sensors = Sensors {
+            q,
+            v: JointVec::zeros(),
+            wrench_tool: wrench,
+        };
+        std::array::from_fn(|_| {
+            (
+                ca.step(&sensors, &poses, &target),
+                cb.step(&sensors, &poses, &target),
+            )
+        })
+    }
+
+    /// Normal point forces `fy_k` (N, pad on surface, tool +y) at pad points
+    /// `(x_k, 0, z_k)`: their wrench about the tool origin by `r x f`.
+    fn point_forces(points: &[(f64, f64, f64)]) -> Wrench {
+        let mut w = Wrench {
+            force: Vec3::zeros(),
+            moment: Vec3::zeros(),
+        };
+        for &(x, z, fy) in points {
+            let f = Vec3::new(0.0, fy, 0.0);
+            w.force += f;
+            w.moment += Vec3::new(x, 0.0, z).cross(&f);
+        }
+        w
+    }
+
+    /// Agreement of a lever or weight with its hand value (m, or 1).
+    const COP_TOL: f64 = 1e-12;
+
+    /// Two rows of normal forces: the centre of pressure is their
+    /// force-weighted mean position, (x, z) = (sum f x, sum f z) / sum f;
+    /// `cop_lever` reports z about tool x and x about tool z.
+    #[test]
+    fn the_centre_of_pressure_is_the_force_weighted_mean_of_the_points() {
+        let w = point_forces(&[(0.02, -0.06, 6.0), (-0.01, 0.04, 2.0)]);
+        let (x, z) = (
+            (6.0 * 0.02 - 2.0 * 0.01) / 8.0,
+            (-6.0 * 0.06 + 2.0 * 0.04) / 8.0,
+        );
+        let cop = cop_lever(&w);
+        assert!((cop.x - z).abs() < COP_TOL, "{cop:?}: z {z}");
+        assert!((cop.z - x).abs() < COP_TOL, "{cop:?}: x {x}");
+        assert_eq!(cop.y, 0.0);
+    }
+
+    /// The weight against its hand formula: the pad's half-extents are 6 cm
+    /// across tool x and 2 cm across tool z.
+    #[test]
+    fn the_gate_weight_rises_linearly_from_f0_to_f1_of_the_half_extent() {
+        let gate = [0.5, 0.8];
+        let threshold = 0.05;
+        // About x: |cop_z| = 4.5 cm = 0.75 a -> (0.75 - 0.5) / 0.3; about z:
+        // |cop_x| = 0.8 cm = 0.4 a -> 0.
+        let w = cop_weight(&point_forces(&[(-0.008, 0.045, 10.0)]), gate, threshold);
+        assert!((w.x - 0.25 / 0.3).abs() < COP_TOL, "{w:?}");
+        assert_eq!((w.y, w.z), (0.0, 0.0));
+        // An edge corner: both at 1.
+        let w = cop_weight(&point_forces(&[(0.02, -0.06, 10.0)]), gate, threshold);
+        assert_eq!(w, Vec3::new(1.0, 0.0, 1.0));
+        // Below the contact threshold: none.
+        let w = cop_weight(&point_forces(&[(0.02, -0.06, 0.04)]), gate, threshold);
+        assert_eq!(w, Vec3::zeros());
+    }
+
+    #[test]
+    fn the_gate_fractions_are_validated_by_name() {
+        for bad in [[0.8, 0.5], [-0.1, 0.5], [0.5, 1.5], [0.5, f64::NAN]] {
+            let p = HybridParams {
+                moment_admittance_cop_fraction: bad,
+                ..HybridParams::default()
+            };
+            assert_eq!(
+                p.validate().unwrap_err().key,
+                "controller.moment_admittance_cop_fraction",
+                "{bad:?}"
+            );
+        }
+    }
+
+    /// A flush contact (the centre of pressure within f0 a): the gated
+    /// controller, admittance and all, commands exactly the torques of the
+    /// ungated moment PI without an admittance.
+    #[test]
+    fn on_a_flush_contact_the_gated_law_is_the_moment_pi() {
+        let arm = arm();
+        let pi = HybridParams::default();
+        let gated = HybridParams {
+            moment_admittance_rad_per_n_m_s: [5.333, 0.0, 16.0],
+            moment_rate_limit_rad_s: 1.6,
+            moment_admittance_cop_gate: true,
+            moment_admittance_cop_fraction: [0.1, 0.3],
+            ..pi.clone()
+        };
+        // cop 3 mm about x (0.05 a), 0.6 mm about z (0.03 a): w = 0.
+        let flush = point_forces(&[(0.0006, -0.003, 9.0)]);
+        for (k, (a, b)) in two_updates(&arm, gated, pi, flush).iter().enumerate() {
+            assert_eq!(a, b, "update {k}");
+        }
+    }
+
+    /// An edge contact (w = 1 about x and z): the gated moment PI is off, its
+    /// proportional term scaled to 0 and its integral held, so the torques
+    /// are those of a controller without moment gains.
+    #[test]
+    fn on_an_edge_contact_the_gated_moment_pi_is_off() {
+        let arm = arm();
+        let gated = HybridParams {
+            moment_admittance_cop_gate: true,
+            ..HybridParams::default()
+        };
+        let none = HybridParams {
+            moment_kp: 0.0,
+            moment_ki: 0.0,
+            ..HybridParams::default()
+        };
+        let edge = point_forces(&[(0.02, -0.06, 9.0)]);
+        for (k, (a, b)) in two_updates(&arm, gated, none, edge).iter().enumerate() {
+            assert_eq!(a, b, "update {k}");
+        }
+    }
+
     #[test]
     fn force_derivative_keys_are_validated_by_name() {
         let mut p = HybridParams {
@@ -787,10 +1038,6 @@ mod tests {
     #[test]
     fn the_force_derivative_adds_its_low_passed_rate_on_the_force_axes() {
         let arm = arm();
-        let axes = HybridAxes {
-            force: [false, true, false],
-            moment: [true, false, true],
-        };
         let kfd = 0.04;
         let f_c = 300.0;
         let base = HybridParams::default();
@@ -799,19 +1046,9 @@ mod tests {
             force_rate_filter_hz: f_c,
             ..base.clone()
         };
-        let g = Vec3::new(0.0, 0.0, -9.81);
-        let mut c0 =
-            HybridController::new(&arm, base.clone(), ImpedanceParams::None, axes, g, None);
-        let mut c1 = HybridController::new(&arm, with, ImpedanceParams::None, axes, g, None);
-        let q = JointVec::<6>::from([-0.4718, 0.1160, -0.7691, 0.0, -0.9177, -0.4718]);
-        let poses = forward_kinematics(&arm, &q);
-        let target = TaskTarget {
-            pose: Pose::new(Mat3::identity(), poses.tool.translation),
-            velocity_w: Vec3::zeros(),
-            angular_velocity_w: Vec3::zeros(),
-            force_tool: Vec3::new(0.0, 10.0, 0.0),
-            moment_tool: Vec3::zeros(),
-        };
+        let mut c0 = controller(&arm, base.clone());
+        let mut c1 = controller(&arm, with);
+        let (q, poses, target) = pressing(&arm);
         let forces = [Vec3::new(0.5, 9.0, -0.3), Vec3::new(-0.2, 9.4, 0.6)];
         let dt = base.control_dt_s;
         for (k, f) in forces.iter().enumerate() {
