@@ -268,11 +268,20 @@ pub(super) fn readings(cases: &[Case], runs: &[RunRecord]) -> Vec<Reading> {
             })
         })
         .collect();
+    let turned = TILTS
+        .iter()
+        .any(|stem| file_of(stem).is_some_and(|s| s.file.task.rpy_ref_follows_wall));
+    let posture = if turned {
+        "the posture reference is turned with the tilted wall (task.rpy_ref_follows_wall)"
+    } else {
+        "the posture reference stays Table 4's (task.rpy_ref_deg): the pad meets the wall edge-first and moment control \
+         turns it flush"
+    };
     out.push(Reading {
         point: "Tilt axis of the 30-degree wall (Figure 19)".into(),
         reading: format!(
             "The paper does not name it; both readings run: {}. The tilt pivots about an axis through the path's start; the \
-             position references do not tilt, the posture reference is flush with the tilted wall.",
+             position references do not tilt; {posture}.",
             tilts.join("; ")
         ),
     });
