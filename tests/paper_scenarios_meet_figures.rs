@@ -148,8 +148,8 @@ fn tilted_wall_about_x() {
     let mz = spike_free_max(&out, "Mz");
     let fy_met = measured(case, "Fy excluding spikes (%)", fy, TILTED_FY_PCT);
     let mx_met = measured(case, "Mx excluding spikes (N m)", mx, TILTED_MX_NM);
-    // NOT MET, so reported, not asserted: the run reaches about 1.3e-3 N m
-    // against the paper's 0.0007 (issue 9; helper-tests4 note).
+    // NOT MET, so reported, not asserted: the run reaches about 1.6e-2 N m
+    // against the paper's 0.0007 (issue 9).
     measured(case, "Mz excluding spikes (N m)", mz, TILTED_MZ_NM);
     // NOT MET since the pad starts edge-first and turns flush over about
     // 0.27 s, longer than the 20 ms spike rule (docs/paper-config.md,
@@ -173,12 +173,12 @@ fn tilted_wall_about_z_tracks_the_inclined_surface() {
     let fy = spike_free_max(&out, "Fy") / FORCE_REF_N * 100.0;
     let mx = spike_free_max(&out, "Mx");
     let fy_met = measured(case, "Fy excluding spikes (%)", fy, TILTED_FY_PCT);
-    // NOT MET, so reported, not asserted: the run reaches about 1.25e-2 N m
-    // against the paper's 0.0058 (issue 9; helper-tests4 note).
+    // NOT MET, so reported, not asserted: the run reaches about 2.2e-2 N m
+    // against the paper's 0.0058 (issue 9).
     measured(case, "Mx excluding spikes (N m)", mx, TILTED_MX_NM);
-    // NOT MET since the edge-first turn (see tilted_wall_about_x), so
-    // reported, not asserted. The pad does turn flush:
-    let _ = fy_met;
+    // Met since the force derivative damps the edge contact (issue 9):
+    assert!(fy_met, "{case}: Fy excluding spikes {fy} %");
+    // The pad turns flush:
     let tt = out.trace.column("t").unwrap();
     let yaw = out.trace.column("yaw").unwrap();
     for (t, y) in tt.iter().zip(&yaw).filter(|(t, _)| **t >= LATE_START_S) {
