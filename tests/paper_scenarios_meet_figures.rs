@@ -49,6 +49,19 @@ fn measured(case: &str, what: &str, value: f64, bound: f64) -> bool {
     met
 }
 
+/// Asserts the trace's `angle` column (deg) within FLUSH_TOL_DEG of the
+/// tilt over the late window: the pad turned flush (issue 9).
+fn assert_flush(out: &RunOutput, case: &str, angle: &str) {
+    let t = out.trace.column("t").unwrap();
+    let a = out.trace.column(angle).unwrap();
+    for (t, a) in t.iter().zip(&a).filter(|(t, _)| **t >= LATE_START_S) {
+        assert!(
+            (a - TILT_DEG).abs() <= FLUSH_TOL_DEG,
+            "{case}: {angle} {a} deg at {t} s"
+        );
+    }
+}
+
 fn metric<'a>(s: &'a RunSummary, channel: &str) -> &'a dynimp::metrics::ChannelMetrics {
     s.metrics
         .get(dynimp::metrics::Channel::from_name(channel).unwrap())
@@ -155,14 +168,7 @@ fn tilted_wall_about_x() {
     // 0.27 s, longer than the 20 ms spike rule (docs/paper-config.md,
     // "Tilted walls"), so reported, not asserted. The pad does turn flush:
     let _ = (fy_met, mx_met);
-    let t = out.trace.column("t").unwrap();
-    let roll = out.trace.column("roll").unwrap();
-    for (t, r) in t.iter().zip(&roll).filter(|(t, _)| **t >= LATE_START_S) {
-        assert!(
-            (r - TILT_DEG).abs() <= FLUSH_TOL_DEG,
-            "{case}: roll {r} deg at {t} s"
-        );
-    }
+    assert_flush(&out, case, "roll");
 }
 
 #[test]
@@ -179,14 +185,7 @@ fn tilted_wall_about_z_tracks_the_inclined_surface() {
     // Met since the force derivative damps the edge contact (issue 9):
     assert!(fy_met, "{case}: Fy excluding spikes {fy} %");
     // The pad turns flush:
-    let tt = out.trace.column("t").unwrap();
-    let yaw = out.trace.column("yaw").unwrap();
-    for (t, y) in tt.iter().zip(&yaw).filter(|(t, _)| **t >= LATE_START_S) {
-        assert!(
-            (y - TILT_DEG).abs() <= FLUSH_TOL_DEG,
-            "{case}: yaw {y} deg at {t} s"
-        );
-    }
+    assert_flush(&out, case, "yaw");
     // Geometry: S_p acts in the tool frame, so the pad holds the tool-x
     // part of the reference offset at zero while sliding on the wall, whose
     // tool x is world x turned 30 deg about z; the whole final error lies
