@@ -164,10 +164,13 @@ fn tilted_wall_about_x() {
     // NOT MET, so reported, not asserted: the run reaches about 1.6e-2 N m
     // against the paper's 0.0007 (issue 9).
     measured(case, "Mz excluding spikes (N m)", mz, TILTED_MZ_NM);
-    // NOT MET since the pad starts edge-first and turns flush over about
-    // 0.27 s, longer than the 20 ms spike rule (docs/paper-config.md,
-    // "Tilted walls"), so reported, not asserted. The pad does turn flush:
-    let _ = (fy_met, mx_met);
+    // Mx: NOT MET since the pad starts edge-first and turns flush over about
+    // 0.4 s, longer than the 20 ms spike rule, so the edge moment F a is no
+    // spike (docs/paper-config.md, "Tilted walls"): reported, not asserted.
+    let _ = mx_met;
+    // Met since the far edge lands softly (docs/paper-config.md, "Landing"):
+    assert!(fy_met, "{case}: Fy excluding spikes {fy} %");
+    // The pad turns flush:
     assert_flush(&out, case, "roll");
 }
 
@@ -179,7 +182,7 @@ fn tilted_wall_about_z_tracks_the_inclined_surface() {
     let fy = spike_free_max(&out, "Fy") / FORCE_REF_N * 100.0;
     let mx = spike_free_max(&out, "Mx");
     let fy_met = measured(case, "Fy excluding spikes (%)", fy, TILTED_FY_PCT);
-    // NOT MET, so reported, not asserted: the run reaches about 2.2e-2 N m
+    // NOT MET, so reported, not asserted: the run reaches about 2.1e-2 N m
     // against the paper's 0.0058 (issue 9).
     measured(case, "Mx excluding spikes (N m)", mx, TILTED_MX_NM);
     // Met since the force derivative damps the edge contact (issue 9):

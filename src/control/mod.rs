@@ -23,6 +23,10 @@
 //!                                                     moment axes are damped toward
 //! W       = diag(w(cop)), cop = (-Mx/Fy, ., Mz/Fy)    centre-of-pressure gate, 1 on an
 //!                                                     edge, 0 flush (I without the gate)
+//! w_max,i = w_max - w_i (w_max - clamp(k |e_i|, w_floor, w_max))  with the alignment gain k:
+//!                                                     e the tilt felt through the force's
+//!                                                     direction (alignment.rs), so an edge
+//!                                                     turn slows as it nears flush
 //! f_err   = S_f (f_ref - f),  m_err = S_m (m_ref - m) tool axes
 //! tau_f   = J_v^T R (Kfp f_err + Kfi int(f_err) + Kfd LPF(f_err'))  Section 3.3 (integral
 //!                                                     clamped; the derivative a project addition)
@@ -79,6 +83,7 @@
 //! basis, kept for the tuned configuration). `D` is the model's viscous
 //! joint friction (diagonal).
 
+pub mod alignment;
 pub mod impedance;
 pub mod posture;
 
@@ -237,6 +242,17 @@ pub struct HybridParams {
     pub moment_admittance_rad_per_n_m_s: [f64; 3],
     /// Bound on each component of the moment admittance's rate (rad/s).
     pub moment_rate_limit_rad_s: f64,
+    /// Alignment gain k (1/s): per moment axis, the admittance's rate bound
+    /// becomes `clamp(k |e_i|, moment_rate_floor_rad_s, moment_rate_limit_rad_s)`,
+    /// with `e_i` the misalignment between the pad's normal and the contact
+    /// force ([`alignment::misalignment`]). The turn then slows as the pad
+    /// nears flush and its far edge lands at the floor's rate, not the
+    /// limit's. 0 (default) turns it off.
+    pub moment_rate_alignment_gain_per_s: f64,
+    /// The rate bound's floor (rad/s) with `moment_rate_alignment_gain_per_s`:
+    /// the rate at which a turn still finishes when the felt misalignment is
+    /// about 0.
+    pub moment_rate_floor_rad_s: f64,
     /// Cut-off (Hz) of the first-order low-pass through which the moment
     /// admittance's rate reference passes: the admittance's inertia, which
     /// keeps its loop gain below the pad's contact modes.
@@ -298,6 +314,8 @@ impl Default for HybridParams {
             moment_ki: 4000.0,
             moment_admittance_rad_per_n_m_s: [0.0; 3],
             moment_rate_limit_rad_s: 0.0,
+            moment_rate_alignment_gain_per_s: 0.0,
+            moment_rate_floor_rad_s: 0.0,
             moment_rate_filter_hz: 10.0,
             moment_admittance_cop_gate: false,
             moment_admittance_cop_fraction: [0.5, 0.8],
@@ -337,6 +355,11 @@ impl HybridParams {
             ("moment_integral_limit_n_m", self.moment_integral_limit_n_m),
             ("contact_force_threshold_n", self.contact_force_threshold_n),
             ("moment_rate_limit_rad_s", self.moment_rate_limit_rad_s),
+            (
+                "moment_rate_alignment_gain_per_s",
+                self.moment_rate_alignment_gain_per_s,
+            ),
+            ("moment_rate_floor_rad_s", self.moment_rate_floor_rad_s),
         ] {
             check_nonneg(&format!("controller.{name}"), g)?;
         }
@@ -687,11 +710,39 @@ impl Controller for HybridController {
         };
         let v_free =
             r * select_complement(&self.axes.force, &(r.transpose() * p_ref_dot)) + v_force;
+        // The admittance's rate bound per moment axis: the limit, or with
+        // the alignment gain, slowed as the felt force turns onto the pad's
+        // normal. The centre of pressure's velocity (tool axes) is the slip
+        // whose friction the misalignment removes.
+        let limits = if self.params.moment_rate_alignment_gain_per_s > 0.0 {
+            let w = &sensors.wrench_tool;
+            let lever = cop_lever(w);
+            let r_cop = Vec3::new(lever.z, 0.0, lever.x);
+            let omega_tool = r.transpose() * (jacobian.fixed_rows::<3>(3) * sensors.v);
+            let slip = r.transpose() * v_tool + omega_tool.cross(&r_cop);
+            let e = alignment::misalignment(&w.force, &slip, self.params.contact_force_threshold_n);
+            let edge = cop_weight(
+                w,
+                self.params.moment_admittance_cop_fraction,
+                self.params.contact_force_threshold_n,
+            );
+            let limit = self.params.moment_rate_limit_rad_s;
+            Vec3::from_fn(|i, _| {
+                let aligned = alignment::rate_bound(
+                    e[i],
+                    self.params.moment_rate_alignment_gain_per_s,
+                    self.params.moment_rate_floor_rad_s,
+                    limit,
+                );
+                limit - edge[i] * (limit - aligned)
+            })
+        } else {
+            Vec3::repeat(self.params.moment_rate_limit_rad_s)
+        };
         // The admittance is at its rate bound on some axis: an edge contact.
-        let limit = self.params.moment_rate_limit_rad_s;
         let turning = (0..3).any(|i| {
             let a = self.params.moment_admittance_rad_per_n_m_s[i];
-            a > 0.0 && (a * m_err[i]).abs() >= limit
+            a > 0.0 && (a * m_err[i]).abs() >= limits[i]
         });
         // The centre-of-pressure gate: per moment axis, how much of an edge
         // contact the reading is (1) rather than a flush one (0). Without
@@ -708,7 +759,7 @@ impl Controller for HybridController {
         self.moment_rate = if touching {
             let raw = Vec3::from_fn(|i, _| {
                 let bounded = (self.params.moment_admittance_rad_per_n_m_s[i] * m_err[i])
-                    .clamp(-limit, limit);
+                    .clamp(-limits[i], limits[i]);
                 match gate {
                     Some(w) => w[i] * bounded,
                     None => bounded,
@@ -1027,6 +1078,28 @@ mod tests {
         );
         p.force_rate_filter_hz = 300.0;
         assert!(p.validate().is_ok());
+    }
+
+    #[test]
+    fn alignment_keys_are_validated_by_name() {
+        for (key, params) in [
+            (
+                "controller.moment_rate_alignment_gain_per_s",
+                HybridParams {
+                    moment_rate_alignment_gain_per_s: -8.0,
+                    ..HybridParams::default()
+                },
+            ),
+            (
+                "controller.moment_rate_floor_rad_s",
+                HybridParams {
+                    moment_rate_floor_rad_s: f64::NAN,
+                    ..HybridParams::default()
+                },
+            ),
+        ] {
+            assert_eq!(params.validate().unwrap_err().key, key);
+        }
     }
 
     /// Two controllers alike but for `force_kd_s` see the same two updates;

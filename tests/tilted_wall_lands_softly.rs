@@ -1,0 +1,72 @@
+//! The moment admittance's alignment bound (`controller.moment_rate_alignment_gain_per_s`,
+//! `src/control/alignment.rs`; docs/paper-config.md, "Landing"): on the tuned
+//! x-tilted wall the far edge lands softly with it and hard without it, and
+//! on a flush contact it changes nothing, bit for bit.
+
+use std::path::Path;
+
+use dynimp::scenario::{Override, Scenario};
+use dynimp::sim::{RunOptions, RunOutput, run};
+
+/// The paper's start spike on the 30 degree wall, about 11 N against the
+/// 10 N reference (paper Figure 20): the bound a landing must stay under (N).
+const PAPER_TILTED_SPIKE_N: f64 = 1.0;
+
+fn tuned(file: &str, sets: &[&str]) -> RunOutput {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios/tuned")
+        .join(file);
+    let overrides: Vec<Override> = sets.iter().map(|s| s.parse().unwrap()).collect();
+    let scenario = Scenario::load(&path)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .with_overrides(&overrides)
+        .unwrap_or_else(|e| panic!("{e}"));
+    run(&scenario, &RunOptions::default()).unwrap_or_else(|e| panic!("{file}: {e}"))
+}
+
+/// The largest Fy above the reference over the whole run (N), and when (s).
+fn fy_peak(out: &RunOutput) -> (f64, f64) {
+    let t = out.trace.column("t").unwrap();
+    let fy = out.trace.column("Fy").unwrap();
+    let fy_ref = out.trace.column("Fy_ref").unwrap();
+    t.iter()
+        .zip(fy.iter().zip(&fy_ref))
+        .map(|(t, (f, r))| (f - r, *t))
+        .fold(
+            (f64::NEG_INFINITY, 0.0),
+            |a, b| if b.0 > a.0 { b } else { a },
+        )
+}
+
+#[test]
+fn the_far_edge_lands_softly_only_with_the_alignment_bound() {
+    let with = tuned("tilted_wall_30.toml", &[]);
+    let without = tuned(
+        "tilted_wall_30.toml",
+        &["controller.moment_rate_alignment_gain_per_s=0.0"],
+    );
+    let (peak_with, t_with) = fy_peak(&with);
+    let (peak_without, t_without) = fy_peak(&without);
+    println!(
+        "Fy peak - ref: {peak_with:.3} N at {t_with:.4} s with the bound, {peak_without:.3} N at {t_without:.4} s without"
+    );
+    assert!(
+        peak_without > PAPER_TILTED_SPIKE_N,
+        "without the bound the landing should spike: {peak_without} N"
+    );
+    assert!(
+        peak_with <= PAPER_TILTED_SPIKE_N,
+        "with the bound: {peak_with} N at {t_with} s"
+    );
+    assert!(with.summary.health.ok, "{:?}", with.summary.health);
+}
+
+#[test]
+fn a_flush_contact_never_sees_the_alignment_bound() {
+    let with = tuned("wipe_dynamic.toml", &[]);
+    let without = tuned(
+        "wipe_dynamic.toml",
+        &["controller.moment_rate_alignment_gain_per_s=0.0"],
+    );
+    assert!(with.trace == without.trace, "the flat wipe's trace changed");
+}
