@@ -12,9 +12,11 @@ use dynimp::sim::{RunOptions, RunOutput, run};
 /// 10 N reference (paper Figure 20): the bound a landing must stay under (N).
 const PAPER_TILTED_SPIKE_N: f64 = 1.0;
 
-fn tuned(file: &str, sets: &[&str]) -> RunOutput {
+/// Runs `scenarios/<folder>/<file>` with the overrides `sets`.
+fn run_file(folder: &str, file: &str, sets: &[&str]) -> RunOutput {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios/tuned")
+        .join("scenarios")
+        .join(folder)
         .join(file);
     let overrides: Vec<Override> = sets.iter().map(|s| s.parse().unwrap()).collect();
     let scenario = Scenario::load(&path)
@@ -23,6 +25,9 @@ fn tuned(file: &str, sets: &[&str]) -> RunOutput {
         .unwrap_or_else(|e| panic!("{e}"));
     run(&scenario, &RunOptions::default()).unwrap_or_else(|e| panic!("{file}: {e}"))
 }
+
+/// The same file with the alignment bound off.
+const OFF: &[&str] = &["controller.moment_rate_alignment_gain_per_s=0.0"];
 
 /// The largest Fy above the reference over the whole run (N), and when (s).
 fn fy_peak(out: &RunOutput) -> (f64, f64) {
@@ -40,11 +45,8 @@ fn fy_peak(out: &RunOutput) -> (f64, f64) {
 
 #[test]
 fn the_far_edge_lands_softly_only_with_the_alignment_bound() {
-    let with = tuned("tilted_wall_30.toml", &[]);
-    let without = tuned(
-        "tilted_wall_30.toml",
-        &["controller.moment_rate_alignment_gain_per_s=0.0"],
-    );
+    let with = run_file("tuned", "tilted_wall_30.toml", &[]);
+    let without = run_file("tuned", "tilted_wall_30.toml", OFF);
     let (peak_with, t_with) = fy_peak(&with);
     let (peak_without, t_without) = fy_peak(&without);
     println!(
@@ -61,12 +63,35 @@ fn the_far_edge_lands_softly_only_with_the_alignment_bound() {
     assert!(with.summary.health.ok, "{:?}", with.summary.health);
 }
 
+/// Every shipped file whose contact stays flush (the tuned flat walls and
+/// the curved and meshed surfaces) gives the same trace with the bound off.
 #[test]
 fn a_flush_contact_never_sees_the_alignment_bound() {
-    let with = tuned("wipe_dynamic.toml", &[]);
-    let without = tuned(
+    let flat = [
         "wipe_dynamic.toml",
-        &["controller.moment_rate_alignment_gain_per_s=0.0"],
-    );
-    assert!(with.trace == without.trace, "the flat wipe's trace changed");
+        "wipe_fixed.toml",
+        "stiffer_wall_5pct.toml",
+        "vibrating_wall.toml",
+        "vibrating_wall_cos.toml",
+    ];
+    let surfaces = [
+        "cylinder_concave.toml",
+        "cylinder_convex.toml",
+        "mesh_panel.toml",
+        "obstacle_in_the_way.toml",
+        "plane_as_mesh.toml",
+        "sphere.toml",
+    ];
+    let files = flat
+        .iter()
+        .map(|f| ("tuned", *f))
+        .chain(surfaces.iter().map(|f| ("surfaces", *f)));
+    for (folder, file) in files {
+        let with = run_file(folder, file, &[]);
+        let without = run_file(folder, file, OFF);
+        assert!(
+            with.trace == without.trace,
+            "{folder}/{file}: the trace changed"
+        );
+    }
 }

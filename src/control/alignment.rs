@@ -16,24 +16,46 @@
 //! ```
 //!
 //! The centre of pressure's velocity is taken as slip, which assumes the
-//! surface at rest there and the pad pressing at a steady depth. On a
-//! surface moving along its normal (a vibrating wall) the estimate leans
-//! toward that motion. Its only use is a bound on the rate of a turn, so on
-//! a flush contact, where the admittance's rate is far below any bound, the
-//! error has no effect; a turn on a moving tilted wall is slowed or sped by it.
+//! surface at rest there and the pad pressing at a steady depth. A velocity
+//! within 45 degrees of the felt force is taken as motion along the normal
+//! instead (pressing, or a surface moving along its normal), and the force
+//! is then used as it is: the law's friction leans the force at most
+//! atan(mu) off the normal (22 degrees at the default mu_static 0.4), so a
+//! true slip lies at least 68 degrees from it. A velocity with both parts
+//! leans the estimate. The estimate only bounds the rate of a turn on an
+//! edge contact: below the centre-of-pressure weight's f0 (a flush contact)
+//! the controller does not use it.
 //!
 //! `F` is the sensor's force (tool axes) and `v_c` the velocity of the
-//! centre of pressure (tool axes): the tool's velocity plus `w x r_cop`.
+//! centre of pressure (tool axes, [`pressure_centre_velocity`]): the tool's
+//! velocity plus `w x r_cop`.
 //! On a contact whose rotation is about one tool axis (an edge along the
 //! other), the angle is exact; the controller uses it to slow the moment
 //! admittance's turn as the pad nears flush (`moment_rate_alignment_gain_per_s`).
 
-use crate::math::Vec3;
+use super::cop_lever;
+use crate::math::{Vec3, Wrench};
 
 /// Below this slip speed (m/s) the friction's direction is not known and
 /// the force is taken as normal (the contact law's friction vanishes with
 /// the slip: `physics::contact::friction_coefficient`).
 pub const SLIP_MIN_M_PER_S: f64 = 1e-4;
+
+/// A velocity whose angle to the felt force has a cosine above this (45
+/// degrees) is taken as normal motion, not slip (the module docs).
+pub const NORMAL_MOTION_COS: f64 = std::f64::consts::FRAC_1_SQRT_2;
+
+/// The velocity (m/s, tool axes) of the centre of pressure, from the
+/// sensor's `wrench` (tool axes, moment about the tool origin at the pad
+/// face's centre; Fy must exceed 0) and the tool origin's velocity `v_tool`
+/// (m/s) and angular velocity `omega_tool` (rad/s), both in tool axes:
+/// `v_tool + omega_tool x r_cop` with `r_cop = (Mz / Fy, 0, -Mx / Fy)` on the
+/// pad face ([`cop_lever`] gives the levers about x and z).
+pub fn pressure_centre_velocity(wrench: &Wrench, v_tool: &Vec3, omega_tool: &Vec3) -> Vec3 {
+    let lever = cop_lever(wrench);
+    let r_cop = Vec3::new(lever.z, 0.0, lever.x);
+    v_tool + omega_tool.cross(&r_cop)
+}
 
 /// The misalignment (rad) per tool rotation axis between the pad's normal
 /// (tool y) and the surface normal felt through `force_tool` (N, tool axes,
@@ -46,8 +68,11 @@ pub fn misalignment(force_tool: &Vec3, slip_tool: &Vec3, threshold_n: f64) -> Ve
     if magnitude <= threshold_n || force_tool.y <= 0.0 {
         return Vec3::zeros();
     }
-    let normal = if slip_tool.norm() > SLIP_MIN_M_PER_S {
-        let t_hat = slip_tool.normalize();
+    let speed = slip_tool.norm();
+    let is_slip = speed > SLIP_MIN_M_PER_S
+        && (slip_tool.dot(force_tool) / (speed * magnitude)).abs() < NORMAL_MOTION_COS;
+    let normal = if is_slip {
+        let t_hat = slip_tool / speed;
         force_tool - t_hat * force_tool.dot(&t_hat)
     } else {
         *force_tool
@@ -75,6 +100,11 @@ mod tests {
 
     /// Angle tolerance (rad): round-off of atan2 on unit-size inputs.
     const ANGLE_TOL_RAD: f64 = 1e-12;
+    /// Rate tolerance (rad/s): round-off of one product of unit-size inputs.
+    const RATE_TOL_RAD_S: f64 = 1e-12;
+    /// Velocity tolerance (m/s): round-off of a cross product of a 1.6 rad/s
+    /// rate and a 6 cm lever.
+    const VELOCITY_TOL_M_PER_S: f64 = 1e-12;
     /// The friction coefficient of the hand-built contact (dimensionless).
     const MU: f64 = 0.4;
 
@@ -129,9 +159,42 @@ mod tests {
     fn the_bound_is_proportional_between_floor_and_limit() {
         assert_eq!(rate_bound(0.5, 0.0, 0.1, 1.6), 1.6);
         assert_eq!(rate_bound(0.5, 10.0, 0.1, 1.6), 1.6);
-        assert!((rate_bound(-0.05, 10.0, 0.1, 1.6) - 0.5).abs() < ANGLE_TOL_RAD);
+        assert!((rate_bound(-0.05, 10.0, 0.1, 1.6) - 0.5).abs() < RATE_TOL_RAD_S);
         assert_eq!(rate_bound(0.001, 10.0, 0.1, 1.6), 0.1);
         // A floor above the limit is the limit.
         assert_eq!(rate_bound(0.001, 10.0, 2.0, 1.6), 1.6);
+    }
+
+    /// A pad pivoting about an edge row: the tool origin moves at
+    /// `-w x r_edge`, so the centre of pressure (on the edge) stands still.
+    /// The edge's position comes from the sensor's moment alone.
+    #[test]
+    fn a_pad_pivoting_about_its_edge_has_a_still_centre_of_pressure() {
+        // Edge rows at tool z = -6 cm (a turn about x) and x = +2 cm (about z).
+        for (edge, omega) in [
+            (Vec3::new(0.0, 0.0, -0.06), Vec3::new(1.6, 0.0, 0.0)),
+            (Vec3::new(0.02, 0.0, 0.0), Vec3::new(0.0, 0.0, -1.6)),
+        ] {
+            let force = Vec3::new(0.0, 10.0, 0.0);
+            let wrench = Wrench {
+                force,
+                moment: edge.cross(&force),
+            };
+            let v_origin = -omega.cross(&edge);
+            let v = pressure_centre_velocity(&wrench, &v_origin, &omega);
+            assert!(v.norm() < VELOCITY_TOL_M_PER_S, "{edge:?}: {v:?}");
+            // The origin itself moves: the check can fail.
+            assert!(v_origin.norm() > 0.01);
+        }
+    }
+
+    /// Motion along the normal is not slip: the force is used as it is, so
+    /// pressing in on a flat contact reads no tilt; taken as slip it would
+    /// remove the normal force itself.
+    #[test]
+    fn motion_along_the_force_is_not_slip() {
+        let f = Vec3::new(0.0, 10.0, 0.0);
+        let pressing = Vec3::new(0.0, 0.05, 1e-3);
+        assert_eq!(misalignment(&f, &pressing, 0.05), Vec3::zeros());
     }
 }

@@ -21,12 +21,13 @@
 //!                                                     while the sensor feels contact
 //! w_m     = LPF(W clamp(A m_err, +-w_max))            moment admittance: the rate the
 //!                                                     moment axes are damped toward
-//! W       = diag(w(cop)), cop = (-Mx/Fy, ., Mz/Fy)    centre-of-pressure gate, 1 on an
-//!                                                     edge, 0 flush (I without the gate)
-//! w_max,i = w_max - w_i (w_max - clamp(k |e_i|, w_floor, w_max))  with the alignment gain k:
-//!                                                     e the tilt felt through the force's
-//!                                                     direction (alignment.rs), so an edge
-//!                                                     turn slows as it nears flush
+//! w(cop)  cop = (-Mx/Fy, ., Mz/Fy)                    centre-of-pressure weight, 1 on an
+//!                                                     edge, 0 flush
+//! W       = diag(w) with the gate, I without          centre-of-pressure gate
+//! w_max,i = w_max - w_i (w_max - clamp(k |e_i|, w_floor, w_max))  with the alignment gain k
+//!                                                     (gate or not): e the tilt felt through
+//!                                                     the force's direction (alignment.rs),
+//!                                                     so an edge turn slows near flush
 //! f_err   = S_f (f_ref - f),  m_err = S_m (m_ref - m) tool axes
 //! tau_f   = J_v^T R (Kfp f_err + Kfi int(f_err) + Kfd LPF(f_err'))  Section 3.3 (integral
 //!                                                     clamped; the derivative a project addition)
@@ -261,8 +262,10 @@ pub struct HybridParams {
     /// (`moment_admittance_cop_fraction`). Off (default): the admittance and
     /// the moment PI act together, ungated.
     pub moment_admittance_cop_gate: bool,
-    /// The centre-of-pressure gate `[f0, f1]` (fractions of the pad's
-    /// half-extent, 0 <= f0 < f1 <= 1), used with `moment_admittance_cop_gate`.
+    /// The centre-of-pressure weight's `[f0, f1]` (fractions of the pad's
+    /// half-extent, 0 <= f0 < f1 <= 1), used with `moment_admittance_cop_gate`
+    /// and with `moment_rate_alignment_gain_per_s` (whose bound it blends in:
+    /// `w_max - w (w_max - b)`, b the aligned bound).
     /// From the sensor's reading (tool axes, moments about the tool origin at
     /// the pad face's centre, tool y the pad normal) the centre of pressure is
     /// `cop_z = -Mx / Fy` (m, the lever of the moment about tool x) and
@@ -710,50 +713,52 @@ impl Controller for HybridController {
         };
         let v_free =
             r * select_complement(&self.axes.force, &(r.transpose() * p_ref_dot)) + v_force;
+        // The centre-of-pressure weight per moment axis: how much of an edge
+        // contact the reading is (1) rather than a flush one (0); 0 without
+        // contact. It gates the admittance (`moment_admittance_cop_gate`)
+        // and the alignment bound.
+        let edge = cop_weight(
+            &sensors.wrench_tool,
+            self.params.moment_admittance_cop_fraction,
+            self.params.contact_force_threshold_n,
+        );
         // The admittance's rate bound per moment axis: the limit, or with
-        // the alignment gain, slowed as the felt force turns onto the pad's
-        // normal. The centre of pressure's velocity (tool axes) is the slip
-        // whose friction the misalignment removes.
-        let limits = if self.params.moment_rate_alignment_gain_per_s > 0.0 {
+        // the alignment gain on an edge, slowed as the felt force turns onto
+        // the pad's normal (alignment.rs). The weight is 0 unless Fy exceeds
+        // the contact threshold, so the centre of pressure is finite here.
+        let limit = self.params.moment_rate_limit_rad_s;
+        let gain = self.params.moment_rate_alignment_gain_per_s;
+        let limits = if gain > 0.0 && edge.iter().any(|&w| w > 0.0) {
             let w = &sensors.wrench_tool;
-            let lever = cop_lever(w);
-            let r_cop = Vec3::new(lever.z, 0.0, lever.x);
             let omega_tool = r.transpose() * (jacobian.fixed_rows::<3>(3) * sensors.v);
-            let slip = r.transpose() * v_tool + omega_tool.cross(&r_cop);
+            let slip =
+                alignment::pressure_centre_velocity(w, &(r.transpose() * v_tool), &omega_tool);
             let e = alignment::misalignment(&w.force, &slip, self.params.contact_force_threshold_n);
-            let edge = cop_weight(
-                w,
-                self.params.moment_admittance_cop_fraction,
-                self.params.contact_force_threshold_n,
-            );
-            let limit = self.params.moment_rate_limit_rad_s;
             Vec3::from_fn(|i, _| {
-                let aligned = alignment::rate_bound(
-                    e[i],
-                    self.params.moment_rate_alignment_gain_per_s,
-                    self.params.moment_rate_floor_rad_s,
-                    limit,
-                );
-                limit - edge[i] * (limit - aligned)
+                if edge[i] > 0.0 {
+                    let aligned = alignment::rate_bound(
+                        e[i],
+                        gain,
+                        self.params.moment_rate_floor_rad_s,
+                        limit,
+                    );
+                    limit - edge[i] * (limit - aligned)
+                } else {
+                    limit
+                }
             })
         } else {
-            Vec3::repeat(self.params.moment_rate_limit_rad_s)
+            Vec3::repeat(limit)
         };
         // The admittance is at its rate bound on some axis: an edge contact.
         let turning = (0..3).any(|i| {
             let a = self.params.moment_admittance_rad_per_n_m_s[i];
             a > 0.0 && (a * m_err[i]).abs() >= limits[i]
         });
-        // The centre-of-pressure gate: per moment axis, how much of an edge
-        // contact the reading is (1) rather than a flush one (0). Without
-        // the gate, the admittance is all on and the PI unscaled.
-        let gate = self.params.moment_admittance_cop_gate.then(|| {
-            cop_weight(
-                &sensors.wrench_tool,
-                self.params.moment_admittance_cop_fraction,
-                self.params.contact_force_threshold_n,
-            )
-        });
+        // With the gate the admittance acts only on an edge and the moment PI
+        // only on a flush contact; without it the admittance is all on and
+        // the PI unscaled.
+        let gate = self.params.moment_admittance_cop_gate.then_some(edge);
         // Moment admittance: while touching, the moment error sets the
         // rotation-rate reference about the moment axes (tool axes), bounded.
         self.moment_rate = if touching {
