@@ -2,7 +2,7 @@
 //! Hosoyama & Huang (2026), "Hybrid Control of a Six-Degree-of-Freedom Robot
 //! Arm Using Dynamic Impedance", Robotics 15(4), 74.
 //!
-//! Layers (dependencies point one way): [`params`], [`math`], [`columns`]
+//! Layers (dependencies point one way): [`params`], [`names`], [`math`], [`columns`]
 //! -> [`model`] -> [`kinematics`] -> [`ik`], [`dynamics`] -> [`task`] ->
 //! [`physics`] (the only user of Rapier) and [`control`] (never touches
 //! Rapier) -> [`metrics`] -> [`scenario`] (configuration; never imports
@@ -21,6 +21,7 @@ pub mod kinematics;
 pub mod math;
 pub mod metrics;
 pub mod model;
+pub mod names;
 pub mod params;
 pub mod physics;
 pub mod provenance;

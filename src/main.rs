@@ -23,11 +23,12 @@ use dynimp::kinematics::{forward_kinematics, tool_jacobian_from};
 use dynimp::math::{Pose, SplitMix64, Vec3, rpy_to_rot};
 use dynimp::metrics::Channel;
 use dynimp::model::{Arm, JointVec};
+use dynimp::names;
 use dynimp::report::replay::{self, ReplayError, ReplayRecorder};
 use dynimp::report::reproduce::{
     self, Case, Config, PAPER_CASES, ReproduceError, ReproduceOptions,
 };
-use dynimp::report::{self, Provenance, RunDirError, RunFiles, RunWritten, compare};
+use dynimp::report::{self, OutputKind, Provenance, RunDirError, RunFiles, RunWritten, compare};
 use dynimp::scenario::{Override, Scenario};
 use dynimp::sim::{self, RunOptions};
 use dynimp::sweep::{self, Shard};
@@ -559,6 +560,18 @@ fn progress_update(bar: &indicatif::ProgressBar) -> impl Fn(f64) + Sync + '_ {
     move |f: f64| bar.set_position((f.clamp(0.0, 1.0) * PROGRESS_STEPS as f64) as u64)
 }
 
+/// The default output folder `runs/<name>/` of a command given no `--out`;
+/// `name` (made of `what`) must follow [`names::check_name`], so that the
+/// folder stays under `runs/`.
+fn default_dir(name: &str, what: &str) -> Result<PathBuf, Failure> {
+    names::check_name("name", name).map_err(|e| {
+        Failure::input(anyhow!(
+            "the default --out runs/<name>/: {e} (the name is {what}); give --out"
+        ))
+    })?;
+    Ok(PathBuf::from("runs").join(name))
+}
+
 /// The scenario a command-line argument names, with the `--set` overrides.
 fn load_scenario(arg: &str, set: &[Override]) -> Result<Scenario, Failure> {
     builtins::resolve(arg)
@@ -583,7 +596,7 @@ fn cmd_run(
     }
     let scenario = load_scenario(scenario, set)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(&scenario.name));
-    report::check_output_dir(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
+    report::check_output_dir(&dir, OutputKind::Run).map_err(|m| Failure::input(anyhow!(m)))?;
     report::check_writable(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
     let bar = progress_bar(quiet, &scenario.name);
     let update = bar.as_ref().map(progress_update);
@@ -665,7 +678,7 @@ fn cmd_run(
 fn cmd_replay(run_dir: &Path, out: Option<PathBuf>, quiet: bool) -> Result<(), Failure> {
     let page = out.unwrap_or_else(|| run_dir.join(replay::REPLAY_FILE));
     let written = replay::replay_run_dir(run_dir, &page).map_err(|e| match e {
-        ReplayError::Scenario(_) => Failure::input(e.into()),
+        ReplayError::Scenario(_) | ReplayError::NotOurs(_) => Failure::input(e.into()),
         _ => Failure::run(e.into()),
     })?;
     if !quiet {
@@ -689,9 +702,14 @@ fn cmd_compare(
 ) -> Result<(), Failure> {
     let sa = load_scenario(a, set)?;
     let sb = load_scenario(b, set)?;
-    let dir =
-        out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{}_vs_{}", sa.name, sb.name)));
-    report::check_output_dir(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
+    let dir = match out {
+        Some(dir) => dir,
+        None => default_dir(
+            &format!("{}_vs_{}", sa.name, sb.name),
+            "the two scenarios' names",
+        )?,
+    };
+    report::check_output_dir(&dir, OutputKind::Compare).map_err(|m| Failure::input(anyhow!(m)))?;
     let result = compare::compare(&sa, &sb, Some(interrupt_flag())).map_err(|e| {
         if e.interrupted() {
             Failure::interrupted(anyhow!("{e}; nothing written"))
@@ -733,7 +751,8 @@ fn cmd_reproduce(
         .collect::<Result<Vec<_>, dynimp::scenario::ScenarioError>>()
         .map_err(|e| Failure::input(e.into()))?;
     let dir = out.unwrap_or_else(|| PathBuf::from("runs").join("reproduce"));
-    report::check_output_dir(&dir).map_err(|m| Failure::input(anyhow!(m)))?;
+    report::check_output_dir(&dir, OutputKind::Reproduce)
+        .map_err(|m| Failure::input(anyhow!(m)))?;
     let bar = progress_bar(quiet, "reproduce");
     let update = bar.as_ref().map(progress_update);
     let options = ReproduceOptions {
@@ -802,11 +821,22 @@ fn cmd_sweep(
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let plan = sweep::load(file).map_err(|e| Failure::input(e.into()))?;
     let stem = file.file_stem().unwrap_or_default().to_string_lossy();
-    let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(stem.as_ref()));
-    report::check_output_dir(&dir).map_err(input)?;
+    let dir = match out {
+        Some(dir) => dir,
+        None => default_dir(&stem, "the sweep file's stem")?,
+    };
+    // The folder is checked before the (possibly long) planning.
+    report::check_output_dir(&dir, OutputKind::Sweep).map_err(input)?;
     report::check_writable(&dir).map_err(input)?;
+    let planning = progress_bar(quiet, &format!("planning {stem}"));
+    let planned = planning.as_ref().map(progress_update);
+    let plan =
+        sweep::load_with_progress(file, planned.as_ref().map(|u| u as &(dyn Fn(f64) + Sync)))
+            .map_err(|e| Failure::input(e.into()))?;
+    if let Some(bar) = &planning {
+        bar.finish_and_clear();
+    }
     let bar = (!quiet).then(|| {
         let bar = indicatif::ProgressBar::new(PROGRESS_STEPS);
         bar.set_style(
@@ -950,8 +980,29 @@ fn cmd_scenarios(action: Option<ScenariosAction>) -> Result<(), Failure> {
 
 fn cmd_init(file: &Path, from: &str) -> Result<(), Failure> {
     use std::io::Write;
-    let text = builtins::init_text(&file.display().to_string(), from)
+    let shown = file.display().to_string();
+    // Line breaks shown as `\n`: an error stays one line.
+    let one_line = dynimp::params::clip_text(&shown, 200);
+    // The file's stem becomes the scenario's name, and its name is written
+    // into the file's first comment: both must survive being read back.
+    let stem = file.file_stem().unwrap_or_default().to_string_lossy();
+    names::check_name("name", &stem).map_err(|e| {
+        Failure::input(anyhow!(
+            "{one_line}: not a scenario file name: its stem is the scenario's name, and {e}"
+        ))
+    })?;
+    if shown.chars().any(char::is_control) {
+        return Err(Failure::input(anyhow!(
+            "{one_line}: a file name with a control character (a line break) would not parse"
+        )));
+    }
+    let text = builtins::init_text(&shown, from)
         .map_err(|e| Failure::input(anyhow!("--from {from}: {e}")))?;
+    Scenario::from_text(&text, stem.into_owned(), file).map_err(|e| {
+        Failure::input(anyhow!(
+            "{shown}: the file `init` would write does not parse: {e}"
+        ))
+    })?;
     let mut f = std::fs::OpenOptions::new()
         .write(true)
         .create_new(true)

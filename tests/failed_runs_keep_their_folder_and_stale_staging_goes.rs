@@ -1,13 +1,16 @@
 //! Nothing lost, nothing left: a run that fails at run time (exit 1) writes
 //! its folder with `status: "failed"`, the error and the trace up to the
 //! failure; invalid input (exit 2) leaves nothing; staging folders carry
-//! the host and the PID, and a dead process's of this host is removed by the
-//! next run beside it, while a live one's and another host's stay.
+//! the host and the PID, and a dead process's of this host for the same
+//! output, holding dynimp's staging marker, is removed by the next run
+//! beside it, while a live one's, another host's, another output's and an
+//! unmarked one stay.
 
 use std::path::Path;
 use std::process::Command;
 
 use dynimp::builtins;
+use dynimp::report::out_dir::STAGING_MARKER;
 use dynimp::report::{host_name, staging_owner};
 
 /// A PID above Linux's largest `pid_max` (2^22): never a live process.
@@ -98,17 +101,30 @@ fn stale_staging_of_this_host_is_removed_and_others_are_kept() {
     let host = host_name();
     let me = std::process::id();
     let stale = format!(".out.tmp-{host}-{DEAD_PID}");
-    let stale_old = format!(".other.old-{host}-{DEAD_PID}");
+    let stale_old = format!(".out.old-{host}-{DEAD_PID}");
     let live = format!(".out.tmp-{host}-{me}");
     let foreign = format!(".out.tmp-not{host}x-{DEAD_PID}");
-    for n in [&stale, &stale_old, &live, &foreign] {
+    // Named like staging of another output, or unmarked: not ours to delete.
+    let other_output = format!(".other.old-{host}-{DEAD_PID}");
+    let unmarked = format!(".out.old-{host}-{}", DEAD_PID + 1);
+    for n in [
+        &stale,
+        &stale_old,
+        &live,
+        &foreign,
+        &other_output,
+        &unmarked,
+    ] {
         std::fs::create_dir(dir.path().join(n)).unwrap();
         assert!(staging_owner(n).is_some(), "{n}");
+        if n != &unmarked {
+            std::fs::write(dir.path().join(n).join(STAGING_MARKER), "").unwrap();
+        }
     }
     assert_eq!(staging_owner(&stale), Some((host.clone(), DEAD_PID)));
     let (code, stderr) = run(dir.path(), &nominal_short());
     assert_eq!(code, 0, "{stderr}");
-    let mut kept = vec![live, foreign];
+    let mut kept = vec![live, foreign, other_output, unmarked];
     kept.sort();
     assert_eq!(hidden(dir.path()), kept);
 }

@@ -478,7 +478,7 @@ pub fn write_compare(
     b: &Scenario,
     out: &CompareOutput,
 ) -> std::io::Result<()> {
-    super::write_atomically(dir, |tmp| {
+    super::write_atomically(dir, super::OutputKind::Compare, |tmp| {
         std::fs::write(tmp.join("compare.md"), out.comparison.to_markdown())?;
         for ((folder, s), (o, e)) in [("a", a), ("b", b)].into_iter().zip([
             (&out.a, &out.comparison.errors[0]),

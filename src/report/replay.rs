@@ -103,6 +103,42 @@ pub enum ReplayError {
     /// The page holds no replay data, or data that do not parse.
     #[error("replay: no replay data in the page: {0}")]
     Data(String),
+    /// The page's path holds something that no replay wrote.
+    #[error(
+        "replay: --out {0}: exists and is not a replay page dynimp wrote; refusing to replace it"
+    )]
+    NotOurs(String),
+}
+
+/// How every page [`html`] writes begins: the template's first line and
+/// the opening of its comment, `<!DOCTYPE html>` then `<!-- dynimp replay:`.
+fn page_signature() -> &'static str {
+    let end = TEMPLATE
+        .find("dynimp replay:")
+        .map_or(0, |i| i + "dynimp replay:".len());
+    &TEMPLATE[..end]
+}
+
+/// Checks that `page` may be (re)written: nothing is there, or a replay
+/// page that dynimp wrote (it begins with [`page_signature`]).
+pub fn check_page_replaceable(page: &Path) -> Result<(), ReplayError> {
+    use std::io::Read;
+    if !page.exists() {
+        return Ok(());
+    }
+    let signature = page_signature().as_bytes();
+    let mut head = Vec::with_capacity(signature.len());
+    let ours = page.is_file()
+        && std::fs::File::open(page)
+            .and_then(|f| f.take(signature.len() as u64).read_to_end(&mut head))
+            .is_ok()
+        && !signature.is_empty()
+        && head == signature;
+    if ours {
+        Ok(())
+    } else {
+        Err(ReplayError::NotOurs(page.display().to_string()))
+    }
 }
 
 /// A shape, in its own local frame.
@@ -604,7 +640,7 @@ pub fn html(scene: &ReplayScene, frames: &[ReplayFrame]) -> Result<String, Repla
 /// Writes the page for `scene` and `frames` to `path`.
 pub fn write_html(path: &Path, scene: &ReplayScene, frames: &[ReplayFrame]) -> std::io::Result<()> {
     let page = html(scene, frames).map_err(std::io::Error::other)?;
-    std::fs::write(path, page)
+    super::out_dir::write_file_atomically(path, page.as_bytes())
 }
 
 /// What [`replay_run_dir`] wrote.
@@ -622,6 +658,7 @@ pub struct WrittenReplay {
 /// folder's `scenario.resolved.toml` (runs are deterministic, so the re-run
 /// is the run) with a [`ReplayRecorder`].
 pub fn replay_run_dir(run_dir: &Path, page: &Path) -> Result<WrittenReplay, ReplayError> {
+    check_page_replaceable(page)?;
     let mut scenario = Scenario::load(&run_dir.join("scenario.resolved.toml"))?;
     // The run's own name (summary.json's `scenario`), else the folder's.
     let summary = std::fs::read_to_string(run_dir.join("summary.json")).ok();

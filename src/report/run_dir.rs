@@ -69,7 +69,7 @@ pub fn run_into(
     files: RunFiles,
 ) -> Result<RunWritten, RunDirError> {
     let mut ended: Option<Result<RunWritten, RunDirError>> = None;
-    let written = super::write_atomically(dir, |tmp| {
+    let written = super::write_atomically(dir, super::OutputKind::Run, |tmp| {
         scenario.write_run_folder_files(tmp)?;
         let mut sink = if files.trace {
             Some(create_trace_csv(tmp)?)

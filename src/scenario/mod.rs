@@ -181,6 +181,17 @@ impl Scenario {
         known: Option<&Scenario>,
     ) -> Result<Scenario, ScenarioError> {
         let bad = |e: ParamError| ScenarioError::param(path, e);
+        // The name decides the default run folder: checked before any work.
+        match &file.name {
+            Some(given) => crate::names::check_name("name", given).map_err(bad)?,
+            None => crate::names::check_name("name", &name).map_err(|mut e| {
+                e.requirement = format!(
+                    "{} (the file's stem is the name when `name` is not set: set `name`)",
+                    e.requirement
+                );
+                bad(e)
+            })?,
+        }
         let urdf = resolve_urdf(file.urdf.as_deref(), path);
         file.urdf.clone_from(&urdf);
         if file.wall.is_none() && file.surface.is_empty() {

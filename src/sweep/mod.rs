@@ -26,7 +26,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use crate::report::batch::{self, BatchOptions};
-use crate::report::{self, OUTPUT_MARKER, Provenance, RunDirError, RunFiles};
+use crate::report::{self, OUTPUT_MARKER, OutputKind, Provenance, RunDirError, RunFiles};
 use crate::sim::RunOptions;
 
 pub use file::SweepFile;
@@ -63,8 +63,16 @@ impl SweepError {
 /// Loads, expands and validates the sweep file at `path`; every run is
 /// checked before anything runs, and the first bad one is named.
 pub fn load(path: &Path) -> Result<Plan, SweepError> {
+    load_with_progress(path, None)
+}
+
+/// [`load`], calling `progress` with the fraction of runs validated (0..1).
+pub fn load_with_progress(
+    path: &Path,
+    progress: Option<&(dyn Fn(f64) + Sync)>,
+) -> Result<Plan, SweepError> {
     let file = SweepFile::load(path)?;
-    plan::plan(&file).map_err(|mut e| {
+    plan::plan_with_progress(&file, progress).map_err(|mut e| {
         if !e.file.starts_with(&file.path.display().to_string()) {
             e.file = format!("{}: {}", file.path.display(), e.file);
         }
@@ -129,11 +137,11 @@ pub fn finished_summary(folder: &Path) -> Option<serde_json::Value> {
 /// failure to create `DIR` or to write the table.
 pub fn run_sweep(plan: &Plan, options: &SweepOptions) -> std::io::Result<SweepOutcome> {
     let dir = options.out;
-    report::check_output_dir(dir).map_err(std::io::Error::other)?;
+    report::check_output_dir(dir, OutputKind::Sweep).map_err(std::io::Error::other)?;
     fs::create_dir_all(dir.join("runs"))?;
     let marker = dir.join(OUTPUT_MARKER);
     if !marker.is_file() {
-        fs::write(&marker, "written by dynimp sweep\n")?;
+        fs::write(&marker, OutputKind::Sweep.marker_text())?;
     }
     let mine: Vec<&PlannedRun> = plan
         .runs
@@ -199,7 +207,7 @@ fn execute(plan: &Plan, run: &PlannedRun, folder: &Path, figures: bool) -> std::
         files,
     ) {
         Ok(_) => Ok(()),
-        Err(RunDirError::Build(e)) => report::write_atomically(folder, |tmp| {
+        Err(RunDirError::Build(e)) => report::write_atomically(folder, OutputKind::Run, |tmp| {
             scenario.write_run_folder_files(tmp)?;
             let summary = serde_json::json!({"status": "failed", "error": e.to_string()});
             fs::write(tmp.join("summary.json"), format!("{summary:#}\n"))
@@ -211,34 +219,18 @@ fn execute(plan: &Plan, run: &PlannedRun, folder: &Path, figures: bool) -> std::
 
 /// Writes the study's files into `dir`: the table, the maps, `summary.md`.
 fn write_study(dir: &Path, plan: &Plan, rows: &[Row]) -> std::io::Result<()> {
+    use report::out_dir::write_file_atomically;
     let csv = results::to_csv(plan, rows).map_err(std::io::Error::other)?;
     write_file_atomically(&dir.join("results.csv"), &csv)?;
     write_file_atomically(
         &dir.join("results.jsonl"),
         results::to_jsonl(plan, rows).as_bytes(),
     )?;
-    report::write_atomically(&dir.join("maps"), |tmp| maps::write_maps(tmp, plan, rows))?;
+    report::write_atomically(&dir.join("maps"), OutputKind::Sweep, |tmp| {
+        maps::write_maps(tmp, plan, rows)
+    })?;
     write_file_atomically(
         &dir.join("summary.md"),
         summary_md::summary_md(plan, rows).as_bytes(),
     )
-}
-
-/// Writes `bytes` to `path` through a staging file beside it
-/// (`.NAME.tmp-HOST-PID`) renamed onto `path`, so a reader sees the old
-/// file or the new one, never a part.
-pub fn write_file_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(
-        ".{name}.tmp-{}-{}",
-        report::host_name(),
-        std::process::id()
-    ));
-    fs::write(&tmp, bytes)?;
-    fs::rename(&tmp, path).inspect_err(|_| {
-        let _ = fs::remove_file(&tmp);
-    })
 }

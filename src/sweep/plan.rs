@@ -5,6 +5,7 @@
 //! machine, which is what `--shard` splits on.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::SeedableRng;
@@ -78,6 +79,16 @@ impl Plan {
 /// (in parallel); the first invalid run in canonical order is the error,
 /// named with its overrides.
 pub fn plan(file: &SweepFile) -> Result<Plan, SweepError> {
+    plan_with_progress(file, None)
+}
+
+/// [`plan`], calling `progress` with the fraction of runs validated (0..1)
+/// as it goes: a large grid's validation (an IK check of each run's path)
+/// takes seconds.
+pub fn plan_with_progress(
+    file: &SweepFile,
+    progress: Option<&(dyn Fn(f64) + Sync)>,
+) -> Result<Plan, SweepError> {
     let bases = file
         .bases
         .iter()
@@ -105,6 +116,7 @@ pub fn plan(file: &SweepFile) -> Result<Plan, SweepError> {
     };
     let per_point = samples.len().max(1);
     let total = plan.bases.len() * points.len() * per_point;
+    let validated = AtomicUsize::new(0);
     let runs: Vec<Result<PlannedRun, SweepError>> = (0..total)
         .into_par_iter()
         .map(|index| {
@@ -129,8 +141,11 @@ pub fn plan(file: &SweepFile) -> Result<Plan, SweepError> {
                 overrides,
                 run_id: String::new(),
             };
-            let scenario = plan.scenario(&run)?;
-            run.run_id = run_id::run_id(&scenario);
+            let scenario = plan.scenario(&run);
+            if let Some(progress) = progress {
+                progress((validated.fetch_add(1, Ordering::Relaxed) + 1) as f64 / total as f64);
+            }
+            run.run_id = run_id::run_id(&scenario?);
             Ok(run)
         })
         .collect();

@@ -263,7 +263,7 @@ impl Report {
 /// failed at run time; `error.txt` for one that could not start) under
 /// `<case>/<mode>/`, atomically.
 pub fn write_reproduction(dir: &Path, reproduction: &Reproduction) -> std::io::Result<()> {
-    super::super::write_atomically(dir, |tmp| {
+    super::super::write_atomically(dir, super::super::OutputKind::Reproduce, |tmp| {
         let report = &reproduction.report;
         std::fs::write(tmp.join("report.md"), report.to_markdown())?;
         let json = serde_json::to_string_pretty(report).map_err(std::io::Error::other)?;
