@@ -690,6 +690,12 @@ fn cmd_replay(run_dir: &Path, out: Option<PathBuf>, quiet: bool) -> Result<(), F
             page.display()
         );
     }
+    if let Some(failure) = &written.failure {
+        eprintln!(
+            "warning: {}: the run failed ({failure}); the replay ends at the failure",
+            written.scenario
+        );
+    }
     Ok(())
 }
 

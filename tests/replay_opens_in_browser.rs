@@ -234,5 +234,76 @@ fn replays_open_in_headless_chromium() {
             eprintln!("wrote {} (t = {contact} s)", docs.display());
         }
     }
+    // Curved and mesh surfaces are drawn as their own shapes, not as the
+    // plane's square: the page builds each from the scene's `shape`, and the
+    // surface's colour covers part of the picture.
+    for (scenario, kind) in [
+        ("surfaces/sphere", "sphere"),
+        ("surfaces/cylinder_concave", "cylinder"),
+        ("surfaces/mesh_panel", "mesh"),
+        ("surfaces/obstacle_in_the_way", "box"),
+    ] {
+        let dir = base.join(scenario);
+        run(&format!("scenarios/{scenario}.toml"), &dir);
+        let page = dir.join("replay.html");
+        let data = dynimp::report::replay::read_html_data(&std::fs::read_to_string(&page).unwrap())
+            .unwrap();
+        let shot = screenshot(&browser, &page, 0.4, &dir.join("t0.4.png"));
+        let built = shot
+            .console
+            .iter()
+            .find_map(|l| l.split("REPLAY SURFACES ").nth(1))
+            .unwrap_or_else(|| panic!("{scenario}: no REPLAY SURFACES line"));
+        // Chromium ends a console line with `", source: URL (LINE)`.
+        let json = built.rsplit_once("\", source:").map_or(built, |(j, _)| j);
+        let built: Vec<serde_json::Value> = serde_json::from_str(json)
+            .unwrap_or_else(|e| panic!("{scenario}: REPLAY SURFACES {json}: {e}"));
+        assert_eq!(built.len(), data.scene.surfaces.len(), "{scenario}");
+        let drawn = built
+            .iter()
+            .find(|b| b["kind"] == kind)
+            .unwrap_or_else(|| panic!("{scenario}: no {kind} drawn: {built:?}"));
+        let vertices = drawn["vertices"].as_u64().unwrap();
+        assert!(
+            vertices > PLANE_VERTICES,
+            "{scenario}: the {kind} has {vertices} vertices, no more than a square's"
+        );
+        if kind == "mesh" {
+            let Some(dynimp::report::replay::ReplayShape::Mesh { triangles, .. }) = data
+                .scene
+                .surfaces
+                .iter()
+                .map(|s| &s.shape)
+                .find(|s| matches!(s, dynimp::report::replay::ReplayShape::Mesh { .. }))
+            else {
+                panic!("{scenario}: no mesh in the data");
+            };
+            assert!(vertices > 0 && !triangles.is_empty());
+        }
+        let colour = colour_fraction(&shot);
+        assert!(
+            colour >= MIN_SURFACE_FRACTION,
+            "{scenario}: only {colour:.3} of the picture has the surfaces' colour"
+        );
+    }
     let _ = std::fs::remove_dir_all(&base);
+}
+
+/// A plane is drawn as a square: three.js's `PlaneGeometry` has 4 vertices.
+const PLANE_VERTICES: u64 = 4;
+
+/// Least fraction of the whole picture in the surfaces' colour for a
+/// curved or mesh surface in the default view (a surface seen at all covers
+/// several percent of the 1024 x 768 window; a blank or missing one none).
+const MIN_SURFACE_FRACTION: f64 = 0.01;
+
+/// Fraction of the whole picture within [`COLOUR_TOLERANCE`] of the
+/// surfaces' colour.
+fn colour_fraction(shot: &Shot) -> f64 {
+    let hits = shot
+        .pixels
+        .chunks(4)
+        .filter(|p| (0..3).all(|c| (p[c] as i32 - WALL_RGB[c] as i32).abs() <= COLOUR_TOLERANCE))
+        .count();
+    hits as f64 / (WIDTH * HEIGHT) as f64
 }

@@ -197,3 +197,77 @@ fn embedded_poses_equal_the_fk_of_the_trace() {
     );
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// A run that fails at run time (its pad sinks past a penetration bound
+/// 5 % above the pressed start's 1e-4 m) gets a replay up to its failure,
+/// from `dynimp run` and from `dynimp replay`; the page says it failed.
+#[test]
+fn a_failed_run_gets_a_replay_up_to_its_failure() {
+    let base = temp("failed");
+    let run = base.join("run");
+    let o = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+        .args(["run", "wipe_dynamic", "--quiet", "--no-plots"])
+        .args(["--set", "contact.max_penetration_m=1.05e-4", "--out"])
+        .arg(&run)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let (_, data) = read_page(&run.join("replay.html"));
+    let failure = data
+        .scene
+        .failure
+        .clone()
+        .expect("the page says the run failed");
+    assert!(failure.contains("penetrates"), "{failure}");
+    let (header, rows) = read_trace(&run.join("trace.csv"));
+    let t = header.iter().position(|h| h == "t").unwrap();
+    let last_t = rows.last().unwrap()[t];
+    let last_frame = data.frames.last().unwrap().t;
+    assert!(
+        last_frame <= last_t + 1e-9,
+        "{last_frame} after the trace's end {last_t}"
+    );
+    assert!(last_t < data.scene.duration_s);
+    // `dynimp replay` of the failed folder: the same frames, exit 0.
+    let page = base.join("again.html");
+    let o = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+        .arg("replay")
+        .arg(&run)
+        .arg("--out")
+        .arg(&page)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("the run failed"));
+    let (_, again) = read_page(&page);
+    assert_eq!(again.frames, data.frames);
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// Text that would end or comment out the page's data element, in a
+/// description and a surface name, stays inside it as `\u003c`.
+#[test]
+fn markup_in_names_and_descriptions_stays_data() {
+    let base = temp("markup");
+    let out = base.join("run");
+    let o = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+        .args(["run", "wipe_dynamic", "--quiet", "--no-plots"])
+        .args(["--set", "description=\"<!--<script></script>\"", "--out"])
+        .arg(&out)
+        .args(["--set", "task.duration_s=0.03"])
+        .args(["--set", "task.end_m=[0.091,0.37,0.6]"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (page, data) = read_page(&out.join("replay.html"));
+    assert_eq!(data.scene.description, "<!--<script></script>");
+    let start = page.find("id=\"replay-data\">").unwrap();
+    let end = start + page[start..].find("</script>").unwrap();
+    assert!(!page[start + "id=\"replay-data\">".len()..end].contains('<'));
+    let _ = std::fs::remove_dir_all(&base);
+}

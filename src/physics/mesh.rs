@@ -239,6 +239,15 @@ impl MeshSurface {
         self.mesh.num_triangles()
     }
 
+    /// The triangles as the physics queries them, in the mesh's frame S
+    /// (m; a viewer draws this).
+    pub fn mesh_data(&self) -> MeshData {
+        MeshData {
+            vertices: self.mesh.vertices().iter().map(|&v| from_glam(v)).collect(),
+            triangles: self.mesh.indices().to_vec(),
+        }
+    }
+
     /// Signed distance of `p_s` (m, frame S) and the outward unit normal (S
     /// axes), searching all distances.
     fn solid_distance(&self, p_s: &Vec3) -> (f64, Vec3) {

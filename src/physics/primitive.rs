@@ -194,6 +194,25 @@ impl PrimitiveSurface {
         })
     }
 
+    /// The solid as the physics queries it, in its frame S (a viewer draws
+    /// this): read back from the parry shape, so it is the physics' own.
+    pub fn shape(&self) -> PrimitiveShape {
+        match &self.shape {
+            ParryShape::Ball(b) => PrimitiveShape::Sphere { radius_m: b.radius },
+            ParryShape::Cuboid(c) => PrimitiveShape::Box {
+                half_extents_m: from_glam(c.half_extents).into(),
+            },
+            ParryShape::Cylinder(c) => PrimitiveShape::Cylinder {
+                radius_m: c.radius,
+                half_height_m: c.half_height,
+            },
+            ParryShape::Capsule(c) => PrimitiveShape::Capsule {
+                radius_m: c.radius,
+                half_height_m: c.half_height(),
+            },
+        }
+    }
+
     /// Signed distance of `p_s` (m, frame S) from the shape, and the outward
     /// unit normal (frame S), before the side is applied.
     fn solid_distance(&self, p_s: &Vec3) -> (f64, Vec3) {

@@ -9,7 +9,8 @@
 //! - the run reaches its end: the complete folder;
 //! - it fails at run time (divergence, penetration): the folder with the
 //!   trace up to the failure and `summary.json` with `status: "failed"`
-//!   and the error (no figures);
+//!   and the error (no figures; each recorder's output up to the failure,
+//!   [`Recorder::write_failed_output`], such as the replay page);
 //! - it is interrupted (Ctrl-C, [`crate::sim::RunOptions::stop`]) or a
 //!   file cannot be written: nothing; the staging folder is removed and an
 //!   earlier output folder of the same name is left as it was (an
@@ -118,6 +119,9 @@ pub fn run_into(
                     tmp.join("summary.json"),
                     summary_json_with_error(&output, provenance, Some(&message)),
                 )?;
+                for recorder in extra.iter_mut() {
+                    recorder.write_failed_output(tmp, &e.to_string())?;
+                }
                 ended = Some(Ok(RunWritten::Failed { output, message }));
                 Ok(())
             }

@@ -124,6 +124,18 @@ pub trait Recorder {
     fn write_output(&mut self, _dir: &std::path::Path) -> std::io::Result<()> {
         Ok(())
     }
+
+    /// Writes the recorder's output for a run that failed at run time with
+    /// the message `failure` (up to the failure), into the staging folder
+    /// like [`Self::write_output`]. The default writes nothing: an output
+    /// that is only meaningful for a whole run leaves this alone.
+    fn write_failed_output(
+        &mut self,
+        _dir: &std::path::Path,
+        _failure: &str,
+    ) -> std::io::Result<()> {
+        Ok(())
+    }
 }
 
 /// The simulation: a world, a controller and a reference, stepped together.

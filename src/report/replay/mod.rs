@@ -16,6 +16,8 @@
 //! surface poses are rounded to [`POSE_RESOLUTION_M`], pad points to
 //! [`POINT_RESOLUTION_M`], forces to [`FORCE_RESOLUTION_N`].
 
+mod page;
+
 use std::path::Path;
 
 use nalgebra::{Rotation3, UnitQuaternion};
@@ -25,15 +27,23 @@ use crate::builtins::ARM_URDF;
 use crate::math::{Pose, Vec3, rpy_to_rot};
 use crate::params::ParamError;
 use crate::physics::pad::{PAD_LENGTH_M, PAD_WIDTH_M};
-use crate::physics::{N_PAD_POINTS, pad_points_tool};
+use crate::physics::{N_PAD_POINTS, PrimitiveShape, pad_points_tool};
 use crate::sim::{Recorder, StepView};
 
-use crate::scenario::Scenario;
+use crate::scenario::{BuiltSurface, Scenario};
+
+pub use page::{check_page_replaceable, html, read_html_data, write_html};
 
 /// Frames kept per simulated second (Hz). 100 Hz is above a screen's 60 Hz
 /// at 1x; at 0.1x the page interpolates between frames. The nominal run
 /// (0.8 s) keeps 81 frames.
 pub const DISPLAY_RATE_HZ: f64 = 100.0;
+
+/// Most frames a replay keeps, whatever the run's duration: 30 s at
+/// [`DISPLAY_RATE_HZ`] (about 12 MB of page for the shipped arm); a longer
+/// run is recorded at a lower rate ([`budgeted_rate_hz`]), so a replay's
+/// memory and page size stay flat for any duration.
+pub const MAX_REPLAY_FRAMES: usize = 3001;
 
 /// Resolution (m) of the link, tool, reference and surface positions: fine
 /// enough that the embedded poses equal the forward kinematics of the
@@ -60,13 +70,6 @@ pub const PLANE_DISPLAY_SIZE_M: f64 = 0.6;
 
 /// Name of the data format, written as [`ReplayData::format`].
 pub const REPLAY_FORMAT: &str = "dynimp-replay/1";
-
-/// The vendored three.js: its minified module build and the orbit-controls add-on.
-const THREE_JS: &str = include_str!("../../assets/replay/vendor/three-0.170.0/three.module.min.js");
-const ORBIT_CONTROLS_JS: &str =
-    include_str!("../../assets/replay/vendor/three-0.170.0/OrbitControls.js");
-/// The page: HTML, CSS and the viewer's script, with placeholders.
-const TEMPLATE: &str = include_str!("../../assets/replay/replay.html");
 
 /// The page's file name in a run folder.
 pub const REPLAY_FILE: &str = "replay.html";
@@ -109,38 +112,6 @@ pub enum ReplayError {
     )]
     NotOurs(String),
 }
-
-/// How every page [`html`] writes begins: the template's first line and
-/// the opening of its comment, `<!DOCTYPE html>` then `<!-- dynimp replay:`.
-fn page_signature() -> &'static str {
-    let end = TEMPLATE
-        .find("dynimp replay:")
-        .map_or(0, |i| i + "dynimp replay:".len());
-    &TEMPLATE[..end]
-}
-
-/// Checks that `page` may be (re)written: nothing is there, or a replay
-/// page that dynimp wrote (it begins with [`page_signature`]).
-pub fn check_page_replaceable(page: &Path) -> Result<(), ReplayError> {
-    use std::io::Read;
-    if !page.exists() {
-        return Ok(());
-    }
-    let signature = page_signature().as_bytes();
-    let mut head = Vec::with_capacity(signature.len());
-    let ours = page.is_file()
-        && std::fs::File::open(page)
-            .and_then(|f| f.take(signature.len() as u64).read_to_end(&mut head))
-            .is_ok()
-        && !signature.is_empty()
-        && head == signature;
-    if ours {
-        Ok(())
-    } else {
-        Err(ReplayError::NotOurs(page.display().to_string()))
-    }
-}
-
 /// A shape, in its own local frame.
 ///
 /// Conventions: cylinders and capsules have their axis along local z (as
@@ -246,6 +217,10 @@ pub struct ReplayScene {
     pub surfaces: Vec<ReplaySurface>,
     /// The pad.
     pub pad: ReplayPad,
+    /// Why the run stopped before its end, for a run that failed (its
+    /// frames end at the failure); absent for a run that completed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
 }
 
 /// The state at one instant.
@@ -388,9 +363,60 @@ pub fn links_from_urdf(
     Ok(links)
 }
 
+/// The shape a viewer draws for a surface, in the surface's frame S (which
+/// [`crate::physics::Surface::pose`] places): the physics' own solid, read
+/// back from it; a plane (an infinite half-space) as a
+/// [`PLANE_DISPLAY_SIZE_M`] square.
+pub fn surface_shape(surface: &BuiltSurface) -> ReplayShape {
+    match surface {
+        BuiltSurface::Plane(_) => ReplayShape::Plane {
+            size_m: [PLANE_DISPLAY_SIZE_M, PLANE_DISPLAY_SIZE_M],
+        },
+        BuiltSurface::Primitive(p) => match p.shape() {
+            PrimitiveShape::Sphere { radius_m } => ReplayShape::Sphere { radius_m },
+            PrimitiveShape::Box { half_extents_m } => ReplayShape::Box { half_extents_m },
+            PrimitiveShape::Cylinder {
+                radius_m,
+                half_height_m,
+            } => ReplayShape::Cylinder {
+                radius_m,
+                length_m: 2.0 * half_height_m,
+            },
+            PrimitiveShape::Capsule {
+                radius_m,
+                half_height_m,
+            } => ReplayShape::Capsule {
+                radius_m,
+                length_m: 2.0 * half_height_m,
+            },
+        },
+        BuiltSurface::Mesh(m) => {
+            let data = m.mesh_data();
+            ReplayShape::Mesh {
+                vertices_m: data.vertices.iter().flat_map(|v| [v.x, v.y, v.z]).collect(),
+                triangles: data.triangles.into_iter().flatten().collect(),
+            }
+        }
+    }
+}
+
+/// The frame rate (Hz) a run of `duration_s` (s) is recorded at:
+/// `display_rate_hz`, lowered for a run longer than [`MAX_REPLAY_FRAMES`]
+/// frames at that rate so that it keeps at most [`MAX_REPLAY_FRAMES`]
+/// evenly spaced frames (the rule is fixed up front, like the trace's
+/// in-memory copy).
+pub fn budgeted_rate_hz(display_rate_hz: f64, duration_s: f64) -> f64 {
+    let budget = (MAX_REPLAY_FRAMES - 1) as f64 / duration_s;
+    if duration_s > 0.0 && budget < display_rate_hz {
+        budget
+    } else {
+        display_rate_hz
+    }
+}
+
 /// Keeps one [`ReplayFrame`] per display interval of a run: a [`Recorder`]
 /// of the simulation loop. It keeps the first step at or after each
-/// multiple of `1 / display_rate_hz`.
+/// multiple of `1 / display_rate_hz` ([`budgeted_rate_hz`]).
 pub struct ReplayRecorder {
     scene: ReplayScene,
     interval_s: f64,
@@ -419,15 +445,14 @@ impl ReplayRecorder {
             .collect();
         let links = links_from_urdf(&label, &text, &body_links)?;
         let surfaces = scenario
-            .surfaces()?
+            .built_surfaces
             .iter()
             .map(|s| ReplaySurface {
-                name: s.name().to_string(),
-                shape: ReplayShape::Plane {
-                    size_m: [PLANE_DISPLAY_SIZE_M, PLANE_DISPLAY_SIZE_M],
-                },
+                name: s.surface().name().to_string(),
+                shape: surface_shape(s),
             })
             .collect();
+        let display_rate_hz = budgeted_rate_hz(display_rate_hz, scenario.file.task.duration_s);
         let points_tool = pad_points_tool();
         let file = &scenario.file;
         let scene = ReplayScene {
@@ -445,6 +470,7 @@ impl ReplayRecorder {
                 length_m: PAD_LENGTH_M,
                 points_tool_m: points_tool.iter().map(|p| [p.x, p.y, p.z]).collect(),
             },
+            failure: None,
         };
         Ok(Self {
             scene,
@@ -479,6 +505,11 @@ impl ReplayRecorder {
 impl Recorder for ReplayRecorder {
     fn write_output(&mut self, dir: &Path) -> std::io::Result<()> {
         write_html(&dir.join(REPLAY_FILE), &self.scene, &self.frames)
+    }
+
+    fn write_failed_output(&mut self, dir: &Path, failure: &str) -> std::io::Result<()> {
+        self.scene.failure = Some(failure.to_string());
+        self.write_output(dir)
     }
 
     fn record(&mut self, view: &StepView) {
@@ -536,113 +567,6 @@ impl Recorder for ReplayRecorder {
         });
     }
 }
-
-/// three.js's minified module build as a plain script: its closing
-/// `export{a as B,...}` becomes `const THREE=(()=>{...;return{B:a,...}})();`.
-fn three_as_script(src: &str) -> Result<String, ReplayError> {
-    let start = src.rfind("export{").ok_or(ReplayError::Vendor(
-        "no closing export{...} in three.module.min.js",
-    ))?;
-    let list = src[start + "export{".len()..]
-        .trim_end()
-        .strip_suffix("};")
-        .ok_or(ReplayError::Vendor(
-            "three.module.min.js does not end in export{...};",
-        ))?;
-    let body = &src[..start];
-    if body.contains("import{") || body.contains("from\"./") {
-        return Err(ReplayError::Vendor(
-            "three.module.min.js imports other modules",
-        ));
-    }
-    let mut entries = Vec::new();
-    for item in list.split(',') {
-        let item = item.trim();
-        let (local, exported) = item.split_once(" as ").unwrap_or((item, item));
-        entries.push(format!("{}:{}", exported.trim(), local.trim()));
-    }
-    Ok(format!(
-        "const THREE=(()=>{{{body}\nreturn{{{}}};}})();",
-        entries.join(",")
-    ))
-}
-
-/// The orbit-controls add-on as a plain script: its `import {...} from 'three'`
-/// reads the names from `THREE`, its `export { OrbitControls }` is dropped.
-fn orbit_controls_as_script(src: &str) -> Result<String, ReplayError> {
-    let start = src
-        .find("import {")
-        .ok_or(ReplayError::Vendor("no import in OrbitControls.js"))?;
-    let end_marker = "} from 'three';";
-    let end = src.find(end_marker).ok_or(ReplayError::Vendor(
-        "OrbitControls.js does not import from 'three'",
-    ))?;
-    let names = &src[start + "import {".len()..end];
-    let rest = &src[end + end_marker.len()..];
-    let export = "export { OrbitControls };";
-    if !rest.contains(export) {
-        return Err(ReplayError::Vendor(
-            "OrbitControls.js does not export OrbitControls",
-        ));
-    }
-    let rest = rest.replace(export, "");
-    Ok(format!(
-        "const {{ OrbitControls }} = (() => {{\nconst {{{names}}} = THREE;\n{rest}\nreturn {{ OrbitControls }};\n}})();"
-    ))
-}
-
-/// The data as JSON safe inside a `<script>` element (`</` is written `<\/`).
-fn data_json(data: &ReplayData) -> String {
-    serde_json::to_string(data)
-        .expect("replay data serialise")
-        .replace("</", "<\\/")
-}
-
-fn html_escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-/// The page for `scene` and `frames`.
-pub fn html(scene: &ReplayScene, frames: &[ReplayFrame]) -> Result<String, ReplayError> {
-    let data = ReplayData {
-        format: REPLAY_FORMAT.into(),
-        scene: scene.clone(),
-        frames: frames.to_vec(),
-    };
-    let three = three_as_script(THREE_JS)?;
-    let orbit = orbit_controls_as_script(ORBIT_CONTROLS_JS)?;
-    // Placeholders are replaced in one pass from the template's side, so
-    // nothing in the library or the data is ever taken for one.
-    let mut out = String::with_capacity(three.len() + orbit.len() + TEMPLATE.len() + (1 << 16));
-    let mut rest = TEMPLATE;
-    while let Some(i) = rest.find("@@") {
-        out.push_str(&rest[..i]);
-        let after = &rest[i + 2..];
-        let j = after.find("@@").ok_or(ReplayError::Vendor(
-            "unclosed @@ placeholder in replay.html",
-        ))?;
-        match &after[..j] {
-            "TITLE" => out.push_str(&html_escape(&format!("dynimp replay: {}", scene.scenario))),
-            "THREE" => out.push_str(&three),
-            "ORBIT_CONTROLS" => out.push_str(&orbit),
-            "DATA" => out.push_str(&data_json(&data)),
-            _ => return Err(ReplayError::Vendor("unknown @@ placeholder in replay.html")),
-        }
-        rest = &after[j + 2..];
-    }
-    out.push_str(rest);
-    Ok(out)
-}
-
-/// Writes the page for `scene` and `frames` to `path`.
-pub fn write_html(path: &Path, scene: &ReplayScene, frames: &[ReplayFrame]) -> std::io::Result<()> {
-    let page = html(scene, frames).map_err(std::io::Error::other)?;
-    super::out_dir::write_file_atomically(path, page.as_bytes())
-}
-
 /// What [`replay_run_dir`] wrote.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WrittenReplay {
@@ -652,11 +576,15 @@ pub struct WrittenReplay {
     pub frames: usize,
     /// Size of the page (bytes).
     pub bytes: u64,
+    /// The run's failure, for a run that failed (the page ends there).
+    pub failure: Option<String>,
 }
 
 /// Writes the replay of the run in `run_dir` to `page`: re-runs the
 /// folder's `scenario.resolved.toml` (runs are deterministic, so the re-run
-/// is the run) with a [`ReplayRecorder`].
+/// is the run) with a [`ReplayRecorder`]. A run that failed gets its replay
+/// up to the failure, which the page states. Refused before any work when
+/// `page` holds a file that is not a replay page ([`check_page_replaceable`]).
 pub fn replay_run_dir(run_dir: &Path, page: &Path) -> Result<WrittenReplay, ReplayError> {
     check_page_replaceable(page)?;
     let mut scenario = Scenario::load(&run_dir.join("scenario.resolved.toml"))?;
@@ -675,53 +603,119 @@ pub fn replay_run_dir(run_dir: &Path, page: &Path) -> Result<WrittenReplay, Repl
         scenario.name = name;
     }
     let mut recorder = ReplayRecorder::new(&scenario, DISPLAY_RATE_HZ)?;
-    crate::sim::run_with(
+    let attempt = crate::sim::run_attempt(
         &scenario,
         &crate::sim::RunOptions::default(),
         &mut [&mut recorder],
-    )?;
-    let (scene, frames) = recorder.finish();
+        None,
+    )
+    .map_err(crate::sim::RunStop::from)?;
+    let failure = match attempt.error {
+        None => None,
+        Some(crate::sim::RunStop::Failed(e)) => Some(e.to_string()),
+        Some(stop) => return Err(stop.into()),
+    };
+    let (mut scene, frames) = recorder.finish();
+    scene.failure.clone_from(&failure);
     write_html(page, &scene, &frames)?;
     Ok(WrittenReplay {
         scenario: scene.scenario,
         frames: frames.len(),
         bytes: std::fs::metadata(page)?.len(),
+        failure,
     })
-}
-
-/// The data embedded in a page written by [`html`].
-pub fn read_html_data(page: &str) -> Result<ReplayData, ReplayError> {
-    let open = format!("<script type=\"application/json\" id=\"{DATA_ELEMENT_ID}\">");
-    let start = page
-        .find(&open)
-        .ok_or_else(|| ReplayError::Data(format!("no {open}")))?
-        + open.len();
-    let len = page[start..]
-        .find("</script>")
-        .ok_or_else(|| ReplayError::Data("the data element is not closed".into()))?;
-    let data: ReplayData = serde_json::from_str(&page[start..start + len])
-        .map_err(|e| ReplayError::Data(e.to_string()))?;
-    if data.format != REPLAY_FORMAT {
-        return Err(ReplayError::Data(format!(
-            "format '{}', expected '{REPLAY_FORMAT}'",
-            data.format
-        )));
-    }
-    Ok(data)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    /// The replay's shape of surface `k` of the built-in `name`.
+    fn shape_of(name: &str, k: usize) -> ReplayShape {
+        let s = crate::builtins::load_builtin(name).unwrap();
+        surface_shape(&s.built_surfaces[k])
+    }
+
     #[test]
-    fn the_vendored_library_becomes_plain_scripts() {
-        let three = three_as_script(THREE_JS).unwrap();
-        assert!(three.starts_with("const THREE=(()=>{"));
-        assert!(three.contains("WebGLRenderer:"));
-        let orbit = orbit_controls_as_script(ORBIT_CONTROLS_JS).unwrap();
-        assert!(!orbit.contains("from 'three'"));
-        assert!(!orbit.contains("export {"));
+    fn every_surface_is_drawn_as_the_solid_its_file_gives() {
+        // The numbers are the scenario files' own (scenarios/surfaces/).
+        assert_eq!(
+            shape_of("surfaces/sphere", 0),
+            ReplayShape::Sphere { radius_m: 0.3 }
+        );
+        assert_eq!(
+            shape_of("surfaces/cylinder_concave", 0),
+            ReplayShape::Cylinder {
+                radius_m: 0.5,
+                length_m: 1.4
+            }
+        );
+        let obstacle = crate::builtins::load_builtin("surfaces/obstacle_in_the_way").unwrap();
+        let boxes: Vec<ReplayShape> = obstacle
+            .built_surfaces
+            .iter()
+            .map(surface_shape)
+            .filter(|s| matches!(s, ReplayShape::Box { .. }))
+            .collect();
+        assert_eq!(
+            boxes,
+            [ReplayShape::Box {
+                half_extents_m: [0.03, 0.05, 0.05]
+            }]
+        );
+        let mesh = crate::builtins::load_builtin("surfaces/mesh_panel").unwrap();
+        let ReplayShape::Mesh {
+            vertices_m,
+            triangles,
+        } = surface_shape(&mesh.built_surfaces[0])
+        else {
+            panic!("the mesh panel is not drawn as a mesh");
+        };
+        let BuiltSurface::Mesh(m) = &mesh.built_surfaces[0] else {
+            panic!("the mesh panel is not a mesh surface");
+        };
+        assert_eq!(triangles.len(), 3 * m.num_triangles());
+        assert_eq!(vertices_m.len() % 3, 0);
+        assert!(
+            triangles
+                .iter()
+                .all(|&i| (i as usize) < vertices_m.len() / 3)
+        );
+        assert!(matches!(
+            shape_of("wipe_dynamic", 0),
+            ReplayShape::Plane { .. }
+        ));
+    }
+
+    /// Frames a recorder keeps over a run of `duration_s` at `dt` (s).
+    fn kept_frames(duration_s: f64, dt: f64) -> usize {
+        let rate = budgeted_rate_hz(DISPLAY_RATE_HZ, duration_s);
+        let interval = 1.0 / rate;
+        let (mut next, mut kept) = (0u64, 0);
+        let steps = (duration_s / dt).round() as u64;
+        for k in 0..=steps {
+            let t = k as f64 * dt;
+            // The recorder's own rule ([`ReplayRecorder::wants`]).
+            if t + 1e-9 >= next as f64 * interval {
+                kept += 1;
+                while t + 1e-9 >= next as f64 * interval {
+                    next += 1;
+                }
+            }
+        }
+        kept
+    }
+
+    #[test]
+    fn a_replay_keeps_at_most_its_frame_budget_for_any_duration() {
+        // The nominal run keeps every 10 ms frame.
+        assert_eq!(kept_frames(0.8, 1e-4), 81);
+        assert_eq!(budgeted_rate_hz(DISPLAY_RATE_HZ, 30.0), DISPLAY_RATE_HZ);
+        for duration in [30.0, 31.0, 90.0, 600.0, 3600.0] {
+            let n = kept_frames(duration, 1e-3);
+            assert!(n <= MAX_REPLAY_FRAMES, "{duration} s: {n} frames");
+            assert!(n + 2 >= MAX_REPLAY_FRAMES, "{duration} s: only {n} frames");
+        }
     }
 
     #[test]
