@@ -50,3 +50,45 @@ fn every_row_has_one_value_per_named_column() {
             .all(|&c| (0.0..=35.0).contains(&c) && c.fract() == 0.0)
     );
 }
+
+/// `trace.columns.json` gives every column its own unit and frame: a
+/// position in m (world), a rotation in deg, a force in N and a moment in
+/// N m (tool axes), never a group's "m, deg".
+#[test]
+fn each_column_has_its_own_unit_and_frame() {
+    let scenario = nominal(0.01);
+    let out = sim::run(&scenario, &RunOptions::default()).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&dynimp::report::trace_csv::columns_json(&out.trace)).unwrap();
+    let column = |name: &str| {
+        json["columns"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["name"] == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+            .clone()
+    };
+    for (names, unit, frame) in [
+        (["x", "y", "z"], "m", "world"),
+        (["x_ref", "y_ref", "z_ref"], "m", "world"),
+        (["roll", "pitch", "yaw"], "deg", "tool axes"),
+        (["roll_ref", "pitch_ref", "yaw_ref"], "deg", "tool axes"),
+        (["Fx", "Fy", "Fz"], "N", "tool axes"),
+        (["Fx_ref", "Fy_ref", "Fz_ref"], "N", "tool axes"),
+        (["Fx_meas", "Fy_meas", "Fz_meas"], "N", "tool axes"),
+        (["Mx", "My", "Mz"], "N m", "tool axes"),
+        (["Mx_ref", "My_ref", "Mz_ref"], "N m", "tool axes"),
+        (["Mx_meas", "My_meas", "Mz_meas"], "N m", "tool axes"),
+    ] {
+        for name in names {
+            let c = column(name);
+            assert_eq!(c["unit"], unit, "{name}");
+            assert_eq!(c["frame"], frame, "{name}");
+        }
+    }
+    for c in json["columns"].as_array().unwrap() {
+        let unit = c["unit"].as_str().unwrap();
+        assert!(!unit.contains(','), "{}: a group's unit {unit}", c["name"]);
+    }
+}

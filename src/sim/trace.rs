@@ -13,13 +13,16 @@ use crate::control::Controller;
 /// Fills one group's values from a step, in the group's column order.
 type Fill = fn(&StepView, &mut Vec<f64>);
 
-/// The pose and wrench channel names, in the order of the observation.
-const POSE: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
-const WRENCH: [&str; 6] = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"];
+/// The pose and wrench channel names, in the order of the observation,
+/// in groups of one unit each.
+const POSITION: [&str; 3] = ["x", "y", "z"];
+const ROTATION: [&str; 3] = ["roll", "pitch", "yaw"];
+const FORCE: [&str; 3] = ["Fx", "Fy", "Fz"];
+const MOMENT: [&str; 3] = ["Mx", "My", "Mz"];
 
 /// The loop's own trace columns with the function that fills each group.
 pub fn base_groups() -> Vec<(ColumnGroup, Fill)> {
-    let refs = |names: [&str; 6]| names.map(|n| format!("{n}_ref"));
+    let refs = |names: [&str; 3]| names.map(|n| format!("{n}_ref"));
     vec![
         (ColumnGroup::new(["t"], "s", "-", "time"), |v, out| {
             out.push(v.t)
@@ -44,39 +47,65 @@ pub fn base_groups() -> Vec<(ColumnGroup, Fill)> {
         ),
         (
             ColumnGroup::new(
-                POSE,
-                "m, deg",
-                "world; tool axes",
-                "tool origin (centre of the pad's face); `roll pitch yaw`: the rotation vector of `R_ref^T R` in deg (tool axes x, y = pad normal, z), not roll-pitch-yaw angles (`ik --rpy` takes RPY angles)",
+                POSITION,
+                "m",
+                "world",
+                "tool origin (centre of the pad's face)",
             ),
-            |v, out| out.extend(&v.observation.measured[..6]),
+            |v, out| out.extend(&v.observation.measured[..3]),
         ),
         (
             ColumnGroup::new(
-                refs(POSE),
-                "m, deg",
-                "world; tool axes",
-                "the references of the six columns above",
-            ),
-            |v, out| out.extend(&v.observation.reference[..6]),
-        ),
-        (
-            ColumnGroup::new(
-                WRENCH,
-                "N, N m",
+                ROTATION,
+                "deg",
                 "tool axes",
-                "true wrench the pad exerts on the surface, moment about the tool origin",
+                "the rotation vector of `R_ref^T R` in deg (tool axes x, y = pad normal, z), not roll-pitch-yaw angles (`ik --rpy` takes RPY angles)",
             ),
-            |v, out| out.extend(&v.observation.measured[6..]),
+            |v, out| out.extend(&v.observation.measured[3..6]),
+        ),
+        (
+            ColumnGroup::new(refs(POSITION), "m", "world", "the references of `x y z`"),
+            |v, out| out.extend(&v.observation.reference[..3]),
         ),
         (
             ColumnGroup::new(
-                refs(WRENCH),
-                "N, N m",
+                refs(ROTATION),
+                "deg",
                 "tool axes",
-                "force and moment references",
+                "the references of `roll pitch yaw`",
             ),
-            |v, out| out.extend(&v.observation.reference[6..]),
+            |v, out| out.extend(&v.observation.reference[3..6]),
+        ),
+        (
+            ColumnGroup::new(
+                FORCE,
+                "N",
+                "tool axes",
+                "true force the pad exerts on the surface",
+            ),
+            |v, out| out.extend(&v.observation.measured[6..9]),
+        ),
+        (
+            ColumnGroup::new(
+                MOMENT,
+                "N m",
+                "tool axes",
+                "true moment the pad exerts on the surface, about the tool origin",
+            ),
+            |v, out| out.extend(&v.observation.measured[9..]),
+        ),
+        (
+            ColumnGroup::new(refs(FORCE), "N", "tool axes", "force references"),
+            |v, out| out.extend(&v.observation.reference[6..9]),
+        ),
+        (
+            ColumnGroup::new(
+                refs(MOMENT),
+                "N m",
+                "tool axes",
+                "moment references (about the tool origin)",
+            ),
+            |v, out| out.extend(&v.observation.reference[9..]),
         ),
         (
             ColumnGroup::new(
@@ -99,15 +128,21 @@ pub fn base_groups() -> Vec<(ColumnGroup, Fill)> {
         ),
         (
             ColumnGroup::new(
-                WRENCH.map(|n| format!("{n}_meas")),
-                "N, N m",
+                FORCE.map(|n| format!("{n}_meas")),
+                "N",
                 "tool axes",
-                "the F/T sensor's reading of the wrench (bias, noise and low-pass of `[contact.sensor]`; the true wrench when ideal)",
+                "the F/T sensor's reading of the force (bias, noise and low-pass of `[contact.sensor]`; the true force when ideal)",
             ),
-            |v, out| {
-                let w = v.world.sensor_reading();
-                out.extend(w.force.iter().chain(w.moment.iter()));
-            },
+            |v, out| out.extend(v.world.sensor_reading().force.iter()),
+        ),
+        (
+            ColumnGroup::new(
+                MOMENT.map(|n| format!("{n}_meas")),
+                "N m",
+                "tool axes",
+                "the F/T sensor's reading of the moment about the tool origin (as `Fx_meas`)",
+            ),
+            |v, out| out.extend(v.world.sensor_reading().moment.iter()),
         ),
         (
             ColumnGroup::new(
