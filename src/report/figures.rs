@@ -96,8 +96,11 @@ impl FigureKind {
     }
 }
 
-/// Line styles of the runs, by [`PlotRun::style`] (modulo their number).
-const RUN_STYLES: [Style; 3] = [
+/// Line styles of the runs, by [`PlotRun::style`] (modulo their number):
+/// each its own colour and dash, so that every run of a figure (the
+/// reproduction overlays its four impedance modes) is told apart in the
+/// legend, in colour and in grey.
+pub const RUN_STYLES: [Style; 6] = [
     Style {
         color: "#1f77b4",
         dash: "",
@@ -113,11 +116,26 @@ const RUN_STYLES: [Style; 3] = [
         dash: "2 2",
         width: 1.6,
     },
+    Style {
+        color: "#9467bd",
+        dash: "10 3 2 3",
+        width: 1.4,
+    },
+    Style {
+        color: "#8c564b",
+        dash: "4 2 1 2",
+        width: 1.4,
+    },
+    Style {
+        color: "#e377c2",
+        dash: "12 2",
+        width: 1.4,
+    },
 ];
 
 /// Light solid lines of the runs' second signal (the sensor's reading, the
 /// torque before the clip), drawn under the run's own line.
-const LIGHT_STYLES: [Style; 3] = [
+const LIGHT_STYLES: [Style; 6] = [
     Style {
         color: "#9ecae1",
         dash: "",
@@ -130,6 +148,21 @@ const LIGHT_STYLES: [Style; 3] = [
     },
     Style {
         color: "#a1d99b",
+        dash: "",
+        width: 1.0,
+    },
+    Style {
+        color: "#c5b0d5",
+        dash: "",
+        width: 1.0,
+    },
+    Style {
+        color: "#c49c94",
+        dash: "",
+        width: 1.0,
+    },
+    Style {
+        color: "#f7b6d2",
         dash: "",
         width: 1.0,
     },
@@ -288,6 +321,7 @@ fn panel(title: &str, unit: &str, series: Vec<Series>, window: Option<[f64; 2]>)
         series,
         y_range: None,
         notes: Vec::new(),
+        y_floor: y_floor(unit),
     };
     if let Some(w) = window {
         fit_outside_transient(&mut panel, w, unit);
@@ -381,6 +415,23 @@ fn start_panel(whole: &Panel, window: [f64; 2]) -> Panel {
         y_range: None,
         notes: Vec::new(),
         ..whole.clone()
+    }
+}
+
+/// The smallest y span (in `unit`) a figure draws: below it a channel is
+/// drawn as "constant" ([`Panel::y_floor`]). Each is far below anything the
+/// paper's figures resolve (their finest scales are 1e-4 N m and 0.01 N,
+/// 0.01 deg and 0.1 mm) and far above the rounding noise an uncontrolled
+/// axis carries (Fz about 1e-12 N, roll about 5e-14 deg on the nominal run).
+fn y_floor(unit: &str) -> f64 {
+    match unit {
+        "N" => 1e-6,
+        "N m" => 1e-8,
+        "m" => 1e-9,
+        "mm" => 1e-6,
+        "deg" => 1e-6,
+        "rad" | "rad/s" => 1e-9,
+        _ => 0.0,
     }
 }
 
@@ -546,4 +597,45 @@ pub fn write_figures(dir: &Path, runs: &[PlotRun], title: &str) -> std::io::Resu
     FigureKind::ALL
         .par_iter()
         .try_for_each(|&kind| write_figure(dir, kind, runs, title))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_run_of_a_reproduction_figure_has_its_own_colour_and_dash() {
+        let n = crate::report::reproduce::MODES.len();
+        assert!(
+            RUN_STYLES.len() >= n,
+            "{n} modes, {} styles",
+            RUN_STYLES.len()
+        );
+        let others = [&REFERENCE_STYLE, &LIMIT_STYLE];
+        for (i, a) in RUN_STYLES.iter().enumerate() {
+            for b in &RUN_STYLES[i + 1..] {
+                assert_ne!(a.color, b.color);
+                assert_ne!(a.dash, b.dash);
+            }
+            for o in others {
+                assert!(
+                    a.color != o.color && a.dash != o.dash,
+                    "{a:?} looks like {o:?}"
+                );
+            }
+        }
+        for (i, a) in LIGHT_STYLES.iter().enumerate() {
+            assert!(LIGHT_STYLES[i + 1..].iter().all(|b| b.color != a.color));
+        }
+    }
+
+    #[test]
+    fn the_floors_sit_between_rounding_noise_and_the_papers_scales() {
+        // The rounding noise of the nominal run's uncontrolled Fz and roll,
+        // and the finest scale of the paper's force and posture figures.
+        for (unit, noise, paper) in [("N", 1e-12, 1e-2), ("deg", 5e-14, 1e-2)] {
+            let f = y_floor(unit);
+            assert!(f > 1e3 * noise && f < 1e-3 * paper, "{unit}: floor {f}");
+        }
+    }
 }

@@ -55,6 +55,32 @@ pub struct Panel {
     pub y_range: Option<[f64; 2]>,
     /// Short notes written below the panel's x-axis label, outside the plot area.
     pub notes: Vec<String>,
+    /// The smallest y span drawn (the y unit; 0: none): data spanning less
+    /// (rounding noise about a constant) are drawn on a span of this size
+    /// about their middle, and the panel says "constant".
+    pub y_floor: f64,
+}
+
+/// Relative part of every panel's y floor: data spanning less than 1e-9 of
+/// their largest magnitude are constant (f64 rounding leaves about 1e-16 of
+/// it per operation, so 1e-9 is millions of roundings away; no quantity
+/// the figures show varies that little on purpose).
+pub const RELATIVE_Y_FLOOR: f64 = 1e-9;
+
+/// The span `[y0, y1]` to draw `data` (its finite range) on with the
+/// panel's absolute floor `floor`, and whether the data are constant (span
+/// below `max(floor, RELATIVE_Y_FLOOR * max |y|)`).
+fn floored_range(data: Option<[f64; 2]>, range: [f64; 2], floor: f64) -> ([f64; 2], bool) {
+    let Some([a, b]) = data else {
+        return (range, false);
+    };
+    let floor = floor.max(RELATIVE_Y_FLOOR * a.abs().max(b.abs()));
+    if floor > 0.0 && b - a < floor {
+        let mid = 0.5 * (a + b);
+        ([mid - floor, mid + floor], true)
+    } else {
+        (range, false)
+    }
 }
 
 /// A shaded x window common to every panel, with its legend label.
@@ -223,13 +249,12 @@ impl Figure {
             data_range(panel.series.iter().map(|se| se.x.as_slice())),
             false,
         );
-        let [y0, y1] = match panel.y_range {
+        let y_data = data_range(panel.series.iter().map(|se| se.y.as_slice()));
+        let range = match panel.y_range {
             Some(r) if r[0].is_finite() && r[1].is_finite() && r[1] > r[0] => r,
-            _ => nice_range(
-                data_range(panel.series.iter().map(|se| se.y.as_slice())),
-                true,
-            ),
+            _ => nice_range(y_data, true),
         };
+        let ([y0, y1], constant) = floored_range(y_data, range, panel.y_floor);
         let px = |x: f64| ox + (x - x0) / (x1 - x0) * pw;
         let py = |y: f64| oy + ph - (y - y0) / (y1 - y0) * ph;
 
@@ -238,7 +263,11 @@ impl Figure {
             r#"<text x="{:.1}" y="{:.1}" font-size="13" font-weight="bold" text-anchor="middle">{}</text>"#,
             ox + pw / 2.0,
             oy - 7.0,
-            escape(&panel.title)
+            if constant {
+                escape(&format!("{} (constant)", panel.title))
+            } else {
+                escape(&panel.title)
+            }
         );
         let _ = writeln!(
             s,
@@ -491,6 +520,49 @@ fn path_data(se: &Series, pw: f64, px: &dyn Fn(f64) -> f64, py: &dyn Fn(f64) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A one-panel figure of `y` against its index, with floor `floor`.
+    fn one_panel(y: Vec<f64>, floor: f64) -> String {
+        let x = (0..y.len()).map(|i| i as f64).collect();
+        Figure {
+            title: "t".into(),
+            columns: 1,
+            panels: vec![Panel {
+                title: "Fz".into(),
+                series: vec![Series {
+                    label: "run".into(),
+                    style: Style {
+                        color: "black",
+                        dash: "",
+                        width: 1.0,
+                    },
+                    x,
+                    y,
+                }],
+                y_floor: floor,
+                ..Panel::default()
+            }],
+            ..Figure::default()
+        }
+        .to_svg()
+    }
+
+    #[test]
+    fn rounding_noise_is_drawn_as_a_constant_on_the_floor() {
+        let noise: Vec<f64> = (0..50).map(|i| 1e-12 * ((i * 7) % 5) as f64).collect();
+        let svg = one_panel(noise.clone(), 1e-6);
+        assert!(svg.contains("Fz (constant)"), "{svg}");
+        // The ticks span the floor, not the noise.
+        assert!(!svg.contains("e-12") && !svg.contains("e-13"), "{svg}");
+        // Without a floor the noise fills the axis (as before).
+        assert!(!one_panel(noise, 0.0).contains("(constant)"));
+        // Real variation above the floor is drawn as data.
+        let signal: Vec<f64> = (0..50).map(|i| 1e-3 * i as f64).collect();
+        assert!(!one_panel(signal, 1e-6).contains("(constant)"));
+        // The relative floor: 10 N with 1e-12 N of noise is constant too.
+        let offset: Vec<f64> = (0..50).map(|i| 10.0 + 1e-12 * (i % 2) as f64).collect();
+        assert!(one_panel(offset, 0.0).contains("(constant)"));
+    }
 
     #[test]
     fn ticks_are_round_numbers_inside_the_range() {

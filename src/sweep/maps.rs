@@ -172,6 +172,7 @@ fn line_plot(dims: &[Dimension], d: usize, rows: &[Row], m: usize) -> Option<Fig
             series,
             y_range: None,
             notes,
+            y_floor: 0.0,
         }],
         columns: 1,
     })
