@@ -128,8 +128,8 @@ enum Command {
         /// Runs at the same time; default the number of cores.
         #[arg(long)]
         jobs: Option<usize>,
-        /// Run only shard I of N (`I/N`: the runs k with k mod N = I - 1); default from
-        /// SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_COUNT when set.
+        /// Run only shard I of N (`I/N`: the runs k with k mod N = I - 1); default from Slurm's
+        /// array variables when set: I = (ID - MIN) / STEP + 1, N = COUNT (SLURM_ARRAY_TASK_*).
         #[arg(long)]
         shard: Option<String>,
         /// Print nothing but errors (no progress bar).
