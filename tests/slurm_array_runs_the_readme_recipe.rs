@@ -15,6 +15,7 @@
 //! except under `CI=true`, where it fails.
 
 use std::fs::File;
+use std::io::Write;
 use std::net::TcpListener;
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
@@ -66,7 +67,8 @@ fn unavailable(why: &str) {
     if std::env::var("CI").is_ok_and(|v| v == "true") {
         panic!("CI=true and Slurm cannot run here: {why}");
     }
-    eprintln!("skipped: Slurm cannot run here: {why}");
+    // Straight to stderr, past the test harness's capture: a skip is seen.
+    let _ = writeln!(std::io::stderr(), "skipped: Slurm cannot run here: {why}");
 }
 
 /// The path of tool `name` on PATH or in the sbin folders a non-root PATH
