@@ -15,7 +15,7 @@
 //! except under `CI=true`, where it fails.
 
 use std::fs::File;
-use std::io::Write;
+use std::io::{Read, Write};
 use std::net::TcpListener;
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
@@ -39,6 +39,8 @@ const RUNS: usize = 6;
 const ARRAY: &str = "1-5:2";
 /// The array's task ids.
 const TASK_IDS: [usize; 3] = [1, 3, 5];
+// Each shard then holds RUNS / 3 runs.
+const _: () = assert!(RUNS % TASK_IDS.len() == 0);
 
 /// Bound on the cluster's start (daemons up, the node idle), s: measured
 /// at about 1 s on a 2-core machine; 60 s covers a loaded CI runner.
@@ -92,12 +94,13 @@ fn is_root() -> bool {
     })
 }
 
-/// A free TCP port on 127.0.0.1 (the OS's choice; released for the daemon).
-fn free_port() -> u16 {
-    TcpListener::bind("127.0.0.1:0")
-        .and_then(|l| l.local_addr())
-        .expect("a local port")
-        .port()
+/// Two distinct free TCP ports on 127.0.0.1 (the OS's choice, both held
+/// until both are known, then released for the daemons).
+fn free_ports() -> (u16, u16) {
+    let bind = || TcpListener::bind("127.0.0.1:0").expect("a local port");
+    let (a, b) = (bind(), bind());
+    let port = |l: &TcpListener| l.local_addr().expect("a bound address").port();
+    (port(&a), port(&b))
 }
 
 /// Waits for `child` at most `limit`; kills it (SIGKILL) after that.
@@ -117,17 +120,22 @@ fn wait_bounded(child: &mut Child, limit: Duration) -> Option<ExitStatus> {
 }
 
 /// Runs `cmd` for at most `limit`: its exit status and stdout + stderr
-/// (kept in `log`), or `None` when it had to be killed.
+/// (kept in `log`), or `None` when it could not start (the text says why)
+/// or had to be killed. Never panics, so [`Cluster`]'s drop may use it.
 fn run_bounded(cmd: &mut Command, log: &Path, limit: Duration) -> (Option<ExitStatus>, String) {
-    let out = File::create(log).unwrap();
-    let mut child = cmd
-        .stdin(Stdio::null())
-        .stdout(out.try_clone().unwrap())
-        .stderr(out)
-        .spawn()
-        .unwrap_or_else(|e| panic!("{cmd:?}: {e}"));
-    let status = wait_bounded(&mut child, limit);
-    (status, std::fs::read_to_string(log).unwrap_or_default())
+    let spawned = File::create(log).and_then(|out| {
+        cmd.stdin(Stdio::null())
+            .stdout(out.try_clone()?)
+            .stderr(out)
+            .spawn()
+    });
+    match spawned {
+        Ok(mut child) => {
+            let status = wait_bounded(&mut child, limit);
+            (status, std::fs::read_to_string(log).unwrap_or_default())
+        }
+        Err(e) => (None, format!("{cmd:?}: {e}")),
+    }
 }
 
 /// The last lines of a log, for a failure's message.
@@ -170,10 +178,16 @@ impl Cluster {
         // A fresh munge key: 1024 random bytes, readable by root only.
         let key = dir.join("munge.key");
         let mut bytes = vec![0u8; 1024];
-        std::io::Read::read_exact(&mut File::open("/dev/urandom").unwrap(), &mut bytes).unwrap();
+        File::open("/dev/urandom")
+            .and_then(|mut f| f.read_exact(&mut bytes))
+            .map_err(|e| format!("/dev/urandom: {e}"))?;
         std::fs::write(&key, &bytes).unwrap();
         std::fs::set_permissions(&key, std::fs::Permissions::from_mode(0o600)).unwrap();
         let socket = dir.join("munge.socket");
+        // `--force`: munged's checks of its folders' owners and modes (made
+        // for /etc/munge and /run/munge) warn instead of refusing a temporary
+        // folder. Every path is in `dir`: the machine's own munge, if any, is
+        // untouched.
         let mut munge = Command::new(munged);
         munge
             .args(["--foreground", "--force"])
@@ -185,8 +199,15 @@ impl Cluster {
         cluster.spawn("munged", &mut munge)?;
         cluster.wait_for(|| socket.exists(), "munged's socket", "munged.out")?;
 
-        let (ctld_port, slurmd_port) = (free_port(), free_port());
+        let (ctld_port, slurmd_port) = free_ports();
         let d = dir.display();
+        // Every file of the cluster in `dir`; root runs the daemons and the
+        // jobs; no cgroups, accounting or MPI (none exist in a container).
+        // `CR_Core`: cores are the only resource, else each job takes the
+        // node's whole memory and the tasks run one at a time. `MinJobAge=4`
+        // (s a finished job is kept): `sbatch --wait` polls every
+        // min(MinJobAge / 2, 32) s, so 2 s here (the default 300 s made a 6 s
+        // array take 42 s, measured).
         std::fs::write(
             &cluster.conf,
             format!(
@@ -322,12 +343,12 @@ impl Drop for Cluster {
             );
             let deadline = Instant::now() + STOP_TIMEOUT;
             while Instant::now() < deadline {
-                let (_, jobs) = run_bounded(
+                let (status, jobs) = run_bounded(
                     self.client("squeue").args(["-h", "-o", "%i"]),
                     &self.dir.join("squeue.out"),
                     STOP_TIMEOUT,
                 );
-                if jobs.trim().is_empty() {
+                if !status.is_some_and(|s| s.success()) || jobs.trim().is_empty() {
                     break;
                 }
                 std::thread::sleep(Duration::from_millis(200));
@@ -359,6 +380,11 @@ fn readme_recipe() -> (String, String) {
         .iter()
         .find(|b| b.contains("#SBATCH --array="))
         .expect("README: no job-array script (#SBATCH --array=)");
+    let arrays = script
+        .lines()
+        .filter(|l| l.starts_with("#SBATCH --array="))
+        .count();
+    assert_eq!(arrays, 1, "README: the script's --array lines:\n{script}");
     let collect = blocks
         .iter()
         .filter(|b| b.lines().any(|l| l.starts_with("sbatch ")))
@@ -426,18 +452,20 @@ fn shard_report(text: &str) -> Option<(usize, usize, usize, usize, usize)> {
     ))
 }
 
-/// The finished runs of a sweep folder: run id -> summary.json's mtime.
+/// The run folders of a sweep folder: (run id, summary.json's mtime),
+/// sorted; a folder without a summary (a staging folder left) fails.
 fn finished(dir: &Path) -> Vec<(String, SystemTime)> {
-    let mut runs: Vec<_> = std::fs::read_dir(dir.join("runs"))
-        .map(|d| d.flatten().collect::<Vec<_>>())
-        .unwrap_or_default()
-        .into_iter()
+    let entries = std::fs::read_dir(dir.join("runs"))
+        .unwrap_or_else(|e| panic!("{}/runs: {e}", dir.display()));
+    let mut runs: Vec<_> = entries
+        .flatten()
         .map(|e| {
-            let summary = e.path().join("summary.json");
-            let t = std::fs::metadata(&summary).and_then(|m| m.modified());
-            (e.file_name().to_string_lossy().into_owned(), t)
+            let name = e.file_name().to_string_lossy().into_owned();
+            let t = std::fs::metadata(e.path().join("summary.json"))
+                .and_then(|m| m.modified())
+                .unwrap_or_else(|err| panic!("{name}: no summary.json: {err}"));
+            (name, t)
         })
-        .map(|(name, t)| (name.clone(), t.unwrap_or_else(|e| panic!("{name}: {e}"))))
         .collect();
     runs.sort();
     runs
@@ -540,7 +568,8 @@ fn the_readme_job_array_gives_the_one_process_table() {
         ran += r;
     }
     shards.sort();
-    assert_eq!(shards, [1, 2, 3], "the tasks' shards\n{}", context());
+    let every: Vec<usize> = (1..=TASK_IDS.len()).collect();
+    assert_eq!(shards, every, "the tasks' shards\n{}", context());
     assert_eq!(ran, RUNS, "runs executed across the tasks\n{}", context());
     let runs = finished(&out);
     assert_eq!(runs.len(), RUNS, "run folders (staging left?): {runs:?}");
@@ -590,7 +619,12 @@ fn the_readme_job_array_gives_the_one_process_table() {
     // the table of the array must be the one process's, byte for byte.
     assert!(!table.contains("wall_time"), "{table}");
     for file in ["results.csv", "results.jsonl"] {
-        assert!(read(&out, file) == read(&whole, file), "{file} differs");
+        let text = |dir: &Path| String::from_utf8(read(dir, file)).unwrap();
+        assert_eq!(
+            text(&out),
+            text(&whole),
+            "{file}: the array's, then one process's"
+        );
     }
     let ids =
         |runs: &[(String, SystemTime)]| runs.iter().map(|(id, _)| id.clone()).collect::<Vec<_>>();
