@@ -8,7 +8,9 @@
 //! PIDs when the test ends, failed or not.
 //!
 //! The array has a step (`--array=1-5:2`, ids 1, 3, 5), so Slurm's own
-//! array variables must map to shards 1-3 of 3.
+//! array variables must map to shards 1-3 of 3; two more tests give the
+//! binary those variables without Slurm: every task of `--array=1-7:2` runs
+//! its own shard, and an id off the grid or of a list array is refused.
 //!
 //! Slurm needs root (its daemons run as root here) and the packages
 //! (`.ci/run` installs them): without them the test says why and passes,
@@ -632,5 +634,68 @@ fn the_readme_job_array_gives_the_one_process_table() {
     for (id, _) in &runs {
         let trace = |dir: &Path| read(&dir.join("runs").join(id), "trace.csv");
         assert!(trace(&out) == trace(&whole), "run {id}: the traces differ");
+    }
+}
+
+/// `dynimp sweep` of [`SWEEP`] into `out` with Slurm's array variables
+/// `[ID, MIN, MAX, STEP, COUNT]` as Slurm 22.05 sets them (measured: for
+/// `--array=1-7:2` task 3 is `[3, 1, 7, 2, 4]`; for `--array=1,3,8` task 3 is
+/// `[3, 1, 8, 1, 3]`).
+fn sweep_as_task(dir: &Path, out: &Path, vars: [usize; 5]) -> std::process::Output {
+    let sweep = dir.join("study.toml");
+    std::fs::write(&sweep, SWEEP).unwrap();
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_dynimp"));
+    for (var, value) in ["ID", "MIN", "MAX", "STEP", "COUNT"].iter().zip(vars) {
+        cmd.env(format!("SLURM_ARRAY_TASK_{var}"), value.to_string());
+    }
+    cmd.arg("sweep")
+        .arg(&sweep)
+        .arg("--out")
+        .arg(out)
+        .args(["--jobs", "1"])
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn every_task_of_a_stepped_array_runs_its_own_shard() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("study");
+    let mut ran = 0;
+    // `--array=1-7:2`: ids 1, 3, 5, 7, shards 1-4 of 4.
+    for (n, id) in [1, 3, 5, 7].into_iter().enumerate() {
+        let o = sweep_as_task(tmp.path(), &out, [id, 1, 7, 2, 4]);
+        let text = String::from_utf8_lossy(&o.stdout);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "task {id}: {err}");
+        let (i, count, k, r, _) = shard_report(&text).unwrap_or_else(|| panic!("{text}"));
+        // Shard I of 4 holds the runs k < RUNS with k mod 4 = I - 1.
+        let planned = (0..RUNS).filter(|k| k % 4 == n).count();
+        assert_eq!(
+            (i, count, k, r),
+            (n + 1, 4, planned, planned),
+            "task {id}: {text}"
+        );
+        ran += r;
+    }
+    assert_eq!(ran, RUNS);
+    assert_eq!(finished(&out).len(), RUNS);
+}
+
+#[test]
+fn a_task_off_the_step_grid_or_of_a_list_is_refused_in_one_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    // Id 4 of `--array=1-7:2`; id 3 of `--array=1,3,8`.
+    for (vars, named) in [
+        ([4, 1, 7, 2, 4], "SLURM_ARRAY_TASK_ID=4"),
+        ([3, 1, 8, 1, 3], "SLURM_ARRAY_TASK_MAX=8"),
+    ] {
+        let out = tmp.path().join(format!("task-{}", vars[0]));
+        let o = sweep_as_task(tmp.path(), &out, vars);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{vars:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains(named), "{named} not in: {err}");
+        assert!(!out.join("runs").exists(), "{vars:?} ran: {err}");
     }
 }
