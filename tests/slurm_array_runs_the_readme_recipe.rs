@@ -190,15 +190,17 @@ impl Cluster {
         // for /etc/munge and /run/munge) warn instead of refusing a temporary
         // folder. Every path is in `dir`: the machine's own munge, if any, is
         // untouched.
-        let mut munge = Command::new(munged);
-        munge
-            .args(["--foreground", "--force"])
-            .arg(format!("--socket={}", socket.display()))
-            .arg(format!("--key-file={}", key.display()))
-            .arg(format!("--log-file={}", dir.join("munged.log").display()))
-            .arg(format!("--pid-file={}", dir.join("munged.pid").display()))
-            .arg(format!("--seed-file={}", dir.join("munged.seed").display()));
-        cluster.spawn("munged", &mut munge)?;
+        let file = |flag: &str, name: &str| format!("--{flag}={}", dir.join(name).display());
+        let munge_args = [
+            "--foreground".to_string(),
+            "--force".to_string(),
+            file("socket", "munge.socket"),
+            file("key-file", "munge.key"),
+            file("log-file", "munged.log"),
+            file("pid-file", "munged.pid"),
+            file("seed-file", "munged.seed"),
+        ];
+        cluster.spawn("munged", &munged, &munge_args)?;
         cluster.wait_for(|| socket.exists(), "munged's socket", "munged.out")?;
 
         let (ctld_port, slurmd_port) = free_ports();
@@ -246,17 +248,10 @@ PartitionName={PARTITION} Nodes=ALL Default=YES State=UP
         )
         .unwrap();
         let conf = cluster.conf.clone();
-        cluster.spawn(
-            "slurmctld",
-            Command::new(ctld).arg("-D").arg("-f").arg(&conf),
-        )?;
+        let conf_text = conf.display().to_string();
+        cluster.spawn("slurmctld", &ctld, &["-D", "-f", &conf_text])?;
         // `-N`: the node's name, whatever the host is called.
-        cluster.spawn(
-            "slurmd",
-            Command::new(slurmd)
-                .args(["-D", "-N", "dynimp", "-f"])
-                .arg(&conf),
-        )?;
+        cluster.spawn("slurmd", &slurmd, &["-D", "-N", "dynimp", "-f", &conf_text])?;
         let sinfo_log = dir.join("sinfo.out");
         let idle = || {
             let (status, text) = run_bounded(
@@ -270,10 +265,27 @@ PartitionName={PARTITION} Nodes=ALL Default=YES State=UP
         Ok(cluster)
     }
 
-    /// Starts daemon `name` (its output in `NAME.out`) and keeps it.
-    fn spawn(&mut self, name: &'static str, cmd: &mut Command) -> Result<(), String> {
+    /// Starts daemon `name`, `program` with `args` (its output in
+    /// `NAME.out`), and keeps it. Under util-linux's `setpriv --pdeathsig`
+    /// when there is one, so a test process killed before its drop (Ctrl-C)
+    /// still takes the daemon with it.
+    fn spawn(
+        &mut self,
+        name: &'static str,
+        program: &Path,
+        args: &[impl AsRef<std::ffi::OsStr>],
+    ) -> Result<(), String> {
+        let mut cmd = match tool("setpriv") {
+            Some(setpriv) => {
+                let mut c = Command::new(setpriv);
+                c.args(["--pdeathsig", "TERM", "--"]).arg(program);
+                c
+            }
+            None => Command::new(program),
+        };
         let out = File::create(self.dir.join(format!("{name}.out"))).unwrap();
         let child = cmd
+            .args(args)
             .env("SLURM_CONF", &self.conf)
             .stdin(Stdio::null())
             .stdout(out.try_clone().unwrap())
@@ -357,10 +369,13 @@ impl Drop for Cluster {
             }
         }
         for (_, child) in self.daemons.iter_mut().rev() {
-            let _ = Command::new("kill")
+            // Without a `kill` program, SIGKILL at once.
+            let termed = Command::new("kill")
                 .args(["-TERM", &child.id().to_string()])
-                .status();
-            if wait_bounded(child, STOP_TIMEOUT).is_none() {
+                .status()
+                .is_ok_and(|s| s.success());
+            let grace = if termed { STOP_TIMEOUT } else { Duration::ZERO };
+            if wait_bounded(child, grace).is_none() && termed {
                 eprintln!("a daemon (PID {}) ignored SIGTERM: killed", child.id());
             }
         }
