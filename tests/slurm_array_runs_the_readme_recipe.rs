@@ -5,7 +5,8 @@
 //! the README's collect line, and checks that the table equals the same
 //! sweep run in one process, with every run executed exactly once across the
 //! array's tasks. The daemons are the test's own children, stopped by their
-//! PIDs when the test ends, failed or not.
+//! PIDs when the test ends, failed or not (and, under `setpriv --pdeathsig`,
+//! with the test process if it is killed).
 //!
 //! The array has a step (`--array=1-5:2`, ids 1, 3, 5), so Slurm's own
 //! array variables must map to shards 1-3 of 3; two more tests give the
