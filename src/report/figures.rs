@@ -264,6 +264,7 @@ fn series(run: &PlotRun, name: &str, label: String, style: &Style) -> Series {
         style: style.clone(),
         x: column(run, "t", 1.0),
         y: column(run, name, 1.0),
+        markers: false,
     }
 }
 
@@ -479,6 +480,7 @@ fn torque_panel(runs: &[PlotRun], j: usize, window: Option<[f64; 2]>) -> Panel {
                     style: LIMIT_STYLE,
                     x: vec![t0, t1],
                     y: vec![sign * limit; 2],
+                    markers: false,
                 });
             }
         }

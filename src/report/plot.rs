@@ -38,7 +38,14 @@ pub struct Series {
     pub x: Vec<f64>,
     /// Ordinates (the panel's y unit).
     pub y: Vec<f64>,
+    /// Draw each point as a marker (a circle of [`MARKER_RADIUS_PX`]) and
+    /// join none: for points that are samples, not a function of x (a
+    /// randomly sampled key).
+    pub markers: bool,
 }
+
+/// Radius (px) of a [`Series::markers`] point.
+pub const MARKER_RADIUS_PX: f64 = 3.0;
 
 /// One plot of a figure.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -129,15 +136,16 @@ impl Figure {
         }
     }
 
-    /// Unique legend entries in first-seen order.
-    fn legend(&self) -> Vec<(&str, &Style)> {
-        let mut entries: Vec<(&str, &Style)> = Vec::new();
+    /// Unique legend entries in first-seen order, with whether they are
+    /// markers.
+    fn legend(&self) -> Vec<(&str, &Style, bool)> {
+        let mut entries: Vec<(&str, &Style, bool)> = Vec::new();
         for s in self.panels.iter().flat_map(|p| &p.series) {
             if !entries
                 .iter()
-                .any(|(l, st)| *l == s.label && **st == s.style)
+                .any(|(l, st, m)| *l == s.label && **st == s.style && *m == s.markers)
             {
-                entries.push((&s.label, &s.style));
+                entries.push((&s.label, &s.style, s.markers));
             }
         }
         entries
@@ -157,7 +165,14 @@ impl Figure {
         let mut legend_items: Vec<(String, LegendMark)> = self
             .legend()
             .into_iter()
-            .map(|(l, s)| (l.to_string(), LegendMark::Line(s.clone())))
+            .map(|(l, s, markers)| {
+                let mark = if markers {
+                    LegendMark::Marker(s.clone())
+                } else {
+                    LegendMark::Line(s.clone())
+                };
+                (l.to_string(), mark)
+            })
             .collect();
         if let Some(shade) = &self.shade {
             legend_items.push((shade.label.clone(), LegendMark::Shade));
@@ -205,6 +220,14 @@ impl Figure {
                         r#"<line x1="{x:.1}" y1="{yc:.1}" x2="{:.1}" y2="{yc:.1}" {}/>"#,
                         x + 28.0,
                         stroke_attrs(st)
+                    );
+                }
+                LegendMark::Marker(st) => {
+                    let _ = writeln!(
+                        s,
+                        r#"<circle cx="{:.1}" cy="{yc:.1}" r="{MARKER_RADIUS_PX}" fill="{}"/>"#,
+                        x + 14.0,
+                        st.color
                     );
                 }
                 LegendMark::Shade => {
@@ -334,6 +357,20 @@ impl Figure {
         // The lines.
         let _ = writeln!(s, r#"<g clip-path="url(#clip{id})" fill="none">"#);
         for se in &panel.series {
+            if se.markers {
+                for (&x, &y) in se.x.iter().zip(&se.y) {
+                    if x.is_finite() && y.is_finite() {
+                        let _ = writeln!(
+                            s,
+                            r#"<circle cx="{:.1}" cy="{:.1}" r="{MARKER_RADIUS_PX}" fill="{}"/>"#,
+                            px(x),
+                            py(y),
+                            se.style.color
+                        );
+                    }
+                }
+                continue;
+            }
             let d = path_data(se, pw, &px, &py);
             if !d.is_empty() {
                 let _ = writeln!(s, r#"<path d="{d}" {}/>"#, stroke_attrs(&se.style));
@@ -359,6 +396,7 @@ pub fn write_figure(figure: &Figure, dir: &Path, name: &str) -> std::io::Result<
 
 enum LegendMark {
     Line(Style),
+    Marker(Style),
     Shade,
 }
 
@@ -538,6 +576,7 @@ mod tests {
                     },
                     x,
                     y,
+                    markers: false,
                 }],
                 y_floor: floor,
                 ..Panel::default()
@@ -594,6 +633,7 @@ mod tests {
             },
             x,
             y,
+            markers: false,
         };
         let px = |x: f64| x / (n - 1) as f64 * 100.0;
         let py = |y: f64| 100.0 - y * 100.0;

@@ -26,6 +26,9 @@ pub struct Dimension {
     pub name: String,
     /// The value of each row.
     pub values: Vec<Value>,
+    /// Drawn from `[random]`: a value per sample, so plotted as points, not
+    /// as a line through them.
+    pub sampled: bool,
 }
 
 impl Dimension {
@@ -48,12 +51,14 @@ pub fn dimensions(plan: &Plan, rows: &[Row]) -> Vec<Dimension> {
         dims.push(Dimension {
             name: "base".into(),
             values: rows.iter().map(|r| Value::String(r.base.clone())).collect(),
+            sampled: false,
         });
     }
     for (i, key) in plan.keys.iter().enumerate() {
         dims.push(Dimension {
             name: key.clone(),
             values: rows.iter().map(|r| r.values[i].clone()).collect(),
+            sampled: i >= plan.grid_keys,
         });
     }
     dims
@@ -123,16 +128,22 @@ fn line_plot(dims: &[Dimension], d: usize, rows: &[Row], m: usize) -> Option<Fig
     let axis = |x: f64| if log { x.log10() } else { x };
     let (mut line, mut bad) = (
         Series {
-            label: "worst case".into(),
+            label: if dim.sampled {
+                "worst case at a sample".into()
+            } else {
+                "worst case".into()
+            },
             style: LINE,
             x: Vec::new(),
             y: Vec::new(),
+            markers: dim.sampled,
         },
         Series {
             label: "a run here failed or is unhealthy".into(),
             style: BAD,
             x: Vec::new(),
             y: Vec::new(),
+            markers: false,
         },
     );
     let half_bar = (axis(xs[xs.len() - 1]) - axis(xs[0])) / 100.0;
@@ -199,7 +210,10 @@ fn heatmap(dims: &[Dimension], dy: usize, dx: usize, rows: &[Row], m: usize) -> 
     let mut notes: Vec<String> = aggregation_note(dims, &[dy, dx], "cell")
         .into_iter()
         .collect();
-    notes.push("a crossed cell holds a failed or unhealthy run; grey: no value".into());
+    notes.push(
+        "a red-framed cell (a cross in its corner) holds a failed or unhealthy run; grey: no value"
+            .into(),
+    );
     Heatmap {
         title: format!(
             "{} over {} and {}",
@@ -262,4 +276,46 @@ pub fn write_maps(dir: &Path, plan: &Plan, rows: &[Row]) -> std::io::Result<()> 
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(x: f64, metric: f64) -> Row {
+        Row {
+            run_id: String::new(),
+            base: "b".into(),
+            values: vec![Value::Float(x)],
+            status: "ok".into(),
+            healthy: Some(true),
+            problems: Vec::new(),
+            metrics: vec![Some(metric); HEADLINE.len()],
+        }
+    }
+
+    /// The line plot's SVG of one dimension (`sampled` or a grid key).
+    fn plot(sampled: bool) -> String {
+        let rows: Vec<Row> = [(0.3, 1.0), (0.1, 2.0), (0.7, 1.5), (0.5, 3.0)]
+            .iter()
+            .map(|&(x, m)| row(x, m))
+            .collect();
+        let dims = vec![Dimension {
+            name: "wall.motion.frequency_hz".into(),
+            values: rows.iter().map(|r| r.values[0].clone()).collect(),
+            sampled,
+        }];
+        line_plot(&dims, 0, &rows, 0).unwrap().to_svg()
+    }
+
+    #[test]
+    fn a_sampled_key_is_drawn_as_points_and_a_grid_key_as_a_line() {
+        let sampled = plot(true);
+        // One marker per sample, plus the legend's; no line joins them.
+        assert_eq!(sampled.matches("<circle ").count(), 4 + 1, "{sampled}");
+        assert!(!sampled.contains(r##"stroke="#1f77b4""##), "{sampled}");
+        let grid = plot(false);
+        assert_eq!(grid.matches("<circle ").count(), 0);
+        assert!(grid.contains(r##"stroke="#1f77b4""##));
+    }
 }
