@@ -5,7 +5,7 @@
 //! Layers (dependencies point one way): [`params`], [`math`], [`columns`]
 //! -> [`model`] -> [`kinematics`] -> [`ik`], [`dynamics`] -> [`task`] ->
 //! [`physics`] (the only user of Rapier) and [`control`] (never touches
-//! Rapier) -> [`metrics`] -> [`scenario`] (configuration; never imports
+//! Rapier) -> [`metrics`], [`health_limits`] -> [`scenario`] (configuration; never imports
 //! [`sim`]) -> [`sim`] (the loop and its recorders) -> [`report`];
 //! [`crosscheck`] checks [`physics`] against [`dynamics`].
 //! [`builtins`] embeds the arm and the shipped scenarios; [`provenance`] is
@@ -16,6 +16,7 @@ pub mod columns;
 pub mod control;
 pub mod crosscheck;
 pub mod dynamics;
+pub mod health_limits;
 pub mod ik;
 pub mod kinematics;
 pub mod math;

@@ -192,6 +192,7 @@ struct AfterWindow {
     tail: UpperTail,
     alarm_pct: f64,
     first_above: Option<f64>,
+    above: usize,
 }
 
 impl AfterWindow {
@@ -203,6 +204,7 @@ impl AfterWindow {
             tail: UpperTail::for_quantile(P99, max_samples),
             alarm_pct,
             first_above: None,
+            above: 0,
         }
     }
 
@@ -212,8 +214,9 @@ impl AfterWindow {
         // `f64::max` skips NaN, as a fold of `f64::max` over the window does.
         self.max = Some(self.max.map_or(a, |m| m.max(a)));
         self.tail.push(a);
-        if self.first_above.is_none() && (e.is_nan() || a > target.abs() * self.alarm_pct / 100.0) {
-            self.first_above = Some(t);
+        if e.is_nan() || a > target.abs() * self.alarm_pct / 100.0 {
+            self.above += 1;
+            self.first_above.get_or_insert(t);
         }
     }
 }
@@ -357,6 +360,12 @@ impl ChannelRecorder {
     /// NaN; None if never.
     pub fn first_time_above_alarm(&self) -> Option<f64> {
         self.after.first_above
+    }
+
+    /// How many after-transient samples were above the alarm level (or
+    /// NaN), as [`ChannelRecorder::first_time_above_alarm`] judges them.
+    pub fn samples_above_alarm(&self) -> usize {
+        self.after.above
     }
 
     /// The statistics; `pct` says whether percentages are reported.
@@ -503,5 +512,18 @@ mod tests {
         assert_eq!(m.max_abs_error_after_transient, Some(6.0));
         assert_eq!(m.max_abs_error, 9.0);
         assert_eq!(rec.first_time_above_alarm(), Some(0.2));
+        assert_eq!(rec.samples_above_alarm(), 1);
+    }
+
+    #[test]
+    fn samples_above_the_alarm_are_counted_with_nan() {
+        let mut rec = ChannelRecorder::new(10, [0.5, 0.8], 25.0);
+        // Alarm at 2.5 of a reference of 10: 3.0, NaN and -2.6 are above, 2.5 is not.
+        for (k, e) in [1.0, 3.0, 2.5, f64::NAN, -2.6].into_iter().enumerate() {
+            rec.push(k as f64, e, 10.0, true);
+        }
+        rec.push(9.0, 9.0, 10.0, false);
+        assert_eq!(rec.samples_above_alarm(), 3);
+        assert_eq!(rec.first_time_above_alarm(), Some(1.0));
     }
 }

@@ -118,7 +118,13 @@ impl MeshData {
         let scene = mesh_loader::Loader::default()
             .merge_meshes(true)
             .load_from_slice(bytes, file_name)
-            .map_err(|e| MeshError(format!("cannot read the mesh: {e}")))?;
+            .map_err(|e| match e.kind() {
+                // mesh-loader's own text for these prints a `{path:?}` placeholder.
+                std::io::ErrorKind::Unsupported => MeshError(format!(
+                    "cannot read the mesh: '{file_name}' is not an STL or OBJ file (by its extension .stl or .obj, or an ASCII STL's leading `solid`)"
+                )),
+                _ => MeshError(format!("cannot read the mesh: {e}")),
+            })?;
         let mut data = MeshData {
             vertices: Vec::new(),
             triangles: Vec::new(),

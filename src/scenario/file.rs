@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 use crate::control::HybridParams;
 use crate::control::impedance::ImpedanceParams;
 use crate::control::posture::AxisMask;
+use crate::health_limits::HealthParams;
 use crate::metrics::MetricsParams;
 use crate::physics::{
     ContactParams, FrictionParams, MeshNormals, PhysicsParams, Side, WallMotion, WallParams,
@@ -76,6 +77,26 @@ pub enum StartMode {
     Pressed,
     /// At rest, the pad's deepest point just touching: zero force at t = 0.
     Touching,
+}
+
+impl TaskParams {
+    /// Length of the task's path (m): the straight wipe's `|end_m - start_m|`,
+    /// or, following a surface, the polyline through `path_m` (the path
+    /// before its projection onto the surface).
+    pub fn path_length_m(&self) -> f64 {
+        let dist = |a: &[f64; 3], b: &[f64; 3]| {
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| (x - y) * (x - y))
+                .sum::<f64>()
+                .sqrt()
+        };
+        if self.surface.is_some() {
+            self.path_m.windows(2).map(|w| dist(&w[0], &w[1])).sum()
+        } else {
+            dist(&self.start_m, &self.end_m)
+        }
+    }
 }
 
 impl Default for TaskParams {
@@ -280,6 +301,8 @@ pub struct ScenarioFile {
     pub impedance: ImpedanceParams,
     /// Metric windows.
     pub metrics: MetricsParams,
+    /// Thresholds of the health verdict.
+    pub health: HealthParams,
 }
 
 /// The key of `[impedance]` that does not deserialize, as (dotted key,

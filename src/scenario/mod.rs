@@ -388,7 +388,8 @@ fn key_on_line(text: &str, line: usize) -> Option<String> {
     })
 }
 
-/// Every array `given` holds has the length of the same key in `parsed`.
+/// Every array `given` holds, at every depth, has the length of the same
+/// key in `parsed`; the error is (`KEY` or `KEY[I]...`, the array given, the message).
 fn check_lengths(
     key: &str,
     given: &toml::Value,
@@ -408,10 +409,9 @@ fn check_lengths(
             }
             Ok(())
         }
-        // Arrays of tables (`[[surface]]`): each element as `key[i]`.
-        (toml::Value::Array(g), toml::Value::Array(p))
-            if g.len() == p.len() && g.iter().all(toml::Value::is_table) =>
-        {
+        // Arrays of tables (`[[surface]]`) and of arrays (`task.path_m`):
+        // each element as `key[i]`, at every depth.
+        (toml::Value::Array(g), toml::Value::Array(p)) if g.len() == p.len() => {
             for (i, (gv, pv)) in g.iter().zip(p).enumerate() {
                 check_lengths(&format!("{key}[{i}]"), gv, pv)?;
             }
@@ -492,6 +492,9 @@ pub const MAX_DT_S: f64 = 1e-2;
 /// Most physics steps a run may ask for (`task.duration_s / physics.dt`):
 /// 1e8 steps are about 3 h of simulation at ~10 kHz; the ratio must be finite.
 pub const MAX_STEPS: f64 = 1e8;
+/// Fewest control periods a run may last: a run of fewer updates has no
+/// controlled motion to judge (one or none at all).
+pub const MIN_CONTROL_PERIODS: f64 = 10.0;
 /// Largest wall tilt (deg): beyond a right angle the wall faces away.
 pub const MAX_TILT_DEG: f64 = 90.0;
 
@@ -540,6 +543,16 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
             "a whole multiple of physics.dt",
         ));
     }
+    let shortest = MIN_CONTROL_PERIODS * file.controller.control_dt_s;
+    if t.duration_s < shortest {
+        return Err(ParamError::new(
+            "task.duration_s",
+            format!("{:e}", t.duration_s),
+            format!(
+                "at least {MIN_CONTROL_PERIODS} control periods ({MIN_CONTROL_PERIODS} x controller.control_dt_s = {shortest} s)"
+            ),
+        ));
+    }
     check_nonneg("metrics.transient_s", file.metrics.transient_s)?;
     for (i, &w) in file.metrics.late_window_s.iter().enumerate() {
         check_nonneg(&format!("metrics.late_window_s[{i}]"), w)?;
@@ -556,6 +569,7 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     check_impedance_range(&file.impedance)?;
     file.physics.validate()?;
     file.contact.validate()?;
+    file.health.validate()?;
 
     // The wall through the path's start, tilted about an axis through it
     // (without `[wall]`, its default fixes the flush posture only).

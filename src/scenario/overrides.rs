@@ -35,9 +35,9 @@ pub struct OverrideError {
     pub message: String,
 }
 
-/// Top-level keys that are valid although their default is not written
-/// (optional keys).
-const OPTIONAL_KEYS: [&str; 2] = ["urdf", "name"];
+/// Keys that are valid although their default is not written (optional
+/// keys).
+const OPTIONAL_KEYS: [&str; 4] = ["urdf", "name", "task.surface", "task.path_m"];
 
 impl std::str::FromStr for Override {
     type Err = OverrideError;
@@ -216,10 +216,17 @@ pub fn file_with_overrides(
 }
 
 impl ScenarioFile {
-    /// Deserialises a scenario table; the error is a one-line message.
+    /// Deserialises a scenario table, every array checked for its length
+    /// at every depth as in a file; the error is a one-line message.
     pub fn deserialize_table(table: Table) -> Result<ScenarioFile, String> {
         use serde::Deserialize;
-        ScenarioFile::deserialize(Value::Table(table)).map_err(|e| e.message().replace('\n', " "))
+        let given = Value::Table(table);
+        let file =
+            ScenarioFile::deserialize(given.clone()).map_err(|e| e.message().replace('\n', " "))?;
+        let parsed = Value::try_from(&file).map_err(|e| e.to_string())?;
+        super::check_lengths("", &given, &parsed)
+            .map_err(|(key, shown, message)| format!("{key} = {shown}: {message}"))?;
+        Ok(file)
     }
 }
 

@@ -5,31 +5,32 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Largest fraction of physics steps after first contact with no point in
-/// contact (1 %): the paper's wipes keep contact throughout; brief lift-offs
-/// at the first touch stay well below this.
-pub const MAX_CONTACT_LOSS_FRACTION: f64 = 0.01;
-/// Largest fraction of physics steps with a clipped torque command (1 %).
-pub const MAX_TORQUE_SATURATION_FRACTION: f64 = 0.01;
-/// Largest fraction of control updates whose IK failed (1 %).
-pub const MAX_IK_FAILURE_FRACTION: f64 = 0.01;
-/// Largest force error after the transient, in % of the force reference
-/// (50 %): beyond it the force is not being controlled at all.
-pub const MAX_FORCE_ERROR_PCT: f64 = 50.0;
+use crate::health_limits::HealthParams;
 
-/// What went wrong.
+/// What went wrong. The thresholds are the scenario's `[health]` table
+/// ([`HealthParams`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ProblemKind {
+    /// The run stopped at a run-time error before its end (its message).
+    RunFailed,
     /// Contact lost after first contact on more than
-    /// [`MAX_CONTACT_LOSS_FRACTION`] of the steps.
+    /// [`HealthParams::contact_loss_max_fraction`] of the steps.
     ContactLost,
-    /// Torque clipped on more than [`MAX_TORQUE_SATURATION_FRACTION`] of the steps.
+    /// Torque clipped on more than
+    /// [`HealthParams::torque_saturation_max_fraction`] of the steps.
     TorqueSaturated,
-    /// IK failed on more than [`MAX_IK_FAILURE_FRACTION`] of the updates.
+    /// IK failed on more than [`HealthParams::ik_failure_max_fraction`] of the updates.
     IkFailing,
-    /// A force error after the transient above [`MAX_FORCE_ERROR_PCT`] of its reference.
+    /// A controlled force's error after the transient above
+    /// [`HealthParams::force_error_fraction`] of its reference for
+    /// [`HealthParams::force_error_time_s`] or more in total.
     ForceError,
+    /// The position error along the position-controlled tool axes above the
+    /// tracking bound ([`HealthParams::tracking_bound_m`]) on more than
+    /// [`HealthParams::tracking_error_max_fraction`] of the steps after the
+    /// transient.
+    TrackingError,
     /// A link's collision shape inside a surface at any step
     /// ([`crate::physics::links`]); links feel no force from it.
     LinkInSurface,
@@ -39,11 +40,13 @@ pub enum ProblemKind {
 
 impl ProblemKind {
     /// Every kind, in a fixed order.
-    pub const ALL: [ProblemKind; 6] = [
+    pub const ALL: [ProblemKind; 8] = [
+        ProblemKind::RunFailed,
         ProblemKind::ContactLost,
         ProblemKind::TorqueSaturated,
         ProblemKind::IkFailing,
         ProblemKind::ForceError,
+        ProblemKind::TrackingError,
         ProblemKind::LinkInSurface,
         ProblemKind::NonFinite,
     ];
@@ -51,10 +54,12 @@ impl ProblemKind {
     /// The kind's name as `summary.json` writes it.
     pub fn name(self) -> &'static str {
         match self {
+            ProblemKind::RunFailed => "run_failed",
             ProblemKind::ContactLost => "contact_lost",
             ProblemKind::TorqueSaturated => "torque_saturated",
             ProblemKind::IkFailing => "ik_failing",
             ProblemKind::ForceError => "force_error",
+            ProblemKind::TrackingError => "tracking_error",
             ProblemKind::LinkInSurface => "link_in_surface",
             ProblemKind::NonFinite => "non_finite",
         }
@@ -102,13 +107,57 @@ pub struct HealthInputs {
     pub updates: u64,
     /// Updates whose IK failed.
     pub ik_failures: u64,
-    /// Force-controlled channels: name, max |error| after the transient (%
-    /// of the reference) and the first time it exceeded the limit (s).
-    pub force_errors: Vec<(String, Option<f64>, Option<f64>)>,
+    /// The force-controlled channels' errors after the transient.
+    pub force_errors: Vec<ForceErrorStats>,
+    /// The position tracking after the transient.
+    pub tracking: TrackingStats,
     /// First step with a non-finite torque command (s), and the value.
     pub first_non_finite_s: Option<f64>,
     /// Every (link, surface) pair found inside each other, in the order first found.
     pub links_in_surfaces: Vec<LinkInSurface>,
+}
+
+/// One force-controlled channel's error after the transient.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceErrorStats {
+    /// The channel's name (`Fy`).
+    pub name: String,
+    /// max |error| after the transient (% of the reference; None without
+    /// samples or reference).
+    pub max_pct: Option<f64>,
+    /// Total time after the transient with |error| above
+    /// [`HealthParams::force_error_fraction`] of the reference, or NaN (s).
+    pub time_above_s: f64,
+    /// The first such time (s).
+    pub first_above_s: Option<f64>,
+}
+
+/// The position tracking after the transient (`summary.json` key
+/// `tracking`): the error is the tool position minus its reference, in the
+/// compliance frame (the measured tool axes, where the controller selects
+/// its axes), on the position-controlled axes only (the force axes are
+/// excluded: there the position yields to the force).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct TrackingStats {
+    /// The bound (m): [`HealthParams::tracking_bound_m`] of the task's path length.
+    pub bound_m: f64,
+    /// The task's path length (m).
+    pub path_length_m: f64,
+    /// Physics steps after the transient.
+    pub steps: u64,
+    /// Those whose error exceeded the bound (or was NaN).
+    pub steps_above: u64,
+    /// Largest error after the transient (m); null without steps.
+    pub max_error_m: Option<f64>,
+    /// First time the error exceeded the bound (s).
+    pub first_above_s: Option<f64>,
+}
+
+impl TrackingStats {
+    /// Fraction of the steps after the transient above the bound (0 without steps).
+    pub fn fraction_above(&self) -> f64 {
+        self.steps_above as f64 / self.steps.max(1) as f64
+    }
 }
 
 /// A link found inside a surface over a run.
@@ -127,35 +176,35 @@ pub struct LinkInSurface {
 }
 
 impl Health {
-    /// The verdict of a run with these statistics.
-    pub fn assess(h: &HealthInputs) -> Self {
+    /// The verdict of a run with these statistics against the thresholds `limits`.
+    pub fn assess(h: &HealthInputs, limits: &HealthParams) -> Self {
         let mut problems = Vec::new();
         if let Some(f) = h.contact_loss_fraction
-            && f > MAX_CONTACT_LOSS_FRACTION
+            && f > limits.contact_loss_max_fraction
         {
             problems.push(Problem {
                 kind: ProblemKind::ContactLost,
                 message: format!(
                     "contact lost on {:.2} % of the steps after first contact (limit {} %)",
                     f * 100.0,
-                    MAX_CONTACT_LOSS_FRACTION * 100.0
+                    limits.contact_loss_max_fraction * 100.0
                 ),
                 t_s: h.first_contact_loss_s,
             });
         }
-        if h.torque_saturation_fraction > MAX_TORQUE_SATURATION_FRACTION {
+        if h.torque_saturation_fraction > limits.torque_saturation_max_fraction {
             problems.push(Problem {
                 kind: ProblemKind::TorqueSaturated,
                 message: format!(
                     "torque clipped to the effort limits on {:.2} % of the steps (limit {} %)",
                     h.torque_saturation_fraction * 100.0,
-                    MAX_TORQUE_SATURATION_FRACTION * 100.0
+                    limits.torque_saturation_max_fraction * 100.0
                 ),
                 t_s: h.first_saturation_s,
             });
         }
         let ik = h.ik_failures as f64 / h.updates.max(1) as f64;
-        if ik > MAX_IK_FAILURE_FRACTION {
+        if ik > limits.ik_failure_max_fraction {
             problems.push(Problem {
                 kind: ProblemKind::IkFailing,
                 message: format!(
@@ -163,23 +212,47 @@ impl Health {
                     h.ik_failures,
                     h.updates,
                     ik * 100.0,
-                    MAX_IK_FAILURE_FRACTION * 100.0
+                    limits.ik_failure_max_fraction * 100.0
                 ),
                 t_s: None,
             });
         }
-        for (name, pct, t) in &h.force_errors {
-            if let Some(p) = pct
-                && (p.is_nan() || *p > MAX_FORCE_ERROR_PCT)
-            {
+        for f in &h.force_errors {
+            if f.time_above_s >= limits.force_error_time_s && f.first_above_s.is_some() {
+                let max = f
+                    .max_pct
+                    .map_or(String::new(), |p| format!(", {p:.1} % at most"));
                 problems.push(Problem {
                     kind: ProblemKind::ForceError,
                     message: format!(
-                        "{name} error after the transient reaches {p:.3} % of the reference (limit {MAX_FORCE_ERROR_PCT} %)"
+                        "{} error after the transient above {} % of the reference for {:.1} ms in total{max} (limit {} ms)",
+                        f.name,
+                        limits.force_error_fraction * 100.0,
+                        f.time_above_s * 1e3,
+                        limits.force_error_time_s * 1e3
                     ),
-                    t_s: *t,
+                    t_s: f.first_above_s,
                 });
             }
+        }
+        let tr = &h.tracking;
+        if tr.fraction_above() > limits.tracking_error_max_fraction {
+            let max = tr
+                .max_error_m
+                .map_or(String::new(), |m| format!(", {:.1} mm at most", m * 1e3));
+            problems.push(Problem {
+                kind: ProblemKind::TrackingError,
+                message: format!(
+                    "position error on the position-controlled axes above {:.1} mm ({} % of the {:.3} m path, at least {} mm) on {:.2} % of the steps after the transient{max} (limit {} %)",
+                    tr.bound_m * 1e3,
+                    limits.tracking_error_path_fraction * 100.0,
+                    tr.path_length_m,
+                    limits.tracking_error_floor_m * 1e3,
+                    tr.fraction_above() * 100.0,
+                    limits.tracking_error_max_fraction * 100.0
+                ),
+                t_s: tr.first_above_s,
+            });
         }
         for l in &h.links_in_surfaces {
             problems.push(Problem {
@@ -206,6 +279,29 @@ impl Health {
             ok: problems.is_empty(),
             problems,
         }
+    }
+
+    /// Marks the verdict of a run that stopped at the run-time error
+    /// `message` at `t_s` (s): not ok, with a [`ProblemKind::RunFailed`]
+    /// problem first.
+    pub fn fail(&mut self, message: String, t_s: Option<f64>) {
+        self.problems.insert(
+            0,
+            Problem {
+                kind: ProblemKind::RunFailed,
+                message,
+                t_s,
+            },
+        );
+        self.ok = false;
+    }
+
+    /// The verdict of a run that failed before it could start (its
+    /// simulation could not be built): only the failure.
+    pub fn failed(message: String) -> Self {
+        let mut h = Health::default();
+        h.fail(message, None);
+        h
     }
 
     /// One line per problem, `warning: NAME: KIND at t = T s: MESSAGE`.

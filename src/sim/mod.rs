@@ -353,7 +353,7 @@ pub fn run_attempt(
         Some(sink) => trace.with_sink(sink),
         None => trace,
     };
-    let mut metrics = MetricsRecorder::new(steps, &scenario.file.metrics);
+    let mut metrics = MetricsRecorder::for_scenario(steps, scenario);
     let progress_every = (steps / 50).max(1);
 
     let started = Instant::now();
@@ -388,11 +388,14 @@ pub fn run_attempt(
     let wall_time_s = started.elapsed().as_secs_f64();
     drop(recorders);
 
-    let summary = metrics.finish(&sim, scenario, wall_time_s);
+    let mut summary = metrics.finish(&sim, scenario, wall_time_s);
     let (trace, error) = match trace.finish() {
         Ok(trace) => (trace, error),
         Err(e) => (Trace::default(), Some(RunStop::Trace(e))),
     };
+    if let Some(e) = &error {
+        summary.health.fail(e.to_string(), Some(sim.world().time()));
+    }
     Ok(RunAttempt {
         output: RunOutput { trace, summary },
         error,

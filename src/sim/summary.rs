@@ -4,11 +4,13 @@
 
 use serde::Serialize;
 
-use super::health::{Health, HealthInputs, LinkInSurface};
+use super::health::{ForceErrorStats, Health, HealthInputs, LinkInSurface, TrackingStats};
 use super::{Recorder, Simulation, StepView};
 use crate::control::ControllerStats;
 use crate::control::impedance::ImpedanceStats;
+use crate::health_limits::HealthParams;
 use crate::kinematics::{manipulability, tool_jacobian_from};
+use crate::math::Vec3;
 use crate::metrics::{Channel, ChannelMetrics, ChannelRecorder, MetricsParams};
 use crate::scenario::Scenario;
 
@@ -41,6 +43,8 @@ pub struct RunSummary {
     pub controller: ControllerStats,
     /// Error metrics per channel, in the order of [`Channel::ALL`].
     pub metrics: ChannelTable,
+    /// The position tracking after the transient, against the health's bound.
+    pub tracking: TrackingStats,
     /// The health verdict read off the numbers above ([`Health::assess`]).
     pub health: Health,
 }
@@ -82,12 +86,39 @@ pub struct MetricsRecorder {
     first_non_finite: Option<f64>,
     /// Links found inside surfaces: (shape index, surface index, record).
     links: Vec<(usize, usize, LinkInSurface)>,
+    /// The position-controlled tool axes (x, y, z).
+    position_axes: [bool; 3],
+    tracking: TrackingStats,
 }
 
 impl MetricsRecorder {
-    /// A recorder for a run of `steps` physics steps with the scenario's
-    /// metric windows `metrics`.
+    /// A recorder for a run of `steps` physics steps with the metric windows
+    /// `metrics`, the default health thresholds and no path to track (a
+    /// tracking bound of the floor, every axis position-controlled).
     pub fn new(steps: u64, metrics: &MetricsParams) -> Self {
+        Self::with_limits(steps, metrics, &HealthParams::default(), 0.0, [true; 3])
+    }
+
+    /// The recorder of a run of `scenario` of `steps` physics steps: its
+    /// metric windows, its health thresholds, its path and its axes.
+    pub fn for_scenario(steps: u64, scenario: &Scenario) -> Self {
+        let file = &scenario.file;
+        Self::with_limits(
+            steps,
+            &file.metrics,
+            &file.health,
+            file.task.path_length_m(),
+            scenario.axes.force.map(|f| !f),
+        )
+    }
+
+    fn with_limits(
+        steps: u64,
+        metrics: &MetricsParams,
+        health: &HealthParams,
+        path_length_m: f64,
+        position_axes: [bool; 3],
+    ) -> Self {
         // One sample per step plus the initial state.
         let max_samples = usize::try_from(steps.saturating_add(1)).unwrap_or(usize::MAX);
         Self {
@@ -97,7 +128,7 @@ impl MetricsRecorder {
                     ChannelRecorder::new(
                         max_samples,
                         metrics.late_window_s,
-                        super::health::MAX_FORCE_ERROR_PCT,
+                        health.force_error_fraction * 100.0,
                     )
                 })
                 .collect(),
@@ -110,6 +141,32 @@ impl MetricsRecorder {
             first_saturation: None,
             first_non_finite: None,
             links: Vec::new(),
+            position_axes,
+            tracking: TrackingStats {
+                bound_m: health.tracking_bound_m(path_length_m),
+                path_length_m,
+                ..TrackingStats::default()
+            },
+        }
+    }
+
+    /// Counts one after-transient step's tracking: `e_w` is the position
+    /// error (m, world) and `r` the compliance frame, the measured tool axes
+    /// in world, where the controller selects its position axes.
+    fn track(&mut self, t: f64, e_w: Vec3, r: &crate::math::Mat3) {
+        let e_tool = r.transpose() * e_w;
+        let e = (0..3)
+            .filter(|&i| self.position_axes[i])
+            .map(|i| e_tool[i] * e_tool[i])
+            .sum::<f64>()
+            .sqrt();
+        let tr = &mut self.tracking;
+        tr.steps += 1;
+        // `f64::max` skips NaN; a NaN error counts as above the bound.
+        tr.max_error_m = Some(tr.max_error_m.map_or(e, |m| m.max(e)));
+        if e.is_nan() || e > tr.bound_m {
+            tr.steps_above += 1;
+            tr.first_above_s.get_or_insert(t);
         }
     }
 
@@ -154,26 +211,32 @@ impl MetricsRecorder {
             .iter()
             .enumerate()
             .filter(|(i, (c, m))| (6..9).contains(i) && m.controlled && c.is_wrench())
-            .map(|(i, (c, m))| {
-                let t = self.channels[i].first_time_above_alarm();
-                (c.name().to_string(), m.max_abs_error_after_transient_pct, t)
+            .map(|(i, (c, m))| ForceErrorStats {
+                name: c.name().to_string(),
+                max_pct: m.max_abs_error_after_transient_pct,
+                time_above_s: self.channels[i].samples_above_alarm() as f64 * dt,
+                first_above_s: self.channels[i].first_time_above_alarm(),
             })
             .collect();
         let contact_loss_fraction = self
             .first_contact
             .map(|_| self.lost_steps as f64 / self.after_contact_steps.max(1) as f64);
         let torque_saturation_fraction = sim.world().clipped_steps() as f64 / steps.max(1) as f64;
-        let health = Health::assess(&HealthInputs {
-            contact_loss_fraction,
-            first_contact_loss_s: self.first_loss,
-            torque_saturation_fraction,
-            first_saturation_s: self.first_saturation,
-            updates: diagnostics.stats.updates,
-            ik_failures: diagnostics.stats.ik_failures,
-            force_errors,
-            first_non_finite_s: self.first_non_finite,
-            links_in_surfaces: self.links.iter().map(|(_, _, l)| l.clone()).collect(),
-        });
+        let health = Health::assess(
+            &HealthInputs {
+                contact_loss_fraction,
+                first_contact_loss_s: self.first_loss,
+                torque_saturation_fraction,
+                first_saturation_s: self.first_saturation,
+                updates: diagnostics.stats.updates,
+                ik_failures: diagnostics.stats.ik_failures,
+                force_errors,
+                tracking: self.tracking.clone(),
+                first_non_finite_s: self.first_non_finite,
+                links_in_surfaces: self.links.iter().map(|(_, _, l)| l.clone()).collect(),
+            },
+            &file.health,
+        );
         RunSummary {
             steps,
             dt,
@@ -187,6 +250,7 @@ impl MetricsRecorder {
             impedance: diagnostics.impedance,
             controller: diagnostics.stats,
             metrics,
+            tracking: self.tracking.clone(),
             health,
         }
     }
@@ -202,6 +266,11 @@ impl Recorder for MetricsRecorder {
             self.channels
                 .iter_mut()
                 .for_each(ChannelRecorder::restart_after);
+            self.tracking = TrackingStats {
+                bound_m: self.tracking.bound_m,
+                path_length_m: self.tracking.path_length_m,
+                ..TrackingStats::default()
+            };
         }
         if self.first_contact.is_some() {
             self.after_contact_steps += 1;
@@ -247,6 +316,10 @@ impl Recorder for MetricsRecorder {
         let after_transient = view.t >= self.transient_end();
         for (i, rec) in self.channels.iter_mut().enumerate() {
             rec.push(view.t, o.error[i], o.reference[i], after_transient);
+        }
+        if after_transient {
+            let e_w = Vec3::new(o.error[0], o.error[1], o.error[2]);
+            self.track(view.t, e_w, &view.world.poses().tool.rotation);
         }
     }
 }

@@ -201,7 +201,9 @@ fn execute(plan: &Plan, run: &PlannedRun, folder: &Path, figures: bool) -> std::
         Ok(_) => Ok(()),
         Err(RunDirError::Build(e)) => report::write_atomically(folder, |tmp| {
             scenario.write_run_folder_files(tmp)?;
-            let summary = serde_json::json!({"status": "failed", "error": e.to_string()});
+            let health = crate::sim::health::Health::failed(e.to_string());
+            let summary =
+                serde_json::json!({"status": "failed", "error": e.to_string(), "health": health});
             fs::write(tmp.join("summary.json"), format!("{summary:#}\n"))
         }),
         Err(RunDirError::Interrupted(stop)) => Err(std::io::Error::other(stop.to_string())),
