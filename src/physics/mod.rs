@@ -102,7 +102,8 @@ pub const MAX_SOLVER_ITERATIONS: usize = 64;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ContactParams {
-    /// Penetration (m) of any pad point beyond which the run stops.
+    /// Penetration (m) of any pad point beyond which the run stops (> 0:
+    /// the penalty contact pushes back only from some depth on).
     pub max_penetration_m: f64,
     /// The F/T sensor model (ideal by default).
     pub sensor: SensorParams,
@@ -111,7 +112,7 @@ pub struct ContactParams {
 impl ContactParams {
     /// Checks the penetration bound and the sensor model (names the key and value).
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_nonneg("contact.max_penetration_m", self.max_penetration_m)?;
+        check_positive("contact.max_penetration_m", self.max_penetration_m)?;
         sensor::ForceTorqueSensor::new(&self.sensor).map(|_| ())
     }
 }

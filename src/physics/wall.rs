@@ -9,7 +9,7 @@ use super::material::{ContactMaterial, FrictionParams};
 use super::surface::{CollisionView, QueryHint, SignedDistance, Surface, SurfaceContact};
 use super::{to_glam, to_glam_pose};
 use crate::math::{Mat3, Pose, Vec3, exp_so3, rotation_from_z};
-use crate::params::{ParamError, check_finite, check_nonneg, check_vector};
+use crate::params::{ParamError, check_finite, check_nonneg, check_positive, check_vector};
 
 /// Sinusoidal motion of a wall along its outward normal n:
 /// `d(t) = A (sin(2 pi f t + phi) - sin(phi))` (m, positive toward the pad),
@@ -153,7 +153,7 @@ impl Wall {
         check_finite("wall.motion.amplitude_m", m.amplitude_m)?;
         check_nonneg("wall.motion.frequency_hz", m.frequency_hz)?;
         check_finite("wall.motion.phase_rad", m.phase_rad)?;
-        check_nonneg("wall.stiffness_n_per_m", params.stiffness_n_per_m)?;
+        check_positive("wall.stiffness_n_per_m", params.stiffness_n_per_m)?;
         check_nonneg("wall.damping_n_s_per_m", params.damping_n_s_per_m)?;
         params
             .friction

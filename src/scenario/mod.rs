@@ -625,12 +625,22 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
         .iter()
         .map(|c| -(task_rotation * c).dot(&n_tilted))
         .fold(0.0_f64, f64::max);
+    let stiffness = check_positive("wall.stiffness_n_per_m", w.stiffness_n_per_m)?;
     let press = match t.start {
         StartMode::Touching => 0.0,
-        StartMode::Pressed => {
-            press_depth(&task_rotation, &n_tilted, w.stiffness_n_per_m, t.force_n[1])
-        }
+        StartMode::Pressed => press_depth(&task_rotation, &n_tilted, stiffness, t.force_n[1]),
     };
+    let limit = file.contact.max_penetration_m;
+    if press > limit {
+        return Err(ParamError::new(
+            "contact.max_penetration_m",
+            format!("{limit:?}"),
+            format!(
+                "at least the pressed start's depth {press:.3e} m (task.force_n[1] = {} N on wall.stiffness_n_per_m = {} N/m, wall.tilt_deg = {}): the start cannot hold; press less, stiffen the wall or start touching",
+                t.force_n[1], w.stiffness_n_per_m, w.tilt_deg
+            ),
+        ));
+    }
     let shift = -n_tilted * (depth - press);
     let surface_point = start - normal * w.offset_m + shift;
     let wall = WallParams {
@@ -645,7 +655,22 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
         damping_n_s_per_m: w.damping_n_s_per_m,
         friction: w.friction,
     };
-    Wall::new(&wall)?;
+    Wall::new(&wall).map_err(|e| match e.key.as_str() {
+        // Derived from what the user wrote: name that instead.
+        "wall.point_m" | "wall.tilt_pivot_m" => {
+            let (key, value) = if w.offset_m == 0.0 {
+                ("task.start_m", format!("{:?}", t.start_m))
+            } else {
+                ("wall.offset_m", format!("{:e}", w.offset_m))
+            };
+            ParamError::new(
+                key,
+                value,
+                format!("such that the wall's surface point, task.start_m - wall.normal * wall.offset_m, is finite (here {})", e.value),
+            )
+        }
+        _ => e,
+    })?;
     let wall = file.wall.is_some().then_some(wall);
 
     Ok(Geometry {
@@ -827,29 +852,39 @@ fn check_reachable(
     let t = &file.task;
     let method = file.controller.ik_method;
     let options = IkOptions::default();
-    let unreachable = |key: &str, time: f64, p: &Vec3, e: &dyn std::fmt::Display| {
-        ParamError::new(
-            key,
-            format!("{:?}", [p.x, p.y, p.z]),
-            format!("reachable: the tool pose at t = {time} s is unreachable: {e}"),
-        )
-    };
+    // The key the user wrote with its value as written; the pose that
+    // fails (a point on the way) goes in the message.
+    let unreachable =
+        |(key, value): &(&str, String), time: f64, p: &Vec3, e: &dyn std::fmt::Display| {
+            ParamError::new(
+                *key,
+                value,
+                format!(
+                    "reachable: the tool pose at t = {time} s, at {:?} m, is unreachable: {e}",
+                    [p.x, p.y, p.z]
+                ),
+            )
+        };
     let (start_key, path_key) = if t.surface.is_some() {
-        ("task.path_m", "task.path_m")
+        let path = ("task.path_m", format!("{:?}", t.path_m));
+        (path.clone(), path)
     } else {
-        ("task.start_m", "task.end_m")
+        (
+            ("task.start_m", format!("{:?}", t.start_m)),
+            ("task.end_m", format!("{:?}", t.end_m)),
+        )
     };
     let seed = JointVec::<6>::from(t.start_seed_rad);
     let start_pose = reference.at(0.0).pose;
     let q0 = ik::solve(arm, &start_pose, &seed, method, &options)
-        .map_err(|e| unreachable(start_key, 0.0, &start_pose.translation, &e))?
+        .map_err(|e| unreachable(&start_key, 0.0, &start_pose.translation, &e))?
         .q;
     let mut q = q0;
     for k in 1..PATH_CHECK_SAMPLES {
         let time = t.duration_s * k as f64 / (PATH_CHECK_SAMPLES - 1) as f64;
         let pose = reference.at(time).pose;
         q = ik::solve(arm, &pose, &q, method, &options)
-            .map_err(|e| unreachable(path_key, time, &pose.translation, &e))?
+            .map_err(|e| unreachable(&path_key, time, &pose.translation, &e))?
             .q;
     }
     // The wall's surface must be within reach of the pad from the start.

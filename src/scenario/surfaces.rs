@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 use super::file::{ScenarioFile, SurfaceFile, SurfaceShapeKind};
 use crate::math::{Pose, rpy_deg_to_rot};
-use crate::params::{ParamError, check_nonneg, check_vector};
+use crate::params::{ParamError, check_nonneg, check_positive, check_vector};
 use crate::physics::{
     ContactMaterial, MeshData, MeshSurface, Placement, PrimitiveShape, PrimitiveSurface, Side,
     Surface, Wall, WallParams,
@@ -152,7 +152,7 @@ fn build_one(
     let rpy = check_vector(&key(i, "rpy_deg"), s.rpy_deg, false)?;
     let rotation = rpy_deg_to_rot(&rpy);
     let material = ContactMaterial {
-        stiffness_n_per_m: check_nonneg(&key(i, "stiffness_n_per_m"), s.stiffness_n_per_m)?,
+        stiffness_n_per_m: check_positive(&key(i, "stiffness_n_per_m"), s.stiffness_n_per_m)?,
         damping_n_s_per_m: check_nonneg(&key(i, "damping_n_s_per_m"), s.damping_n_s_per_m)?,
         friction: s.friction,
     };
