@@ -6,6 +6,7 @@ use std::path::Path;
 use std::process::Command;
 
 use dynimp::builtins;
+use dynimp::health_limits::HealthParams;
 use dynimp::scenario::{Scenario, ScenarioFile};
 use dynimp::sim::health::{Health, HealthInputs, ProblemKind};
 use dynimp::sim::{self, RunOptions};
@@ -88,10 +89,13 @@ fn no_force_gains_give_a_force_error() {
 
 #[test]
 fn a_non_finite_command_is_a_problem_and_kinds_serialise_snake_case() {
-    let h = Health::assess(&HealthInputs {
-        first_non_finite_s: Some(0.25),
-        ..HealthInputs::default()
-    });
+    let h = Health::assess(
+        &HealthInputs {
+            first_non_finite_s: Some(0.25),
+            ..HealthInputs::default()
+        },
+        &HealthParams::default(),
+    );
     assert!(!h.ok);
     assert_eq!(h.problems[0].kind, ProblemKind::NonFinite);
     assert_eq!(h.problems[0].t_s, Some(0.25));
@@ -102,15 +106,17 @@ fn a_non_finite_command_is_a_problem_and_kinds_serialise_snake_case() {
     assert_eq!(
         names,
         [
+            "\"run_failed\"",
             "\"contact_lost\"",
             "\"torque_saturated\"",
             "\"ik_failing\"",
             "\"force_error\"",
+            "\"tracking_error\"",
             "\"link_in_surface\"",
             "\"non_finite\""
         ]
     );
-    assert!(Health::assess(&HealthInputs::default()).ok);
+    assert!(Health::assess(&HealthInputs::default(), &HealthParams::default()).ok);
 }
 
 fn run_cli(scenario: &Path, out: &Path, strict: bool) -> std::process::Output {
