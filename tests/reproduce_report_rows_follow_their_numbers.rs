@@ -291,6 +291,11 @@ fn a_failing_run_is_reported_and_the_others_carry_on() {
         .find(|r| r.case == "stiffer_wall_5pct" && r.config == Config::Paper && r.mode == "dynamic")
         .unwrap();
     assert_eq!(line.status, "failed");
+    // A failed run is never healthy: its verdict starts with the failure.
+    assert!(
+        line.health.as_deref().unwrap().starts_with("run_failed"),
+        "{line:?}"
+    );
     check_verdicts(&result.report);
 
     // Written out, the failed run's folder holds its summary up to the

@@ -224,7 +224,7 @@ impl ScenarioFile {
         let file =
             ScenarioFile::deserialize(given.clone()).map_err(|e| e.message().replace('\n', " "))?;
         let parsed = Value::try_from(&file).map_err(|e| e.to_string())?;
-        super::check_lengths("", &given, &parsed)
+        super::parse::check_lengths("", &given, &parsed)
             .map_err(|(key, shown, message)| format!("{key} = {shown}: {message}"))?;
         Ok(file)
     }

@@ -340,3 +340,73 @@ impl Health {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn force(time_above_s: f64) -> HealthInputs {
+        HealthInputs {
+            force_errors: vec![ForceErrorStats {
+                name: "Fy".into(),
+                max_pct: Some(40.0),
+                time_above_s,
+                first_above_s: Some(0.1),
+            }],
+            ..HealthInputs::default()
+        }
+    }
+
+    fn tracking(steps_above: u64) -> HealthInputs {
+        HealthInputs {
+            tracking: TrackingStats {
+                bound_m: 0.024,
+                path_length_m: 0.24,
+                steps: 1000,
+                steps_above,
+                max_error_m: Some(0.03),
+                first_above_s: Some(0.2),
+            },
+            ..HealthInputs::default()
+        }
+    }
+
+    fn kinds(h: &HealthInputs) -> Vec<ProblemKind> {
+        Health::assess(h, &HealthParams::default())
+            .problems
+            .iter()
+            .map(|p| p.kind)
+            .collect()
+    }
+
+    #[test]
+    fn the_force_rule_is_the_time_above_the_fraction() {
+        assert!(kinds(&force(0.049)).is_empty());
+        assert_eq!(kinds(&force(0.05)), [ProblemKind::ForceError]);
+        let limits = HealthParams {
+            force_error_time_s: 0.2,
+            ..HealthParams::default()
+        };
+        assert!(Health::assess(&force(0.1), &limits).ok);
+    }
+
+    #[test]
+    fn the_tracking_rule_is_the_fraction_of_steps_above_the_bound() {
+        // 10 of 1000 steps is the 1 % allowed; 11 is more.
+        assert!(kinds(&tracking(10)).is_empty());
+        assert_eq!(kinds(&tracking(11)), [ProblemKind::TrackingError]);
+        assert!(kinds(&HealthInputs::default()).is_empty());
+    }
+
+    #[test]
+    fn a_failed_run_is_never_ok() {
+        let mut h = Health::assess(&HealthInputs::default(), &HealthParams::default());
+        assert!(h.ok);
+        h.fail("diverged".into(), Some(0.3));
+        assert!(!h.ok);
+        assert_eq!(h.problems[0].kind, ProblemKind::RunFailed);
+        assert_eq!(h.verdict(), "run_failed");
+        let f = Health::failed("no twin".into());
+        assert!(!f.ok && f.problems[0].message == "no twin");
+    }
+}

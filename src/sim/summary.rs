@@ -10,7 +10,7 @@ use crate::control::ControllerStats;
 use crate::control::impedance::ImpedanceStats;
 use crate::health_limits::HealthParams;
 use crate::kinematics::{manipulability, tool_jacobian_from};
-use crate::math::Vec3;
+use crate::math::{Mat3, Vec3};
 use crate::metrics::{Channel, ChannelMetrics, ChannelRecorder, MetricsParams};
 use crate::scenario::Scenario;
 
@@ -153,7 +153,7 @@ impl MetricsRecorder {
     /// Counts one after-transient step's tracking: `e_w` is the position
     /// error (m, world) and `r` the compliance frame, the measured tool axes
     /// in world, where the controller selects its position axes.
-    fn track(&mut self, t: f64, e_w: Vec3, r: &crate::math::Mat3) {
+    fn track(&mut self, t: f64, e_w: Vec3, r: &Mat3) {
         let e_tool = r.transpose() * e_w;
         let e = (0..3)
             .filter(|&i| self.position_axes[i])

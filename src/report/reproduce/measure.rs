@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::impedance::ImpedanceMode;
 use crate::metrics::{Channel, ChannelMetrics};
+use crate::sim::health::ProblemKind;
 use crate::sim::{RunOutput, RunSummary};
 use crate::task::Reference;
 
@@ -151,7 +152,8 @@ pub struct RunLine {
     pub dt: f64,
     /// `ok` or `failed`.
     pub status: RunStatus,
-    /// The health verdict: `ok` or the problem kinds (null for a failed run).
+    /// The health verdict: `ok` or the problem kinds (`run_failed` first
+    /// for a failed run).
     #[serde(default)]
     pub health: Option<String>,
     /// The failure's message.
@@ -558,7 +560,11 @@ pub(super) fn run_line(r: &RunRecord) -> RunLine {
             RunStatus::Failed
         },
         error: r.result.as_ref().err().cloned(),
-        health: s.map(|s| s.health.verdict()),
+        // A failed run's verdict is its partial summary's (`run_failed` first).
+        health: Some(s.or(r.partial.as_ref().map(|o| &o.summary)).map_or_else(
+            || ProblemKind::RunFailed.name().into(),
+            |s| s.health.verdict(),
+        )),
         sim_time_s: s.map(|s| s.sim_time_s),
         wall_time_s: s.map(|s| s.wall_time_s),
         fy_max_after_transient_pct: g("Fy", Statistic::MaxAfterTransientPct),
