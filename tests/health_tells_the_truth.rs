@@ -358,6 +358,9 @@ fn bad_health_thresholds_are_refused_by_name() {
     ] {
         let (o, _) = run(dir.path(), "wipe_dynamic", &[set], false);
         assert_refused(&o, &[key]);
+        // A known key is refused for its value, not as unknown.
+        let known = !key.ends_with("bogus");
+        assert_eq!(stderr(&o).contains("unknown key"), !known, "{}", stderr(&o));
     }
     std::fs::write(
         dir.path().join("h.toml"),
