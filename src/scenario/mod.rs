@@ -23,6 +23,7 @@
 
 pub mod file;
 pub mod overrides;
+mod parse;
 pub mod surfaces;
 
 use std::path::{Path, PathBuf};
@@ -152,7 +153,7 @@ impl Scenario {
     /// Parses and validates scenario TOML `text` as if read from `path`
     /// (relative paths resolve against it), named `name`.
     pub fn from_text(text: &str, name: String, path: &Path) -> Result<Scenario, ScenarioError> {
-        let file = parse(text).map_err(|(key, value, message)| ScenarioError {
+        let file = parse::parse(text).map_err(|(key, value, message)| ScenarioError {
             file: path.display().to_string(),
             key,
             value,
@@ -334,116 +335,6 @@ fn read_urdf(urdf: Option<&str>) -> Result<String, ParamError> {
     }
 }
 
-/// Parses scenario TOML; an error is (`KEY (line N)` or `(file)`, the
-/// offending text, the message). Arrays must have exactly the length the
-/// file's field has: serde reads the first N elements of a longer array and
-/// drops the rest, so that is checked against the parsed file.
-pub(crate) fn parse(text: &str) -> Result<ScenarioFile, (String, String, String)> {
-    let file: ScenarioFile = toml::from_str(text).map_err(|e: toml::de::Error| {
-        let start = e.span().map(|s| s.start.min(text.len()));
-        let line = start.map(|s| text[..s].matches('\n').count() + 1);
-        let key = match line {
-            Some(l) => match key_on_line(text, l) {
-                Some(k) => format!("{k} (line {l})"),
-                None => {
-                    // An error inside the tagged `[impedance]` names no key.
-                    if let Some(named) = file::impedance_key_error(text) {
-                        return named;
-                    }
-                    format!("(line {l})")
-                }
-            },
-            None => "(file)".to_string(),
-        };
-        // The offending text from the error's start to the end of its line
-        // (a span may cover one character only), at most 60 characters.
-        let snippet: String = start
-            .and_then(|s| text[s..].lines().next().map(|l| l.trim().to_string()))
-            .unwrap_or_default()
-            .chars()
-            .take(60)
-            .collect();
-        (key, snippet, e.message().replace('\n', " "))
-    })?;
-    let given: toml::Value = toml::from_str(text).map_err(|e: toml::de::Error| {
-        (
-            "(file)".into(),
-            String::new(),
-            e.message().replace('\n', " "),
-        )
-    })?;
-    let parsed = toml::Value::try_from(&file)
-        .map_err(|e| ("(file)".into(), String::new(), e.to_string()))?;
-    check_lengths("", &given, &parsed)?;
-    Ok(file)
-}
-
-/// The dotted key written on line `line` (1-based) of `text`: the last
-/// `[table]` header above it and the name before its `=`.
-fn key_on_line(text: &str, line: usize) -> Option<String> {
-    let lines: Vec<&str> = text.lines().collect();
-    let here = lines.get(line.checked_sub(1)?)?.trim();
-    let table = lines[..line - 1]
-        .iter()
-        .rev()
-        .map(|l| l.trim())
-        .find(|l| l.starts_with('[') && !l.starts_with("[["))
-        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
-    let name = here.split_once('=')?.0.trim();
-    if name.is_empty() || name.starts_with('#') || name.starts_with('[') {
-        return None;
-    }
-    Some(match table {
-        Some(t) if !t.is_empty() => format!("{t}.{name}"),
-        _ => name.to_string(),
-    })
-}
-
-/// Every array `given` holds has the length of the same key in `parsed`.
-fn check_lengths(
-    key: &str,
-    given: &toml::Value,
-    parsed: &toml::Value,
-) -> Result<(), (String, String, String)> {
-    match (given, parsed) {
-        (toml::Value::Table(g), toml::Value::Table(p)) => {
-            for (k, gv) in g {
-                if let Some(pv) = p.get(k) {
-                    let dotted = if key.is_empty() {
-                        k.clone()
-                    } else {
-                        format!("{key}.{k}")
-                    };
-                    check_lengths(&dotted, gv, pv)?;
-                }
-            }
-            Ok(())
-        }
-        // Arrays of tables (`[[surface]]`): each element as `key[i]`.
-        (toml::Value::Array(g), toml::Value::Array(p))
-            if g.len() == p.len() && g.iter().all(toml::Value::is_table) =>
-        {
-            for (i, (gv, pv)) in g.iter().zip(p).enumerate() {
-                check_lengths(&format!("{key}[{i}]"), gv, pv)?;
-            }
-            Ok(())
-        }
-        (toml::Value::Array(g), toml::Value::Array(p)) if g.len() != p.len() => {
-            let shown: String = given.to_string().chars().take(60).collect();
-            Err((
-                key.to_string(),
-                shown,
-                format!(
-                    "invalid length {}, expected an array of length {}",
-                    g.len(),
-                    p.len()
-                ),
-            ))
-        }
-        _ => Ok(()),
-    }
-}
-
 /// The dynamic impedance's K, C and M at the floor `s = s_floor` (where
 /// they are smallest) must be finite and > 0: `K = design_gain s_floor`,
 /// `M = K / omega_n^2`, `C = 2 zeta K / omega_n`.
@@ -503,6 +394,9 @@ pub const MAX_DT_S: f64 = 1e-2;
 /// Most physics steps a run may ask for (`task.duration_s / physics.dt`):
 /// 1e8 steps are about 3 h of simulation at ~10 kHz; the ratio must be finite.
 pub const MAX_STEPS: f64 = 1e8;
+/// Fewest control periods a run may last: a run of fewer updates has no
+/// controlled motion to judge (one or none at all).
+pub const MIN_CONTROL_PERIODS: f64 = 10.0;
 /// Largest wall tilt (deg): beyond a right angle the wall faces away.
 pub const MAX_TILT_DEG: f64 = 90.0;
 
@@ -551,6 +445,16 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
             "a whole multiple of physics.dt",
         ));
     }
+    let shortest = MIN_CONTROL_PERIODS * file.controller.control_dt_s;
+    if t.duration_s < shortest {
+        return Err(ParamError::new(
+            "task.duration_s",
+            format!("{:e}", t.duration_s),
+            format!(
+                "at least {MIN_CONTROL_PERIODS} control periods ({MIN_CONTROL_PERIODS} x controller.control_dt_s = {shortest} s)"
+            ),
+        ));
+    }
     check_nonneg("metrics.transient_s", file.metrics.transient_s)?;
     for (i, &w) in file.metrics.late_window_s.iter().enumerate() {
         check_nonneg(&format!("metrics.late_window_s[{i}]"), w)?;
@@ -567,6 +471,7 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     check_impedance_range(&file.impedance)?;
     file.physics.validate()?;
     file.contact.validate()?;
+    file.health.validate()?;
 
     // The wall through the path's start, tilted about an axis through it
     // (without `[wall]`, its default fixes the flush posture only).
@@ -622,12 +527,22 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
         .iter()
         .map(|c| -(task_rotation * c).dot(&n_tilted))
         .fold(0.0_f64, f64::max);
+    let stiffness = check_positive("wall.stiffness_n_per_m", w.stiffness_n_per_m)?;
     let press = match t.start {
         StartMode::Touching => 0.0,
-        StartMode::Pressed => {
-            press_depth(&task_rotation, &n_tilted, w.stiffness_n_per_m, t.force_n[1])
-        }
+        StartMode::Pressed => press_depth(&task_rotation, &n_tilted, stiffness, t.force_n[1]),
     };
+    let limit = file.contact.max_penetration_m;
+    if press > limit {
+        return Err(ParamError::new(
+            "contact.max_penetration_m",
+            format!("{limit:?}"),
+            format!(
+                "at least the pressed start's depth {press:.3e} m (task.force_n[1] = {} N on wall.stiffness_n_per_m = {} N/m, wall.tilt_deg = {}): the start cannot hold; press less, stiffen the wall or start touching",
+                t.force_n[1], w.stiffness_n_per_m, w.tilt_deg
+            ),
+        ));
+    }
     let shift = -n_tilted * (depth - press);
     let surface_point = start - normal * w.offset_m + shift;
     let wall = WallParams {
@@ -642,7 +557,22 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
         damping_n_s_per_m: w.damping_n_s_per_m,
         friction: w.friction,
     };
-    Wall::new(&wall)?;
+    Wall::new(&wall).map_err(|e| match e.key.as_str() {
+        // Derived from what the user wrote: name that instead.
+        "wall.point_m" | "wall.tilt_pivot_m" => {
+            let (key, value) = if w.offset_m == 0.0 {
+                ("task.start_m", format!("{:?}", t.start_m))
+            } else {
+                ("wall.offset_m", format!("{:e}", w.offset_m))
+            };
+            ParamError::new(
+                key,
+                value,
+                format!("such that the wall's surface point, task.start_m - wall.normal * wall.offset_m, is finite (here {})", e.value),
+            )
+        }
+        _ => e,
+    })?;
     let wall = file.wall.is_some().then_some(wall);
 
     Ok(Geometry {
@@ -824,29 +754,39 @@ fn check_reachable(
     let t = &file.task;
     let method = file.controller.ik_method;
     let options = IkOptions::default();
-    let unreachable = |key: &str, time: f64, p: &Vec3, e: &dyn std::fmt::Display| {
-        ParamError::new(
-            key,
-            format!("{:?}", [p.x, p.y, p.z]),
-            format!("reachable: the tool pose at t = {time} s is unreachable: {e}"),
-        )
-    };
+    // The key the user wrote with its value as written; the pose that
+    // fails (a point on the way) goes in the message.
+    let unreachable =
+        |(key, value): &(&str, String), time: f64, p: &Vec3, e: &dyn std::fmt::Display| {
+            ParamError::new(
+                *key,
+                value,
+                format!(
+                    "reachable: the tool pose at t = {time} s, at {:?} m, is unreachable: {e}",
+                    [p.x, p.y, p.z]
+                ),
+            )
+        };
     let (start_key, path_key) = if t.surface.is_some() {
-        ("task.path_m", "task.path_m")
+        let path = ("task.path_m", format!("{:?}", t.path_m));
+        (path.clone(), path)
     } else {
-        ("task.start_m", "task.end_m")
+        (
+            ("task.start_m", format!("{:?}", t.start_m)),
+            ("task.end_m", format!("{:?}", t.end_m)),
+        )
     };
     let seed = JointVec::<6>::from(t.start_seed_rad);
     let start_pose = reference.at(0.0).pose;
     let q0 = ik::solve(arm, &start_pose, &seed, method, &options)
-        .map_err(|e| unreachable(start_key, 0.0, &start_pose.translation, &e))?
+        .map_err(|e| unreachable(&start_key, 0.0, &start_pose.translation, &e))?
         .q;
     let mut q = q0;
     for k in 1..PATH_CHECK_SAMPLES {
         let time = t.duration_s * k as f64 / (PATH_CHECK_SAMPLES - 1) as f64;
         let pose = reference.at(time).pose;
         q = ik::solve(arm, &pose, &q, method, &options)
-            .map_err(|e| unreachable(path_key, time, &pose.translation, &e))?
+            .map_err(|e| unreachable(&path_key, time, &pose.translation, &e))?
             .q;
     }
     // The wall's surface must be within reach of the pad from the start.

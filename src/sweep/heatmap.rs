@@ -332,7 +332,7 @@ mod tests {
         for path in svg.split("<path d=\"").skip(1) {
             let d = path.split('"').next().unwrap();
             let xs: Vec<f64> = d
-                .split(|c: char| c == 'M' || c == 'L')
+                .split(['M', 'L'])
                 .filter(|p| !p.trim().is_empty())
                 .map(|p| p.split_whitespace().next().unwrap().parse().unwrap())
                 .collect();
