@@ -174,6 +174,18 @@ impl Default for ImpedanceParams {
 }
 
 impl ImpedanceParams {
+    /// The table of `mode` with every constant at its documented default:
+    /// Table 5 for `fixed`, the schedule's defaults for `dynamic` and
+    /// `matched` (what `[impedance] mode = "..."` alone gives).
+    pub fn defaults_of(mode: ImpedanceMode) -> Self {
+        match mode {
+            ImpedanceMode::None => ImpedanceParams::None,
+            ImpedanceMode::Fixed => ImpedanceParams::default(),
+            ImpedanceMode::Dynamic => ImpedanceParams::Dynamic(ScheduleParams::default()),
+            ImpedanceMode::Matched => ImpedanceParams::Matched(ScheduleParams::default()),
+        }
+    }
+
     /// The mode's name as written in scenario files.
     pub fn mode_name(&self) -> &'static str {
         self.mode().as_str()

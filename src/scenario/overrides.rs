@@ -9,10 +9,33 @@
 //! the key's value in the scenario's table before it is deserialised and
 //! validated like the file, so a bad value gets the same error as in a
 //! file, and the resolved scenario records it.
+//!
+//! Overrides apply in the order given. A table with modes (`[impedance]`)
+//! is checked against its current mode's keys: `impedance.mode=fixed`
+//! switches the table to that mode with every key at its default (so
+//! `wipe_dynamic --set impedance.mode=fixed` is `wipe_fixed`), later
+//! `--set`s of its keys apply on top, and a key of another mode is refused
+//! naming the modes it belongs to.
 
 use toml::{Table, Value};
 
 use super::ScenarioFile;
+use crate::control::impedance::{ImpedanceMode, ImpedanceParams};
+
+/// The table with modes, and its mode key.
+const MODE_TABLE: &str = "impedance";
+const MODE_KEY: &str = "impedance.mode";
+
+/// The `[impedance]` table of `mode` with every key at its default.
+fn mode_defaults(mode: ImpedanceMode) -> Table {
+    Table::try_from(ImpedanceParams::defaults_of(mode)).expect("an impedance table serialises")
+}
+
+/// The mode a `mode` value names.
+fn mode_named(value: &Value) -> Option<ImpedanceMode> {
+    let name = value.as_str()?;
+    ImpedanceMode::ALL.into_iter().find(|m| m.as_str() == name)
+}
 
 /// One `KEY=VALUE` override.
 #[derive(Debug, Clone, PartialEq)]
@@ -90,7 +113,14 @@ fn schema() -> Table {
 pub fn apply(table: &mut Table, overrides: &[Override]) -> Result<(), OverrideError> {
     let schema = schema();
     for o in overrides {
-        check_key(&schema, o)?;
+        if o.key.trim() == MODE_KEY {
+            switch_mode(table, o)?;
+            continue;
+        }
+        match o.key.trim().strip_prefix("impedance.") {
+            Some(key) => check_mode_key(table, key, o)?,
+            None => check_key(&schema, o)?,
+        }
         let parts: Vec<&str> = o.key.split('.').map(str::trim).collect();
         let (last, parents) = parts.split_last().expect("a non-empty key");
         let bad = |message: String| OverrideError {
@@ -128,6 +158,61 @@ pub fn apply(table: &mut Table, overrides: &[Override]) -> Result<(), OverrideEr
         at.insert(last.to_string(), o.value.clone());
     }
     Ok(())
+}
+
+/// `impedance.mode=MODE`: the table becomes `MODE`'s, every key at its
+/// default.
+fn switch_mode(table: &mut Table, o: &Override) -> Result<(), OverrideError> {
+    let mode = mode_named(&o.value).ok_or_else(|| OverrideError {
+        key: o.key.clone(),
+        value: o.value.to_string(),
+        message: format!(
+            "the mode must be one of {}",
+            ImpedanceMode::ALL.map(ImpedanceMode::as_str).join(", ")
+        ),
+    })?;
+    table.insert(MODE_TABLE.into(), Value::Table(mode_defaults(mode)));
+    Ok(())
+}
+
+/// Checks that `key` (inside `[impedance]`) is a key of the table's current
+/// mode (`fixed` when the table names none); a key of another mode is
+/// refused naming the modes it belongs to.
+fn check_mode_key(table: &Table, key: &str, o: &Override) -> Result<(), OverrideError> {
+    let current = table
+        .get(MODE_TABLE)
+        .and_then(|t| t.get("mode"))
+        .and_then(mode_named)
+        .unwrap_or(ImpedanceMode::Fixed);
+    let bad = |message: String| OverrideError {
+        key: o.key.clone(),
+        value: o.value.to_string(),
+        message,
+    };
+    let defaults = mode_defaults(current);
+    if defaults.contains_key(key) && !key.contains('.') {
+        return Ok(());
+    }
+    let owners: Vec<&str> = ImpedanceMode::ALL
+        .into_iter()
+        .filter(|&m| mode_defaults(m).contains_key(key))
+        .map(ImpedanceMode::as_str)
+        .collect();
+    let keys = defaults.keys().cloned().collect::<Vec<_>>().join(", ");
+    Err(bad(if owners.is_empty() {
+        format!(
+            "unknown key `{}` ([impedance] mode {} has: {keys})",
+            o.key,
+            current.as_str()
+        )
+    } else {
+        format!(
+            "`{}` belongs to [impedance] mode {}, and this scenario's mode is {} (it has: {keys}); set {MODE_KEY} first: a mode switch resets the table to that mode's defaults",
+            o.key,
+            owners.join(" and "),
+            current.as_str()
+        )
+    }))
 }
 
 /// `NAME[I]` as (NAME, I), I `Err` when not a whole number; `None` for a plain key.
