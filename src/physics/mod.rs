@@ -8,8 +8,10 @@
 //! integrate ([`World::step`]). Physics never calls control.
 //!
 //! Dependencies inside: `material` <- `pad`, `surface` <- `wall`,
-//! `placement` <- `primitive`, `mesh`; `contact`, `links` <- `world`; no cycle.
+//! `placement` <- `primitive`, `mesh`; `contact`, `links` <- `world`;
+//! `bounds` (the workspace's sizes) <- `wall`, `placement`, `primitive`; no cycle.
 
+pub mod bounds;
 pub mod contact;
 pub mod links;
 pub mod material;

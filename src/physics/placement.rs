@@ -3,11 +3,12 @@
 //! primitives ([`super::primitive`]) and triangle meshes ([`super::mesh`]),
 //! which only answer the distance in their own frame.
 
+use super::bounds;
 use super::primitive::Side;
 use super::surface::SignedDistance;
 use super::wall::WallMotion;
 use crate::math::{Pose, Vec3};
-use crate::params::{ParamError, check_finite, check_vector};
+use crate::params::{ParamError, check_vector};
 
 /// A surface's placement: `X_WS` at rest, the side, the motion.
 #[derive(Debug, Clone)]
@@ -23,7 +24,8 @@ pub struct Placement {
 impl Placement {
     /// A surface with frame `X_WS = pose0` at rest, moving by `motion` along
     /// `direction_w` (world; normalised, must not be zero when the motion is
-    /// not static), touched from `side`. Keys in errors are relative to the
+    /// not static), touched from `side`. Its position and motion are
+    /// bounded ([`super::bounds`]). Keys in errors are relative to the
     /// surface's table.
     pub fn new(
         pose0: Pose,
@@ -31,9 +33,8 @@ impl Placement {
         motion: WallMotion,
         direction_w: [f64; 3],
     ) -> Result<Self, ParamError> {
-        check_finite("motion.amplitude_m", motion.amplitude_m)?;
-        check_finite("motion.frequency_hz", motion.frequency_hz)?;
-        check_finite("motion.phase_rad", motion.phase_rad)?;
+        bounds::check_position("position_m", pose0.translation.into())?;
+        motion.check()?;
         let direction_w = if motion.amplitude_m == 0.0 {
             Vec3::zeros()
         } else {

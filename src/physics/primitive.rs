@@ -12,13 +12,14 @@ use rapier3d_f64::parry::query::PointQuery;
 use rapier3d_f64::parry::shape::{Ball, Capsule, Cuboid, Cylinder, Shape};
 use serde::{Deserialize, Serialize};
 
+use super::bounds::check_size;
 use super::material::ContactMaterial;
 use super::placement::Placement;
 use super::surface::{CollisionView, SignedDistance, Surface};
 use super::wall::WallMotion;
 use super::{from_glam, to_glam, to_glam_pose};
 use crate::math::{Mat3, Pose, Vec3, rot_x};
-use crate::params::{ParamError, check_positive};
+use crate::params::ParamError;
 
 /// Distance (m) below which a point counts as on the surface, where the
 /// projection gives no direction and the normal is taken from the gradient
@@ -136,8 +137,9 @@ pub struct PrimitiveSurface {
 impl PrimitiveSurface {
     /// A primitive named `name` with frame `X_WS = pose0` at rest, moving by
     /// `motion` along `direction_w` (world; normalised, must not be zero
-    /// when the motion is not static), touched from `side`. Keys in errors
-    /// are relative to the surface's table.
+    /// when the motion is not static), touched from `side`. Sizes are
+    /// bounded ([`super::bounds::MAX_SIZE_M`]). Keys in errors are relative
+    /// to the surface's table.
     pub fn new(
         name: &str,
         shape: PrimitiveShape,
@@ -149,12 +151,12 @@ impl PrimitiveSurface {
     ) -> Result<Self, ParamError> {
         let (shape, r_s_parry) = match shape {
             PrimitiveShape::Sphere { radius_m } => (
-                ParryShape::Ball(Ball::new(check_positive("radius_m", radius_m)?)),
+                ParryShape::Ball(Ball::new(check_size("radius_m", radius_m)?)),
                 Mat3::identity(),
             ),
             PrimitiveShape::Box { half_extents_m } => {
                 for (i, &h) in half_extents_m.iter().enumerate() {
-                    check_positive(&format!("half_extents_m[{i}]"), h)?;
+                    check_size(&format!("half_extents_m[{i}]"), h)?;
                 }
                 (
                     ParryShape::Cuboid(Cuboid::new(to_glam(&Vec3::from(half_extents_m)))),
@@ -166,8 +168,8 @@ impl PrimitiveSurface {
                 half_height_m,
             } => (
                 ParryShape::Cylinder(Cylinder::new(
-                    check_positive("half_height_m", half_height_m)?,
-                    check_positive("radius_m", radius_m)?,
+                    check_size("half_height_m", half_height_m)?,
+                    check_size("radius_m", radius_m)?,
                 )),
                 // Parry's cylinder runs along its y: a quarter turn about x puts it on S's z.
                 rot_x(std::f64::consts::FRAC_PI_2),
@@ -177,8 +179,8 @@ impl PrimitiveSurface {
                 half_height_m,
             } => (
                 ParryShape::Capsule(Capsule::new_z(
-                    check_positive("half_height_m", half_height_m)?,
-                    check_positive("radius_m", radius_m)?,
+                    check_size("half_height_m", half_height_m)?,
+                    check_size("radius_m", radius_m)?,
                 )),
                 Mat3::identity(),
             ),

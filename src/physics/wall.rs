@@ -5,6 +5,7 @@ use rapier3d_f64::parry::query::PointQuery;
 use rapier3d_f64::parry::shape::HalfSpace;
 use serde::{Deserialize, Serialize};
 
+use super::bounds;
 use super::material::{ContactMaterial, FrictionParams};
 use super::surface::{CollisionView, QueryHint, SignedDistance, Surface, SurfaceContact};
 use super::{to_glam, to_glam_pose};
@@ -50,6 +51,16 @@ impl WallMotion {
         }
         let w = std::f64::consts::TAU * self.frequency_hz;
         self.amplitude_m * w * (w * t + self.phase_rad).cos()
+    }
+
+    /// Checks the motion against the workspace ([`super::bounds`]): the
+    /// amplitude and the frequency bounded, the phase finite. Keys in errors
+    /// are `motion.KEY`, relative to the surface's table.
+    pub fn check(&self) -> Result<(), ParamError> {
+        bounds::check_amplitude("motion.amplitude_m", self.amplitude_m)?;
+        bounds::check_frequency("motion.frequency_hz", self.frequency_hz)?;
+        check_finite("motion.phase_rad", self.phase_rad)?;
+        Ok(())
     }
 }
 
@@ -149,10 +160,7 @@ impl Wall {
             let axis = check_vector("wall.tilt_axis", params.tilt_axis, true)?.normalize();
             exp_so3(&(axis * tilt))
         };
-        let m = &params.motion;
-        check_finite("wall.motion.amplitude_m", m.amplitude_m)?;
-        check_nonneg("wall.motion.frequency_hz", m.frequency_hz)?;
-        check_finite("wall.motion.phase_rad", m.phase_rad)?;
+        params.motion.check().map_err(|e| e.under("wall"))?;
         check_nonneg("wall.stiffness_n_per_m", params.stiffness_n_per_m)?;
         check_nonneg("wall.damping_n_s_per_m", params.damping_n_s_per_m)?;
         params

@@ -34,7 +34,7 @@ use crate::ik::{self, IkOptions};
 use crate::math::{Mat3, Pose, Vec3, exp_so3, rpy_deg_to_rot, rpy_to_rot};
 use crate::model::{Arm, JointVec};
 use crate::params::{ParamError, check_all_finite, check_nonneg, check_positive, check_vector};
-use crate::physics::{Surface, Wall, WallParams, pad_points_tool};
+use crate::physics::{Surface, Wall, WallParams, bounds, pad_points_tool};
 use crate::task::{Projection, Reference, ScenarioReference, StraightPath, SurfacePath};
 
 pub use file::{ScenarioFile, StartMode, SurfaceFile, SurfaceShapeKind, TaskParams, WallFile};
@@ -501,8 +501,8 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     check_positive("task.duration_s", t.duration_s)?;
     check_nonneg("task.force_ramp_s", t.force_ramp_s)?;
     check_nonneg("task.ramp_s", t.ramp_s)?;
-    let start = check_vector("task.start_m", t.start_m, false)?;
-    check_vector("task.end_m", t.end_m, false)?;
+    let start = Vec3::from(bounds::check_position("task.start_m", t.start_m)?);
+    bounds::check_position("task.end_m", t.end_m)?;
     check_vector("task.force_n", t.force_n, false)?;
     for (i, &f) in t.force_n.iter().enumerate() {
         if t.force_axes[i] && f < 0.0 {
@@ -568,6 +568,8 @@ fn validate(file: &ScenarioFile) -> Result<Geometry, ParamError> {
         ));
     }
     check_nonneg("wall.offset_m", w.offset_m)?;
+    bounds::check_offset("wall.offset_m", w.offset_m)?;
+    w.motion.check().map_err(|e| e.under("wall"))?;
     let normal = check_vector("wall.normal", w.normal, true)?.normalize();
     let tilt_axis = check_vector("wall.tilt_axis", w.tilt_axis, false)?;
     if !(w.tilt_deg.is_finite() && w.tilt_deg.abs() <= MAX_TILT_DEG) {
@@ -713,7 +715,7 @@ fn check_task_surface(t: &TaskParams, built: &[BuiltSurface]) -> Result<(), Para
         ));
     }
     for (i, p) in t.path_m.iter().enumerate() {
-        let p = check_vector(&format!("task.path_m[{i}]"), *p, false)?;
+        let p = Vec3::from(bounds::check_position(&format!("task.path_m[{i}]"), *p)?);
         if i > 0 && (p - Vec3::from(t.path_m[i - 1])).norm() < 1e-9 {
             return Err(ParamError::new(
                 format!("task.path_m[{i}]"),

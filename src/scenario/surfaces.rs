@@ -165,7 +165,6 @@ fn build_one(
         None => z_w.into(),
     };
     let motion = s.motion.law();
-    check_nonneg(&key(i, "motion.frequency_hz"), motion.frequency_hz)?;
     let pose0 = Pose::new(rotation, position);
     let placement = Placement::new(pose0, s.side, motion, direction).map_err(under)?;
     let shape = match s.shape {
