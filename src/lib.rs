@@ -13,6 +13,7 @@
 
 pub mod builtins;
 pub mod columns;
+pub mod console;
 pub mod control;
 pub mod crosscheck;
 pub mod dynamics;

@@ -5,7 +5,10 @@
 //! 3 a completed but unhealthy run under `run --strict`, 130 a run stopped
 //! by Ctrl-C (SIGINT) or SIGTERM. A sweep records its runs that stop at a
 //! run-time error or are unhealthy as results (exit 0); it exits 1 only when
-//! it cannot write a run or its table.
+//! it cannot write a run or its table. Text goes out through
+//! [`dynimp::console`]: a closed stdout (a broken pipe, `| head`) ends the
+//! output quietly and leaves the exit code as it was; a stdout that cannot
+//! be written (`> /dev/full`) is exit 1 with a line on stderr.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -16,6 +19,7 @@ use clap::{CommandFactory, Parser, Subcommand, ValueEnum};
 use serde_json::{Value, json};
 
 use dynimp::builtins::{self, ScenarioSource};
+use dynimp::console;
 use dynimp::crosscheck::{self, CrosscheckParams};
 use dynimp::dynamics::{bias, gravity_torque, mass_matrix, rnea};
 use dynimp::ik::{self, IkMethod, IkOptions};
@@ -275,6 +279,11 @@ impl Failure {
         Self { code: 1, error }
     }
 
+    /// A write to stdout that failed (not a closed reader: that is quiet).
+    fn stdout(error: std::io::Error) -> Self {
+        Self::run(anyhow!("writing to stdout: {error}"))
+    }
+
     fn interrupted(error: anyhow::Error) -> Self {
         Self {
             code: EXIT_INTERRUPTED,
@@ -288,6 +297,27 @@ impl Failure {
             error,
         }
     }
+}
+
+/// `println!` through [`console::println`]; a failed write returns its [`Failure`].
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        console::println(&format!($($arg)*)).map_err(Failure::stdout)?
+    };
+}
+
+/// `print!` through [`console::print`]; a failed write returns its [`Failure`].
+macro_rules! out {
+    ($($arg:tt)*) => {
+        console::print(&format!($($arg)*)).map_err(Failure::stdout)?
+    };
+}
+
+/// `eprintln!` through [`console::eprintln`] (never fails).
+macro_rules! errln {
+    ($($arg:tt)*) => {
+        console::eprintln(&format!($($arg)*))
+    };
 }
 
 fn main() -> ExitCode {
@@ -370,7 +400,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
-            eprintln!("error: {:#}", f.error);
+            errln!("error: {:#}", f.error);
             ExitCode::from(f.code)
         }
     }
@@ -480,7 +510,10 @@ fn cmd_dynamics(
             let mut sample = |lo: f64, hi: f64| JointVec::<6>::from_fn(|_, _| rng.range(lo, hi));
             let pi = std::f64::consts::PI;
             let (q, v, a) = (sample(-pi, pi), sample(-2.0, 2.0), sample(-5.0, 5.0));
-            println!("{}", dynamics_json(&arm, &q, &v, &a, gravity));
+            outln!("{}", dynamics_json(&arm, &q, &v, &a, gravity));
+            if console::stdout_closed() {
+                break;
+            }
         }
         return Ok(());
     }
@@ -492,7 +525,7 @@ fn cmd_dynamics(
     let q = parse_joints("q", Some(q))?;
     let v = parse_joints("v", v)?;
     let a = parse_joints("a", a)?;
-    println!(
+    outln!(
         "{}",
         serde_json::to_string_pretty(&dynamics_json(&arm, &q, &v, &a, gravity))
             .expect("JSON of numbers")
@@ -527,7 +560,7 @@ fn cmd_ik(
         "orientation_error": sol.orientation_error_rad,
         "method": sol.method.to_string(),
     });
-    println!(
+    outln!(
         "{}",
         serde_json::to_string_pretty(&out).expect("JSON of numbers")
     );
@@ -634,7 +667,7 @@ fn cmd_run(
     if !quiet {
         let fy = s.metrics.get(Channel::Fy).expect("Fy is a channel");
         let x = s.metrics.get(Channel::X).expect("x is a channel");
-        println!(
+        outln!(
             "{}: {} steps in {:.3} s; Fy max error after transient {:.2e} N ({:.2e} %), x error at end {:.2e} m -> {}",
             scenario.name,
             s.steps,
@@ -646,7 +679,7 @@ fn cmd_run(
         );
     }
     for line in s.health.warning_lines(&scenario.name) {
-        eprintln!("{line}");
+        errln!("{line}");
     }
     let verdict = s.health.verdict_line(&scenario.name);
     if strict && !s.health.ok {
@@ -654,10 +687,10 @@ fn cmd_run(
     }
     if s.health.ok {
         if !quiet {
-            println!("{verdict}");
+            outln!("{verdict}");
         }
     } else {
-        eprintln!("{verdict}");
+        errln!("{verdict}");
     }
     Ok(())
 }
@@ -669,7 +702,7 @@ fn cmd_replay(run_dir: &Path, out: Option<PathBuf>, quiet: bool) -> Result<(), F
         _ => Failure::run(e.into()),
     })?;
     if !quiet {
-        println!(
+        outln!(
             "{}: {} frames, {} bytes -> {}",
             written.scenario,
             written.frames,
@@ -703,8 +736,8 @@ fn cmd_compare(
         .with_context(|| format!("writing {}", dir.display()))
         .map_err(Failure::run)?;
     if !quiet {
-        print!("{}", result.comparison.to_markdown());
-        println!("-> {}", dir.display());
+        out!("{}", result.comparison.to_markdown());
+        outln!("-> {}", dir.display());
     }
     if let Some(e) = result.comparison.errors.iter().flatten().next() {
         return Err(Failure::run(anyhow!("{e} (recorded in {})", dir.display())));
@@ -753,10 +786,10 @@ fn cmd_reproduce(
         .map_err(Failure::run)?;
     if !quiet {
         let r = &result.report;
-        print!("{}", r.rows_markdown());
+        out!("{}", r.rows_markdown());
         let met = r.rows.iter().filter(|row| row.verdict.reaches()).count();
         let failed = r.runs.iter().filter(|run| run.status != "ok").count();
-        println!(
+        outln!(
             "{} runs ({failed} failed) in {:.2} s, {:.2} s in all; {met} of {} paper figures reproduced or better -> {}",
             r.runs.len(),
             r.wall_time_s,
@@ -834,13 +867,13 @@ fn cmd_sweep(
         bar.finish_and_clear();
     }
     for e in &outcome.write_errors {
-        eprintln!("error: {e}");
+        errln!("error: {e}");
     }
     let shard_text = shard.map_or(String::new(), |s| {
         format!(" (shard {s}: {} runs)", outcome.in_shard)
     });
     if !quiet {
-        println!(
+        outln!(
             "{}: {} runs{shard_text}; ran {}, {} already finished",
             file.display(),
             outcome.total,
@@ -850,7 +883,7 @@ fn cmd_sweep(
     }
     let Some(rows) = &outcome.rows else {
         if !quiet {
-            println!(
+            outln!(
                 "other shards' runs are not finished yet; `dynimp sweep {} --out {}` writes the table once they are",
                 file.display(),
                 dir.display()
@@ -871,7 +904,7 @@ fn cmd_sweep(
         .filter(|r| r.status == "ok" && !r.is_good())
         .count();
     if !quiet {
-        println!(
+        outln!(
             "{failed} stopped at a run-time error, {unhealthy} unhealthy (both recorded as results) -> {}",
             dir.join("results.csv").display()
         );
@@ -915,7 +948,7 @@ fn cmd_crosscheck(urdf: Option<&Path>, dt: f64, duration: f64) -> Result<(), Fai
         ..CrosscheckParams::default()
     };
     let rows = crosscheck::run(&arm, &params).map_err(|e| Failure::run(e.into()))?;
-    println!("{}", crosscheck::format_table(&rows));
+    outln!("{}", crosscheck::format_table(&rows));
     let failed = rows.iter().filter(|r| !r.pass).count();
     if failed == 0 {
         Ok(())
@@ -932,7 +965,7 @@ fn cmd_scenarios(action: Option<ScenariosAction>) -> Result<(), Failure> {
         None => {
             let width = builtins::names().map(str::len).max().unwrap_or(0);
             for (name, text) in builtins::SCENARIOS {
-                println!("{name:width$}  {}", builtins::description(text));
+                outln!("{name:width$}  {}", builtins::description(text));
             }
         }
         Some(ScenariosAction::Show { name }) => {
@@ -942,7 +975,7 @@ fn cmd_scenarios(action: Option<ScenariosAction>) -> Result<(), Failure> {
                     builtins::names().collect::<Vec<_>>().join(", ")
                 ))
             })?;
-            print!("{text}");
+            out!("{text}");
         }
     }
     Ok(())
@@ -967,7 +1000,7 @@ fn cmd_init(file: &Path, from: &str) -> Result<(), Failure> {
     f.write_all(text.as_bytes())
         .with_context(|| format!("writing {}", file.display()))
         .map_err(Failure::run)?;
-    println!(
+    outln!(
         "{}: from the built-in '{from}'; run it with `dynimp run {}`",
         file.display(),
         file.display()
@@ -978,7 +1011,8 @@ fn cmd_init(file: &Path, from: &str) -> Result<(), Failure> {
 fn cmd_completions(target: CompletionTarget) -> Result<(), Failure> {
     use clap_complete::Shell;
     let mut command = Cli::command();
-    let mut out = std::io::stdout();
+    // Written into memory first: the generators panic on a failed write.
+    let mut out = Vec::new();
     let shell = match target {
         CompletionTarget::Bash => Shell::Bash,
         CompletionTarget::Zsh => Shell::Zsh,
@@ -986,12 +1020,15 @@ fn cmd_completions(target: CompletionTarget) -> Result<(), Failure> {
         CompletionTarget::Elvish => Shell::Elvish,
         CompletionTarget::Powershell => Shell::PowerShell,
         CompletionTarget::Man => {
-            return clap_mangen::Man::new(command)
+            clap_mangen::Man::new(command)
                 .render(&mut out)
                 .context("writing the man page")
-                .map_err(Failure::run);
+                .map_err(Failure::run)?;
+            out!("{}", String::from_utf8_lossy(&out));
+            return Ok(());
         }
     };
     clap_complete::generate(shell, &mut command, "dynimp", &mut out);
+    out!("{}", String::from_utf8_lossy(&out));
     Ok(())
 }
