@@ -129,7 +129,7 @@ enum Command {
         /// Output folder; default `runs/<sweep file stem>/`.
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Runs at the same time; default the number of cores.
+        /// Runs at the same time (at most 256); default the number of cores.
         #[arg(long)]
         jobs: Option<usize>,
         /// Run only shard I of N (`I/N`: the runs k with k mod N = I - 1); default from
@@ -190,7 +190,7 @@ enum Command {
         /// Gravity magnitude (m/s^2), acting along -z.
         #[arg(long, default_value_t = 9.81, allow_hyphen_values = true)]
         gravity: f64,
-        /// Print N random states instead (one JSON object per line).
+        /// Print N random states instead (one JSON object per line; N at most 1,000,000).
         #[arg(long)]
         random: Option<usize>,
         /// Seed of the random states.
@@ -489,6 +489,31 @@ fn dynamics_json(
     })
 }
 
+/// Most states `dynamics --random` prints: a million take about 25 s and
+/// 2.6 GB of JSON lines (measured: 100,000 in 2.3 s, 260 MB); more is a
+/// mistake (several seeds split a larger study).
+const DYNAMICS_MAX_RANDOM: usize = 1_000_000;
+
+/// The first quantity of a `dynamics` object that is not finite (JSON
+/// writes a non-finite number as `null`), e.g. `bias` at `--v 1e200,...`.
+fn non_finite_quantity(object: &Value) -> Option<&str> {
+    fn has_null(v: &Value) -> bool {
+        v.is_null() || v.as_array().is_some_and(|a| a.iter().any(has_null))
+    }
+    let map = object.as_object()?;
+    map.iter().find(|(_, v)| has_null(v)).map(|(k, _)| k.as_str())
+}
+
+/// [`dynamics_json`], or exit 1 naming the first quantity that is not finite.
+fn finite_dynamics(object: Value) -> Result<Value, Failure> {
+    match non_finite_quantity(&object) {
+        Some(name) => Err(Failure::run(anyhow!(
+            "dynamics: {name} is not finite at this state (its magnitudes overflow f64)"
+        ))),
+        None => Ok(object),
+    }
+}
+
 fn cmd_dynamics(
     urdf: Option<&Path>,
     q: Option<&str>,
@@ -503,6 +528,11 @@ fn cmd_dynamics(
             "--gravity: {gravity} is not finite"
         )));
     }
+    if let Some(n) = random.filter(|&n| n > DYNAMICS_MAX_RANDOM) {
+        return Err(Failure::input(anyhow!(
+            "--random {n}: at most {DYNAMICS_MAX_RANDOM} states (use several --seed values)"
+        )));
+    }
     let arm = load_arm(urdf)?;
     if let Some(n) = random {
         let mut rng = SplitMix64::new(seed);
@@ -510,7 +540,7 @@ fn cmd_dynamics(
             let mut sample = |lo: f64, hi: f64| JointVec::<6>::from_fn(|_, _| rng.range(lo, hi));
             let pi = std::f64::consts::PI;
             let (q, v, a) = (sample(-pi, pi), sample(-2.0, 2.0), sample(-5.0, 5.0));
-            outln!("{}", dynamics_json(&arm, &q, &v, &a, gravity));
+            outln!("{}", finite_dynamics(dynamics_json(&arm, &q, &v, &a, gravity))?);
             if console::stdout_closed() {
                 break;
             }
@@ -527,8 +557,10 @@ fn cmd_dynamics(
     let a = parse_joints("a", a)?;
     outln!(
         "{}",
-        serde_json::to_string_pretty(&dynamics_json(&arm, &q, &v, &a, gravity))
-            .expect("JSON of numbers")
+        serde_json::to_string_pretty(&finite_dynamics(dynamics_json(
+            &arm, &q, &v, &a, gravity
+        ))?)
+        .expect("JSON of numbers")
     );
     Ok(())
 }
@@ -831,7 +863,12 @@ fn cmd_sweep(
         None => Shard::from_slurm(|name| std::env::var(name).ok()).map_err(input)?,
     };
     let jobs = match jobs {
-        Some(0) => return Err(input("--jobs 0: must be at least 1".into())),
+        Some(n) if !(1..=sweep::MAX_JOBS).contains(&n) => {
+            return Err(input(format!(
+                "--jobs {n}: must be between 1 and {}",
+                sweep::MAX_JOBS
+            )));
+        }
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };

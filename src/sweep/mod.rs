@@ -72,12 +72,17 @@ pub fn load(path: &Path) -> Result<Plan, SweepError> {
     })
 }
 
+/// Most runs a sweep makes at the same time (`--jobs`): each is a thread
+/// holding a whole simulation, and 256 is more cores than a cluster node
+/// has; more threads than cores only add memory.
+pub const MAX_JOBS: usize = 256;
+
 /// Options of [`run_sweep`].
 #[derive(Clone, Copy)]
 pub struct SweepOptions<'a> {
     /// The output folder `DIR`.
     pub out: &'a Path,
-    /// Threads (>= 1).
+    /// Threads (1 to [`MAX_JOBS`]).
     pub jobs: usize,
     /// This process's shard; `None` runs every run.
     pub shard: Option<Shard>,
