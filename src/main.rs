@@ -10,6 +10,7 @@
 //! output quietly and leaves the exit code as it was; a stdout that cannot
 //! be written (`> /dev/full`) is exit 1 with a line on stderr.
 
+use std::error::Error as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -32,7 +33,7 @@ use dynimp::report::reproduce::{
     self, Case, Config, PAPER_CASES, ReproduceError, ReproduceOptions,
 };
 use dynimp::report::{self, Provenance, RunDirError, RunFiles, RunWritten, compare};
-use dynimp::scenario::{Override, Scenario};
+use dynimp::scenario::{Override, OverrideError, Scenario};
 use dynimp::sim::{self, RunOptions};
 use dynimp::sweep::{self, Shard};
 
@@ -321,7 +322,18 @@ macro_rules! errln {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => match e.source().and_then(|s| s.downcast_ref::<OverrideError>()) {
+            // A bad `--set` on one line: clap's own message quotes the raw
+            // argument, line breaks and all.
+            Some(bad) => {
+                errln!("error: {bad}");
+                return ExitCode::from(2);
+            }
+            None => e.exit(),
+        },
+    };
     let result = match cli.command {
         Command::Run {
             scenario,

@@ -56,6 +56,15 @@ impl std::str::FromStr for Override {
         if key.is_empty() || key.split('.').any(|part| part.trim().is_empty()) {
             return Err(bad(key, text, "the key must be a dotted scenario key"));
         }
+        // A line break would end the one-line TOML the value is parsed in
+        // and start another key (`0.8\nname = "x"`).
+        if text.contains(['\n', '\r']) {
+            return Err(bad(
+                key,
+                &crate::params::clip_value(text),
+                "the value must be on one line (it holds a line break)",
+            ));
+        }
         let value = parse_value(text.trim());
         Ok(Override {
             key: key.to_string(),
