@@ -13,6 +13,7 @@
 //! loader rejects all of those with an error naming the joint or link.
 
 mod collision;
+pub mod xml_depth;
 
 pub use collision::{CollisionGeometry, LinkCollision};
 
@@ -138,6 +139,16 @@ pub enum ModelError {
     /// The XML is not a URDF urdf-rs understands.
     #[error("cannot parse URDF: {0}")]
     Parse(String),
+    /// Elements nested deeper than [`xml_depth::MAX_URDF_DEPTH`], refused
+    /// before parsing (the parser recurses per level).
+    #[error(
+        "cannot parse URDF: elements nested deeper than {max} at line {line} (a URDF nests about 5 deep)",
+        max = xml_depth::MAX_URDF_DEPTH
+    )]
+    TooDeep {
+        /// The line (from 1) of the first element too deep.
+        line: usize,
+    },
     /// A moving link has mass 0 (urdf-rs' default for a missing `<inertial>`).
     #[error("link '{link}' moves but has no inertia (missing <inertial> or mass 0)")]
     NoInertia {
@@ -307,6 +318,15 @@ fn link_inertia(link: &urdf_rs::Link, moving: bool) -> Result<BodyInertia, Model
     })
 }
 
+/// URDF text parsed by urdf-rs, its nesting checked first
+/// ([`xml_depth::MAX_URDF_DEPTH`]): every URDF dynimp reads goes through here.
+pub fn parse_urdf(text: &str) -> Result<urdf_rs::Robot, ModelError> {
+    if let Some(line) = xml_depth::first_too_deep(text, xml_depth::MAX_URDF_DEPTH) {
+        return Err(ModelError::TooDeep { line });
+    }
+    urdf_rs::read_from_string(text).map_err(|e| ModelError::Parse(e.to_string()))
+}
+
 impl<const N: usize> RobotModel<N> {
     /// Loads a URDF file.
     pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<Self, ModelError> {
@@ -318,11 +338,9 @@ impl<const N: usize> RobotModel<N> {
         Self::from_urdf_str(&text)
     }
 
-    /// Parses URDF text.
+    /// Parses URDF text ([`parse_urdf`]).
     pub fn from_urdf_str(text: &str) -> Result<Self, ModelError> {
-        let robot =
-            urdf_rs::read_from_string(text).map_err(|e| ModelError::Parse(e.to_string()))?;
-        Self::from_urdf(&robot)
+        Self::from_urdf(&parse_urdf(text)?)
     }
 
     /// Builds the model from a parsed URDF.

@@ -297,7 +297,7 @@ pub fn links_from_urdf(
         path: urdf_label.to_string(),
         message,
     };
-    let robot = urdf_rs::read_from_string(urdf_text).map_err(|e| err(e.to_string()))?;
+    let robot = crate::model::parse_urdf(urdf_text).map_err(|e| err(e.to_string()))?;
     // (body, X_body_link) of a link, following fixed joints up to a moving body or the root.
     let attach = |name: &str| -> Result<(Option<usize>, Pose), ReplayError> {
         let mut x = Pose::identity();
