@@ -513,7 +513,9 @@ fn non_finite_quantity(object: &Value) -> Option<&str> {
         v.is_null() || v.as_array().is_some_and(|a| a.iter().any(has_null))
     }
     let map = object.as_object()?;
-    map.iter().find(|(_, v)| has_null(v)).map(|(k, _)| k.as_str())
+    map.iter()
+        .find(|(_, v)| has_null(v))
+        .map(|(k, _)| k.as_str())
 }
 
 /// [`dynamics_json`], or exit 1 naming the first quantity that is not finite.
@@ -552,7 +554,10 @@ fn cmd_dynamics(
             let mut sample = |lo: f64, hi: f64| JointVec::<6>::from_fn(|_, _| rng.range(lo, hi));
             let pi = std::f64::consts::PI;
             let (q, v, a) = (sample(-pi, pi), sample(-2.0, 2.0), sample(-5.0, 5.0));
-            outln!("{}", finite_dynamics(dynamics_json(&arm, &q, &v, &a, gravity))?);
+            outln!(
+                "{}",
+                finite_dynamics(dynamics_json(&arm, &q, &v, &a, gravity))?
+            );
             if console::stdout_closed() {
                 break;
             }
@@ -569,10 +574,8 @@ fn cmd_dynamics(
     let a = parse_joints("a", a)?;
     outln!(
         "{}",
-        serde_json::to_string_pretty(&finite_dynamics(dynamics_json(
-            &arm, &q, &v, &a, gravity
-        ))?)
-        .expect("JSON of numbers")
+        serde_json::to_string_pretty(&finite_dynamics(dynamics_json(&arm, &q, &v, &a, gravity))?)
+            .expect("JSON of numbers")
     );
     Ok(())
 }

@@ -18,9 +18,7 @@ pub fn first_too_deep(text: &str, max: usize) -> Option<usize> {
     let bytes = text.as_bytes();
     let mut depth = 0usize;
     let mut i = 0;
-    let skip_to = |from: usize, end: &str| {
-        text[from..].find(end).map(|at| from + at + end.len())
-    };
+    let skip_to = |from: usize, end: &str| text[from..].find(end).map(|at| from + at + end.len());
     while let Some(at) = text[i..].find('<') {
         let start = i + at;
         let rest = &text[start..];
@@ -75,8 +73,14 @@ mod tests {
 
     #[test]
     fn depth_beyond_the_bound_is_found_at_its_line() {
-        assert_eq!(first_too_deep(&nested(MAX_URDF_DEPTH - 1), MAX_URDF_DEPTH), None);
-        assert_eq!(first_too_deep(&nested(MAX_URDF_DEPTH), MAX_URDF_DEPTH), Some(2));
+        assert_eq!(
+            first_too_deep(&nested(MAX_URDF_DEPTH - 1), MAX_URDF_DEPTH),
+            None
+        );
+        assert_eq!(
+            first_too_deep(&nested(MAX_URDF_DEPTH), MAX_URDF_DEPTH),
+            Some(2)
+        );
         assert_eq!(first_too_deep(&nested(20_000), MAX_URDF_DEPTH), Some(2));
     }
 

@@ -26,7 +26,8 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use crate::report::batch::{self, BatchOptions};
-use crate::report::{self, OUTPUT_MARKER, Provenance, RunDirError, RunFiles};
+use crate::report::{self, OUTPUT_MARKER, Provenance, RunDirError, RunFiles, RunWritten};
+use crate::scenario::Scenario;
 use crate::sim::RunOptions;
 
 pub use file::SweepFile;
@@ -128,11 +129,34 @@ pub fn finished_summary(folder: &Path) -> Option<serde_json::Value> {
         .filter(serde_json::Value::is_object)
 }
 
+/// What makes one run's folder: the run of a scenario written into the
+/// folder, as [`report::run_into`] does.
+type Simulate<'a> = dyn Fn(&Scenario, &Path) -> Result<RunWritten, RunDirError> + Sync + 'a;
+
 /// Runs every run of `plan` in `options.shard` that `options.out` does not
 /// hold finished, then, if every run of the sweep is finished, writes
-/// `results.csv`, `results.jsonl`, `maps/` and `summary.md`. An `Err` is a
-/// failure to create `DIR` or to write the table.
+/// `results.csv`, `results.jsonl`, `maps/` and `summary.md`. Each run is
+/// isolated: one that panics is a failed run with the panic's message, and
+/// the others carry on. An `Err` is a failure to create `DIR` or to write
+/// the table.
 pub fn run_sweep(plan: &Plan, options: &SweepOptions) -> std::io::Result<SweepOutcome> {
+    let files = RunFiles {
+        trace: true,
+        plots: options.figures,
+    };
+    run_sweep_with(plan, options, &|scenario, folder| {
+        let provenance = Provenance::current(&scenario.name);
+        let run_options = RunOptions::default();
+        report::run_into(folder, scenario, &run_options, &mut [], &provenance, files)
+    })
+}
+
+/// [`run_sweep`] with `simulate` making each run's folder.
+fn run_sweep_with(
+    plan: &Plan,
+    options: &SweepOptions,
+    simulate: &Simulate,
+) -> std::io::Result<SweepOutcome> {
     let dir = options.out;
     report::check_output_dir(dir).map_err(std::io::Error::other)?;
     fs::create_dir_all(dir.join("runs"))?;
@@ -162,7 +186,7 @@ pub fn run_sweep(plan: &Plan, options: &SweepOptions) -> std::io::Result<SweepOu
     };
     let outcomes = pool.install(|| {
         batch::run_each(todo, &batch_options, |run| {
-            execute(plan, run, &run_dir(dir, run), options.figures)
+            execute(plan, run, &run_dir(dir, run), simulate)
                 .map_err(|e| format!("{}: writing {}: {e}", plan.describe(run), run.run_id))
         })
     });
@@ -185,33 +209,45 @@ pub fn run_sweep(plan: &Plan, options: &SweepOptions) -> std::io::Result<SweepOu
     })
 }
 
-/// Makes one run and writes its folder as `dynimp run` does (without the
-/// figures unless `figures`); a run-time failure is written as a failed
-/// run.
-fn execute(plan: &Plan, run: &PlannedRun, folder: &Path, figures: bool) -> std::io::Result<()> {
+/// Makes one run with `simulate`, isolated: a run that cannot be built or
+/// that panics is written as a failed run (its `summary.json` holds
+/// `status = failed` and the message), which a resume finds finished.
+fn execute(
+    plan: &Plan,
+    run: &PlannedRun,
+    folder: &Path,
+    simulate: &Simulate,
+) -> std::io::Result<()> {
     let scenario = plan.scenario(run).map_err(std::io::Error::other)?;
-    let provenance = Provenance::current(&scenario.name);
-    let files = RunFiles {
-        trace: true,
-        plots: figures,
+    // The run shares nothing with the others (its own scenario and
+    // folder), so nothing it leaves half-updated is seen after a panic;
+    // its staging folder is replaced by the failed run's below.
+    let outcome =
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| simulate(&scenario, folder)));
+    let error = match outcome {
+        Ok(Ok(_)) => return Ok(()),
+        Ok(Err(RunDirError::Build(e))) => e.to_string(),
+        Ok(Err(RunDirError::Interrupted(stop))) => {
+            return Err(std::io::Error::other(stop.to_string()));
+        }
+        Ok(Err(RunDirError::Io(e))) => return Err(e),
+        Err(payload) => format!("the run panicked: {}", panic_message(payload.as_ref())),
     };
-    match report::run_into(
-        folder,
-        &scenario,
-        &RunOptions::default(),
-        &mut [],
-        &provenance,
-        files,
-    ) {
-        Ok(_) => Ok(()),
-        Err(RunDirError::Build(e)) => report::write_atomically(folder, |tmp| {
-            scenario.write_run_folder_files(tmp)?;
-            let summary = serde_json::json!({"status": "failed", "error": e.to_string()});
-            fs::write(tmp.join("summary.json"), format!("{summary:#}\n"))
-        }),
-        Err(RunDirError::Interrupted(stop)) => Err(std::io::Error::other(stop.to_string())),
-        Err(RunDirError::Io(e)) => Err(e),
-    }
+    report::write_atomically(folder, |tmp| {
+        scenario.write_run_folder_files(tmp)?;
+        let summary = serde_json::json!({"status": "failed", "error": error});
+        fs::write(tmp.join("summary.json"), format!("{summary:#}\n"))
+    })
+}
+
+/// The text a panic was raised with (`panic!("...")`), or a placeholder
+/// for a payload that is not text.
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> &str {
+    payload
+        .downcast_ref::<&str>()
+        .copied()
+        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
+        .unwrap_or("(a panic without a message)")
 }
 
 /// Writes the study's files into `dir`: the table, the maps, `summary.md`.
@@ -246,4 +282,66 @@ pub fn write_file_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     fs::rename(&tmp, path).inspect_err(|_| {
         let _ = fs::remove_file(&tmp);
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A sweep whose middle run panics: the panic is that run's failed row,
+    /// the other runs and the table are written, and a resume reruns
+    /// nothing (the failed row is a finished result).
+    #[test]
+    fn a_panicking_run_is_a_failed_row_and_the_sweep_finishes() {
+        let dir = tempfile::tempdir().unwrap();
+        let text = "base = \"wipe_dynamic\"\n[grid]\n\"task.duration_s\" = [0.02, 0.03, 0.04]\n";
+        let file = SweepFile::parse(text, &dir.path().join("s.toml")).unwrap();
+        let plan = plan::plan(&file).unwrap();
+        let out = dir.path().join("out");
+        let options = SweepOptions {
+            out: &out,
+            jobs: 2,
+            shard: None,
+            figures: false,
+            progress: None,
+        };
+        let doomed = plan.runs[1].run_id.clone();
+        let simulate = |scenario: &Scenario, folder: &Path| {
+            if folder.ends_with(&doomed) {
+                panic!("a bug met by one run");
+            }
+            let provenance = Provenance::current(&scenario.name);
+            let files = RunFiles {
+                trace: false,
+                plots: false,
+            };
+            report::run_into(
+                folder,
+                scenario,
+                &RunOptions::default(),
+                &mut [],
+                &provenance,
+                files,
+            )
+        };
+        let outcome = run_sweep_with(&plan, &options, &simulate).unwrap();
+        assert!(
+            outcome.write_errors.is_empty(),
+            "{:?}",
+            outcome.write_errors
+        );
+        let rows = outcome
+            .rows
+            .expect("every run finished: the table is written");
+        let status: Vec<&str> = rows.iter().map(|r| r.status.as_str()).collect();
+        assert_eq!(status, ["ok", "failed", "ok"]);
+        assert!(out.join("results.csv").is_file() && out.join("summary.md").is_file());
+        let summary = finished_summary(&out.join("runs").join(&doomed)).unwrap();
+        let error = summary["error"].as_str().unwrap();
+        assert!(error.contains("a bug met by one run"), "{error}");
+
+        let resumed = run_sweep_with(&plan, &options, &|_, _| panic!("rerun")).unwrap();
+        assert_eq!((resumed.ran, resumed.skipped), (0, 3));
+        assert_eq!(resumed.rows, Some(rows));
+    }
 }
