@@ -101,10 +101,15 @@ pub fn clip_value(text: &str) -> String {
     clip_text(text, MAX_VALUE_CHARS)
 }
 
-/// `text` on one line (line breaks written as `\n`, `\r`), cut to `max`
-/// characters, with an ellipsis when cut.
+/// `text` on one line: line breaks written as `\n`, `\r`.
+pub fn one_line(text: &str) -> String {
+    text.replace('\r', "\\r").replace('\n', "\\n")
+}
+
+/// `text` on one line ([`one_line`]), cut to `max` characters, with an
+/// ellipsis when cut.
 pub fn clip_text(text: &str, max: usize) -> String {
-    let text = &text.replace('\r', "\\r").replace('\n', "\\n");
+    let text = &one_line(text);
     if text.chars().count() <= max {
         text.to_string()
     } else {

@@ -14,7 +14,14 @@ pub const WORST_LISTED: usize = 3;
 /// Most failed or unhealthy runs listed one by one (the rest are counted).
 pub const BAD_LISTED: usize = 50;
 
-/// The run's swept values as `KEY=VALUE, ...` (with its base when there are several).
+/// `text` as the content of one Markdown table cell: `|` escaped, line
+/// breaks written as `\n` (a swept string may hold either).
+fn cell(text: &str) -> String {
+    crate::params::one_line(text).replace('|', "\\|")
+}
+
+/// The run's swept values as `KEY=VALUE, ...` (with its base when there
+/// are several), as a table cell.
 fn label(plan: &Plan, row: &Row) -> String {
     let mut parts = Vec::new();
     if plan.bases.len() > 1 {
@@ -26,7 +33,7 @@ fn label(plan: &Plan, row: &Row) -> String {
             .zip(&row.values)
             .map(|(k, v)| format!("{k}={}", value_text(v))),
     );
-    parts.join(", ")
+    cell(&parts.join(", "))
 }
 
 /// The text of `summary.md`.
@@ -116,7 +123,8 @@ pub fn summary_md(plan: &Plan, rows: &[Row]) -> String {
     s
 }
 
-/// Values as a range `lo .. hi (n values)` when numeric, else a list.
+/// Values as a range `lo .. hi (n values)` when numeric, else a list; as
+/// a table cell.
 fn describe_values(values: &[&toml::Value]) -> String {
     if values.is_empty() {
         return "none".into();
@@ -133,10 +141,51 @@ fn describe_values(values: &[&toml::Value]) -> String {
                 n.len()
             )
         }
-        _ => values
+        _ => cell(
+            &values
+                .iter()
+                .map(|v| value_text(v))
+                .collect::<Vec<_>>()
+                .join(", "),
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::{SweepFile, plan};
+
+    /// Swept strings holding `|` and line breaks stay inside their cell:
+    /// every table line keeps its table's cells, and the values are shown.
+    #[test]
+    fn pipes_and_line_breaks_in_values_stay_inside_their_cell() {
+        let text =
+            "base = \"wipe_dynamic\"\n[grid]\ndescription = [\"a|b\", \"c\\nd\", \"e\\r\\n|\"]\n";
+        let file = SweepFile::parse(text, std::path::Path::new("s.toml")).unwrap();
+        let plan = plan::plan(&file).unwrap();
+        let summary = serde_json::json!({"health": {"ok": false}, "contact_loss_fraction": 0.5});
+        let rows: Vec<Row> = plan
+            .runs
             .iter()
-            .map(|v| value_text(v))
-            .collect::<Vec<_>>()
-            .join(", "),
+            .map(|r| Row::new(&plan, r, &summary))
+            .collect();
+        let md = summary_md(&plan, &rows);
+        // Each line of a table has as many cells as the table's header.
+        let (mut header_cells, mut table_lines) = (None, 0);
+        for line in md.lines() {
+            if !line.starts_with('|') {
+                header_cells = None;
+                continue;
+            }
+            let cells = line.replace("\\|", "").matches('|').count() - 1;
+            assert_eq!(*header_cells.get_or_insert(cells), cells, "{line}");
+            table_lines += 1;
+        }
+        // Three tables: the worst runs, the unhealthy ones, the healthy range.
+        assert!(table_lines >= 3 * 3, "{md}");
+        for value in ["a\\|b", "c\\nd", "e\\r\\n\\|"] {
+            assert!(md.contains(value), "{value} missing from {md}");
+        }
     }
 }
