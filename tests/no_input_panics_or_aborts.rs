@@ -27,15 +27,22 @@ fn dynimp(dir: &Path, args: &[&str]) -> Output {
         .unwrap()
 }
 
+/// The write end of a pipe whose reader has already exited: the stdin of
+/// `true`, waited for.
+fn closed_pipe() -> Stdio {
+    let mut reader = Command::new("true").stdin(Stdio::piped()).spawn().unwrap();
+    let writer = reader.stdin.take().unwrap();
+    reader.wait().unwrap();
+    Stdio::from(writer)
+}
+
 /// The binary with `args`, its stdout a pipe whose reader is already
 /// closed (`| head -c0` before anything is written).
 fn with_closed_stdout(dir: &Path, args: &[&str]) -> Output {
-    let (reader, writer) = std::io::pipe().unwrap();
-    drop(reader);
     Command::new(env!("CARGO_BIN_EXE_dynimp"))
         .current_dir(dir)
         .args(args)
-        .stdout(writer)
+        .stdout(closed_pipe())
         .stderr(Stdio::piped())
         .output()
         .unwrap()
