@@ -9,7 +9,8 @@
 //! [`sim`]) -> [`sim`] (the loop and its recorders) -> [`report`];
 //! [`crosscheck`] checks [`physics`] against [`dynamics`].
 //! [`builtins`] embeds the arm and the shipped scenarios; [`provenance`] is
-//! the build's git commit ([`PROVENANCE`]).
+//! the build's git commit ([`PROVENANCE`]); [`console`] is the command
+//! line's text output.
 
 pub mod builtins;
 pub mod columns;
