@@ -5,8 +5,12 @@
 //! 3 a completed but unhealthy run under `run --strict`, 130 a run stopped
 //! by Ctrl-C (SIGINT) or SIGTERM. A sweep records its runs that stop at a
 //! run-time error or are unhealthy as results (exit 0); it exits 1 only when
-//! it cannot write a run or its table.
+//! it cannot write a run or its table. Text goes out through
+//! [`dynimp::console`]: a closed stdout (a broken pipe, `| head`) ends the
+//! output quietly and leaves the exit code as it was; a stdout that cannot
+//! be written (`> /dev/full`) is exit 1 with a line on stderr.
 
+use std::error::Error as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -16,6 +20,7 @@ use clap::{CommandFactory, Parser, Subcommand, ValueEnum};
 use serde_json::{Value, json};
 
 use dynimp::builtins::{self, ScenarioSource};
+use dynimp::console;
 use dynimp::crosscheck::{self, CrosscheckParams};
 use dynimp::dynamics::{bias, gravity_torque, mass_matrix, rnea};
 use dynimp::ik::{self, IkMethod, IkOptions};
@@ -29,7 +34,7 @@ use dynimp::report::reproduce::{
     self, Case, Config, PAPER_CASES, ReproduceError, ReproduceOptions,
 };
 use dynimp::report::{self, OutputKind, Provenance, RunDirError, RunFiles, RunWritten, compare};
-use dynimp::scenario::{Override, Scenario};
+use dynimp::scenario::{Override, OverrideError, Scenario};
 use dynimp::sim::{self, RunOptions};
 use dynimp::sweep::{self, Shard};
 
@@ -126,7 +131,7 @@ enum Command {
         /// Output folder; default `runs/<sweep file stem>/`.
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Runs at the same time; default the number of cores.
+        /// Runs at the same time (at most 256); default the number of cores.
         #[arg(long)]
         jobs: Option<usize>,
         /// Run only shard I of N (`I/N`: the runs k with k mod N = I - 1); default from Slurm's
@@ -187,7 +192,7 @@ enum Command {
         /// Gravity magnitude (m/s^2), acting along -z.
         #[arg(long, default_value_t = 9.81, allow_hyphen_values = true)]
         gravity: f64,
-        /// Print N random states instead (one JSON object per line).
+        /// Print N random states instead (one JSON object per line; N at most 1,000,000).
         #[arg(long)]
         random: Option<usize>,
         /// Seed of the random states.
@@ -276,6 +281,11 @@ impl Failure {
         Self { code: 1, error }
     }
 
+    /// A write to stdout that failed (not a closed reader: that is quiet).
+    fn stdout(error: std::io::Error) -> Self {
+        Self::run(anyhow!("writing to stdout: {error}"))
+    }
+
     fn interrupted(error: anyhow::Error) -> Self {
         Self {
             code: EXIT_INTERRUPTED,
@@ -291,8 +301,40 @@ impl Failure {
     }
 }
 
+/// `println!` through [`console::println`]; a failed write returns its [`Failure`].
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        console::println(&format!($($arg)*)).map_err(Failure::stdout)?
+    };
+}
+
+/// `print!` through [`console::print`]; a failed write returns its [`Failure`].
+macro_rules! out {
+    ($($arg:tt)*) => {
+        console::print(&format!($($arg)*)).map_err(Failure::stdout)?
+    };
+}
+
+/// `eprintln!` through [`console::eprintln`] (never fails).
+macro_rules! errln {
+    ($($arg:tt)*) => {
+        console::eprintln(&format!($($arg)*))
+    };
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => match e.source().and_then(|s| s.downcast_ref::<OverrideError>()) {
+            // A bad `--set` on one line: clap's own message quotes the raw
+            // argument, line breaks and all.
+            Some(bad) => {
+                errln!("error: {bad}");
+                return ExitCode::from(2);
+            }
+            None => e.exit(),
+        },
+    };
     let result = match cli.command {
         Command::Run {
             scenario,
@@ -371,7 +413,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
-            eprintln!("error: {:#}", f.error);
+            errln!("error: {:#}", f.error);
             ExitCode::from(f.code)
         }
     }
@@ -460,6 +502,33 @@ fn dynamics_json(
     })
 }
 
+/// Most states `dynamics --random` prints: a million take about 25 s and
+/// 2.6 GB of JSON lines (measured: 100,000 in 2.3 s, 260 MB); more is a
+/// mistake (several seeds split a larger study).
+const DYNAMICS_MAX_RANDOM: usize = 1_000_000;
+
+/// The first quantity of a `dynamics` object that is not finite (JSON
+/// writes a non-finite number as `null`), e.g. `bias` at `--v 1e200,...`.
+fn non_finite_quantity(object: &Value) -> Option<&str> {
+    fn has_null(v: &Value) -> bool {
+        v.is_null() || v.as_array().is_some_and(|a| a.iter().any(has_null))
+    }
+    let map = object.as_object()?;
+    map.iter()
+        .find(|(_, v)| has_null(v))
+        .map(|(k, _)| k.as_str())
+}
+
+/// [`dynamics_json`], or exit 1 naming the first quantity that is not finite.
+fn finite_dynamics(object: Value) -> Result<Value, Failure> {
+    match non_finite_quantity(&object) {
+        Some(name) => Err(Failure::run(anyhow!(
+            "dynamics: {name} is not finite at this state (its magnitudes overflow f64)"
+        ))),
+        None => Ok(object),
+    }
+}
+
 fn cmd_dynamics(
     urdf: Option<&Path>,
     q: Option<&str>,
@@ -474,6 +543,11 @@ fn cmd_dynamics(
             "--gravity: {gravity} is not finite"
         )));
     }
+    if let Some(n) = random.filter(|&n| n > DYNAMICS_MAX_RANDOM) {
+        return Err(Failure::input(anyhow!(
+            "--random {n}: at most {DYNAMICS_MAX_RANDOM} states (use several --seed values)"
+        )));
+    }
     let arm = load_arm(urdf)?;
     if let Some(n) = random {
         let mut rng = SplitMix64::new(seed);
@@ -481,7 +555,13 @@ fn cmd_dynamics(
             let mut sample = |lo: f64, hi: f64| JointVec::<6>::from_fn(|_, _| rng.range(lo, hi));
             let pi = std::f64::consts::PI;
             let (q, v, a) = (sample(-pi, pi), sample(-2.0, 2.0), sample(-5.0, 5.0));
-            println!("{}", dynamics_json(&arm, &q, &v, &a, gravity));
+            outln!(
+                "{}",
+                finite_dynamics(dynamics_json(&arm, &q, &v, &a, gravity))?
+            );
+            if console::stdout_closed() {
+                break;
+            }
         }
         return Ok(());
     }
@@ -493,9 +573,9 @@ fn cmd_dynamics(
     let q = parse_joints("q", Some(q))?;
     let v = parse_joints("v", v)?;
     let a = parse_joints("a", a)?;
-    println!(
+    outln!(
         "{}",
-        serde_json::to_string_pretty(&dynamics_json(&arm, &q, &v, &a, gravity))
+        serde_json::to_string_pretty(&finite_dynamics(dynamics_json(&arm, &q, &v, &a, gravity))?)
             .expect("JSON of numbers")
     );
     Ok(())
@@ -528,7 +608,7 @@ fn cmd_ik(
         "orientation_error": sol.orientation_error_rad,
         "method": sol.method.to_string(),
     });
-    println!(
+    outln!(
         "{}",
         serde_json::to_string_pretty(&out).expect("JSON of numbers")
     );
@@ -647,7 +727,7 @@ fn cmd_run(
     if !quiet {
         let fy = s.metrics.get(Channel::Fy).expect("Fy is a channel");
         let x = s.metrics.get(Channel::X).expect("x is a channel");
-        println!(
+        outln!(
             "{}: {} steps in {:.3} s; Fy max error after transient {:.2e} N ({:.2e} %), x error at end {:.2e} m -> {}",
             scenario.name,
             s.steps,
@@ -659,7 +739,7 @@ fn cmd_run(
         );
     }
     for line in s.health.warning_lines(&scenario.name) {
-        eprintln!("{line}");
+        errln!("{line}");
     }
     let verdict = s.health.verdict_line(&scenario.name);
     if strict && !s.health.ok {
@@ -667,10 +747,10 @@ fn cmd_run(
     }
     if s.health.ok {
         if !quiet {
-            println!("{verdict}");
+            outln!("{verdict}");
         }
     } else {
-        eprintln!("{verdict}");
+        errln!("{verdict}");
     }
     Ok(())
 }
@@ -682,7 +762,7 @@ fn cmd_replay(run_dir: &Path, out: Option<PathBuf>, quiet: bool) -> Result<(), F
         _ => Failure::run(e.into()),
     })?;
     if !quiet {
-        println!(
+        outln!(
             "{}: {} frames, {} bytes -> {}",
             written.scenario,
             written.frames,
@@ -691,7 +771,7 @@ fn cmd_replay(run_dir: &Path, out: Option<PathBuf>, quiet: bool) -> Result<(), F
         );
     }
     if let Some(failure) = &written.failure {
-        eprintln!(
+        errln!(
             "warning: {}: the run failed ({failure}); the replay ends at the failure",
             written.scenario
         );
@@ -727,8 +807,8 @@ fn cmd_compare(
         .with_context(|| format!("writing {}", dir.display()))
         .map_err(Failure::run)?;
     if !quiet {
-        print!("{}", result.comparison.to_markdown());
-        println!("-> {}", dir.display());
+        out!("{}", result.comparison.to_markdown());
+        outln!("-> {}", dir.display());
     }
     if let Some(e) = result.comparison.errors.iter().flatten().next() {
         return Err(Failure::run(anyhow!("{e} (recorded in {})", dir.display())));
@@ -778,10 +858,10 @@ fn cmd_reproduce(
         .map_err(Failure::run)?;
     if !quiet {
         let r = &result.report;
-        print!("{}", r.rows_markdown());
+        out!("{}", r.rows_markdown());
         let met = r.rows.iter().filter(|row| row.verdict.reaches()).count();
         let failed = r.runs.iter().filter(|run| run.status != "ok").count();
-        println!(
+        outln!(
             "{} runs ({failed} failed) in {:.2} s, {:.2} s in all; {met} of {} paper figures reproduced or better -> {}",
             r.runs.len(),
             r.wall_time_s,
@@ -823,7 +903,12 @@ fn cmd_sweep(
         None => Shard::from_slurm(|name| std::env::var(name).ok()).map_err(input)?,
     };
     let jobs = match jobs {
-        Some(0) => return Err(input("--jobs 0: must be at least 1".into())),
+        Some(n) if !(1..=sweep::MAX_JOBS).contains(&n) => {
+            return Err(input(format!(
+                "--jobs {n}: must be between 1 and {}",
+                sweep::MAX_JOBS
+            )));
+        }
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
@@ -870,13 +955,13 @@ fn cmd_sweep(
         bar.finish_and_clear();
     }
     for e in &outcome.write_errors {
-        eprintln!("error: {e}");
+        errln!("error: {e}");
     }
     let shard_text = shard.map_or(String::new(), |s| {
         format!(" (shard {s}: {} runs)", outcome.in_shard)
     });
     if !quiet {
-        println!(
+        outln!(
             "{}: {} runs{shard_text}; ran {}, {} already finished",
             file.display(),
             outcome.total,
@@ -886,7 +971,7 @@ fn cmd_sweep(
     }
     let Some(rows) = &outcome.rows else {
         if !quiet {
-            println!(
+            outln!(
                 "other shards' runs are not finished yet; `dynimp sweep {} --out {}` writes the table once they are",
                 file.display(),
                 dir.display()
@@ -907,7 +992,7 @@ fn cmd_sweep(
         .filter(|r| r.status == "ok" && !r.is_good())
         .count();
     if !quiet {
-        println!(
+        outln!(
             "{failed} stopped at a run-time error, {unhealthy} unhealthy (both recorded as results) -> {}",
             dir.join("results.csv").display()
         );
@@ -951,7 +1036,7 @@ fn cmd_crosscheck(urdf: Option<&Path>, dt: f64, duration: f64) -> Result<(), Fai
         ..CrosscheckParams::default()
     };
     let rows = crosscheck::run(&arm, &params).map_err(|e| Failure::run(e.into()))?;
-    println!("{}", crosscheck::format_table(&rows));
+    outln!("{}", crosscheck::format_table(&rows));
     let failed = rows.iter().filter(|r| !r.pass).count();
     if failed == 0 {
         Ok(())
@@ -968,7 +1053,7 @@ fn cmd_scenarios(action: Option<ScenariosAction>) -> Result<(), Failure> {
         None => {
             let width = builtins::names().map(str::len).max().unwrap_or(0);
             for (name, text) in builtins::SCENARIOS {
-                println!("{name:width$}  {}", builtins::description(text));
+                outln!("{name:width$}  {}", builtins::description(text));
             }
         }
         Some(ScenariosAction::Show { name }) => {
@@ -978,7 +1063,7 @@ fn cmd_scenarios(action: Option<ScenariosAction>) -> Result<(), Failure> {
                     builtins::names().collect::<Vec<_>>().join(", ")
                 ))
             })?;
-            print!("{text}");
+            out!("{text}");
         }
     }
     Ok(())
@@ -1024,7 +1109,7 @@ fn cmd_init(file: &Path, from: &str) -> Result<(), Failure> {
     f.write_all(text.as_bytes())
         .with_context(|| format!("writing {}", file.display()))
         .map_err(Failure::run)?;
-    println!(
+    outln!(
         "{}: from the built-in '{from}'; run it with `dynimp run {}`",
         file.display(),
         file.display()
@@ -1035,7 +1120,8 @@ fn cmd_init(file: &Path, from: &str) -> Result<(), Failure> {
 fn cmd_completions(target: CompletionTarget) -> Result<(), Failure> {
     use clap_complete::Shell;
     let mut command = Cli::command();
-    let mut out = std::io::stdout();
+    // Written into memory first: the generators panic on a failed write.
+    let mut out = Vec::new();
     let shell = match target {
         CompletionTarget::Bash => Shell::Bash,
         CompletionTarget::Zsh => Shell::Zsh,
@@ -1043,12 +1129,15 @@ fn cmd_completions(target: CompletionTarget) -> Result<(), Failure> {
         CompletionTarget::Elvish => Shell::Elvish,
         CompletionTarget::Powershell => Shell::PowerShell,
         CompletionTarget::Man => {
-            return clap_mangen::Man::new(command)
+            clap_mangen::Man::new(command)
                 .render(&mut out)
                 .context("writing the man page")
-                .map_err(Failure::run);
+                .map_err(Failure::run)?;
+            out!("{}", String::from_utf8_lossy(&out));
+            return Ok(());
         }
     };
     clap_complete::generate(shell, &mut command, "dynimp", &mut out);
+    out!("{}", String::from_utf8_lossy(&out));
     Ok(())
 }
