@@ -118,12 +118,25 @@ pub fn clip_text(text: &str, max: usize) -> String {
     }
 }
 
+/// A number as an error shows it: Rust's shortest text, in exponent form
+/// for magnitudes of 1e16 and above or below 1e-5 (`1e300`, not 301
+/// digits; `1e-300`, not 300 zeros), where the plain text would be
+/// unreadable or cut.
+pub fn number_text(value: f64) -> String {
+    let a = value.abs();
+    if a != 0.0 && a.is_finite() && !(1e-5..1e16).contains(&a) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}
+
 /// Checks a scalar is finite and returns it.
 pub fn check_finite(key: &str, value: f64) -> Result<f64, ParamError> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(ParamError::new(key, value, "finite"))
+        Err(ParamError::new(key, number_text(value), "finite"))
     }
 }
 
@@ -132,7 +145,7 @@ pub fn check_nonneg(key: &str, value: f64) -> Result<f64, ParamError> {
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {
-        Err(ParamError::new(key, value, "finite and >= 0"))
+        Err(ParamError::new(key, number_text(value), "finite and >= 0"))
     }
 }
 
@@ -141,14 +154,22 @@ pub fn check_positive(key: &str, value: f64) -> Result<f64, ParamError> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(ParamError::new(key, value, "finite and positive (> 0)"))
+        Err(ParamError::new(
+            key,
+            number_text(value),
+            "finite and positive (> 0)",
+        ))
     }
 }
 
 /// Checks every entry of a slice is finite; the error names `key[i]`.
 pub fn check_all_finite(key: &str, values: &[f64]) -> Result<(), ParamError> {
     match values.iter().position(|c| !c.is_finite()) {
-        Some(i) => Err(ParamError::new(format!("{key}[{i}]"), values[i], "finite")),
+        Some(i) => Err(ParamError::new(
+            format!("{key}[{i}]"),
+            number_text(values[i]),
+            "finite",
+        )),
         None => Ok(()),
     }
 }
@@ -187,6 +208,19 @@ mod tests {
             .under("wall.friction");
         assert_eq!(e.key, "wall.friction.mu_static");
         assert_eq!(e.value, "-1");
+    }
+
+    #[test]
+    fn huge_and_tiny_values_are_shown_in_exponent_form() {
+        assert_eq!(
+            check_positive("wall.offset_m", -1e300).unwrap_err().value,
+            "-1e300"
+        );
+        assert_eq!(check_nonneg("k", -1e-300).unwrap_err().value, "-1e-300");
+        assert_eq!(number_text(0.37), "0.37");
+        assert_eq!(number_text(1e5), "100000");
+        assert_eq!(number_text(0.0), "0");
+        assert_eq!(number_text(f64::INFINITY), "inf");
     }
 
     #[test]

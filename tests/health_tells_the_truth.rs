@@ -539,11 +539,19 @@ fn messages_name_the_key_and_value_the_user_wrote() {
         false,
     );
     assert_refused(&o, &["task.end_m = [3.0, 0.37, 0.6]", "unreachable"]);
-    // A wall point that overflows is named by what made it.
+    // A wall point that would overflow is named by a key the user wrote
+    // (the positions' workspace bound refuses the first one checked).
     let (o, _) = run(
         dir.path(),
         "wipe_dynamic",
         &["task.start_m=[0.1,1.7e308,0.6]", "wall.offset_m=1.7e308"],
+        false,
+    );
+    assert_refused(&o, &["task.start_m = [0.1, 1.7e308, 0.6]"]);
+    let (o, _) = run(
+        dir.path(),
+        "wipe_dynamic",
+        &["wall.offset_m=1.7e308"],
         false,
     );
     assert_refused(&o, &["wall.offset_m = 1.7e308"]);

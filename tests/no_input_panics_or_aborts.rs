@@ -384,3 +384,53 @@ fn a_set_value_holding_a_line_break_is_refused() {
         assert!(!dir.path().join("out").exists());
     }
 }
+
+/// Huge and tiny values are echoed in exponent form, whichever check
+/// refuses them (before, `physics.dt = -1e300` printed 301 digits cut to
+/// 80 with an ellipsis).
+#[test]
+fn huge_values_are_echoed_in_exponent_form() {
+    for (set, shown) in [
+        ("physics.dt=-1e300", "-1e300"),
+        ("wall.stiffness_n_per_m=-1e250", "-1e250"),
+        ("wall.offset_m=1e300", "1e300"),
+        ("task.duration_s=1e-300", "1e-300"),
+    ] {
+        assert_run_refused("wipe_dynamic", &[set], &[shown]);
+        let dir = tempfile::tempdir().unwrap();
+        let out = dynimp(
+            dir.path(),
+            &["run", "wipe_dynamic", "--quiet", "--set", set],
+        );
+        assert!(
+            !stderr(&out).contains("0000000000"),
+            "{set}: {}",
+            stderr(&out)
+        );
+    }
+}
+
+/// An error inside a `[[surface]]` entry of a file names `surface[I].KEY`,
+/// as `--set` does (before: `task.shape`, the last plain table above it).
+#[test]
+fn an_error_inside_a_surface_entry_names_the_entry() {
+    let dir = tempfile::tempdir().unwrap();
+    let sphere = dynimp::builtins::scenario_text("surfaces/sphere").unwrap();
+    for (from, to, needle) in [
+        (
+            "shape = \"sphere\"",
+            "shape = \"cone\"",
+            "surface[0].shape (line",
+        ),
+        (
+            "radius_m = 0.3",
+            "radius_m = \"big\"",
+            "surface[0].radius_m (line",
+        ),
+    ] {
+        assert!(sphere.contains(from));
+        std::fs::write(dir.path().join("s.toml"), sphere.replace(from, to)).unwrap();
+        let out = dynimp(dir.path(), &["run", "s.toml", "--out", "out", "--quiet"]);
+        assert_refused(&out, &[needle]);
+    }
+}

@@ -34,7 +34,7 @@ pub const MAX_FREQUENCY_HZ: f64 = 1e3;
 /// `value` of `key` as an error shows it: exponent form for huge and tiny
 /// magnitudes (`1e200`, not 201 digits).
 fn shown(value: f64) -> String {
-    format!("{value:?}")
+    crate::params::number_text(value)
 }
 
 /// Checks a size (m): finite, > 0 and at most [`MAX_SIZE_M`].

@@ -151,7 +151,8 @@ pub enum PhysicsError {
     /// inside Rapier, whose multibody step silently zeroes non-finite
     /// accelerations: a frozen arm).
     #[error(
-        "{quantity} = {value} is out of bounds (finite, |rate| <= {MAX_JOINT_SPEED_RAD_S} rad/s) at t = {time_s} s, step {step}"
+        "{quantity} = {} is out of bounds (finite, |rate| <= {MAX_JOINT_SPEED_RAD_S} rad/s) at t = {time_s} s, step {step}",
+        crate::params::number_text(*value)
     )]
     StateOutOfBounds {
         /// Simulated time (s).

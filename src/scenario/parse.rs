@@ -50,16 +50,49 @@ pub(crate) fn parse(text: &str) -> Result<ScenarioFile, (String, String, String)
 }
 
 /// The dotted key written on line `line` (1-based) of `text`: the last
-/// `[table]` header above it and the name before its `=`.
+/// table header above it and the name before its `=`. Inside an array of
+/// tables the entry is named by its index from 0, as `--set` names it:
+/// `surface[1].radius_m` under the second `[[surface]]`, and
+/// `surface[1].motion.amplitude_m` under a `[surface.motion]` that follows it.
 fn key_on_line(text: &str, line: usize) -> Option<String> {
     let lines: Vec<&str> = text.lines().collect();
     let here = lines.get(line.checked_sub(1)?)?.trim();
-    let table = lines[..line - 1]
+    // Each header line above: (its index, the name, whether `[[...]]`).
+    let header = |l: &str| -> Option<(String, bool)> {
+        let l = l.split('#').next()?.trim();
+        let array = l.starts_with("[[") && l.ends_with("]]");
+        (l.starts_with('[') && l.ends_with(']')).then(|| {
+            let name = l.trim_matches(|c| c == '[' || c == ']').trim().to_string();
+            (name, array)
+        })
+    };
+    let headers: Vec<(usize, String, bool)> = lines[..line - 1]
         .iter()
-        .rev()
-        .map(|l| l.trim())
-        .find(|l| l.starts_with('[') && !l.starts_with("[["))
-        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+        .enumerate()
+        .filter_map(|(i, l)| header(l).map(|(n, a)| (i, n, a)))
+        .collect();
+    // The entry index of the array of tables `name` as of header `upto`.
+    let entry = |name: &str, upto: usize| {
+        headers
+            .iter()
+            .filter(|(i, n, a)| *a && n == name && *i <= upto)
+            .count()
+            .checked_sub(1)
+    };
+    let table = headers.last().map(|(i, name, array)| {
+        let (head, rest) = name.split_once('.').unwrap_or((name, ""));
+        match entry(head, *i) {
+            Some(k) if *array || !rest.is_empty() => {
+                let tail = if rest.is_empty() {
+                    String::new()
+                } else {
+                    format!(".{rest}")
+                };
+                format!("{head}[{k}]{tail}")
+            }
+            _ => name.clone(),
+        }
+    });
     let name = here.split_once('=')?.0.trim();
     if name.is_empty() || name.starts_with('#') || name.starts_with('[') {
         return None;
@@ -112,5 +145,24 @@ pub(super) fn check_lengths(
             ))
         }
         _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_key_inside_an_array_of_tables_is_named_by_its_entry() {
+        let text = "name = \"x\"\n[task]\nforce_n = 1\n[[surface]]\nshape = \"plane\"\n\
+                    [[surface]] # the ball\nshape = \"cone\"\n[surface.motion]\namplitude_m = 1\n\
+                    [wall]\nstiffness_n_per_m = 1\n";
+        let at = |l| key_on_line(text, l);
+        assert_eq!(at(1).as_deref(), Some("name"));
+        assert_eq!(at(3).as_deref(), Some("task.force_n"));
+        assert_eq!(at(5).as_deref(), Some("surface[0].shape"));
+        assert_eq!(at(7).as_deref(), Some("surface[1].shape"));
+        assert_eq!(at(9).as_deref(), Some("surface[1].motion.amplitude_m"));
+        assert_eq!(at(11).as_deref(), Some("wall.stiffness_n_per_m"));
     }
 }
