@@ -1,8 +1,9 @@
-//! The README's Slurm recipe, run on a real Slurm: the test starts a
+//! The Slurm recipe of docs/sweeps.md, run on a real Slurm: the test starts a
 //! single-node cluster on localhost from Debian's packages (`munged`,
 //! `slurmctld`, `slurmd`, with a `slurm.conf` it writes into a temporary
-//! folder), submits the README's job-array script with `sbatch --wait`, runs
-//! the README's collect line, and checks that the table equals the same
+//! folder), submits the documented job-array script with `sbatch --wait`
+//! (a small sweep file in place of the built-in sweep it names), runs the
+//! documented collect line, and checks that the table equals the same
 //! sweep run in one process, with every run executed exactly once across the
 //! array's tasks. The daemons are the test's own children, stopped by their
 //! PIDs when the test ends, failed or not (and, under `setpriv --pdeathsig`,
@@ -38,7 +39,7 @@ base = "tuned/wipe_dynamic"
 "#;
 /// Runs of [`SWEEP`].
 const RUNS: usize = 6;
-/// The array replacing the README's `--array=1-8`: a step, so ids 1, 3, 5.
+/// The array replacing the recipe's `--array=1-8`: a step, so ids 1, 3, 5.
 const ARRAY: &str = "1-5:2";
 /// The array's task ids.
 const TASK_IDS: [usize; 3] = [1, 3, 5];
@@ -59,7 +60,7 @@ const COMMAND_TIMEOUT: Duration = Duration::from_secs(120);
 /// Bound on a daemon's exit after SIGTERM (then SIGKILL), s: they exit in
 /// well under a second.
 const STOP_TIMEOUT: Duration = Duration::from_secs(10);
-/// Node CPUs declared to Slurm: two of the README's 2-CPU tasks at a time,
+/// Node CPUs declared to Slurm: two of the recipe's 2-CPU tasks at a time,
 /// so shards run at the same time into one folder as they do on a cluster
 /// (`SlurmdParameters=config_overrides` lets the declaration exceed a
 /// 2-core machine).
@@ -383,12 +384,16 @@ impl Drop for Cluster {
     }
 }
 
-/// The README's job-array script and its collect line (the `dynimp sweep`
-/// line of the block that runs `sbatch`), from its fenced code blocks.
-fn readme_recipe() -> (String, String) {
-    let readme =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
-    let blocks: Vec<&str> = readme
+/// The documented recipe's file, from the crate's root.
+const RECIPE_DOC: &str = "docs/sweeps.md";
+
+/// The job-array script of [`RECIPE_DOC`] and its collect line (the
+/// `dynimp sweep` line of the block that runs `sbatch`), from its fenced
+/// code blocks.
+fn documented_recipe() -> (String, String) {
+    let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(RECIPE_DOC))
+        .unwrap_or_else(|e| panic!("{RECIPE_DOC}: {e}"));
+    let blocks: Vec<&str> = doc
         .split("```")
         .skip(1)
         .step_by(2)
@@ -397,38 +402,49 @@ fn readme_recipe() -> (String, String) {
     let script = blocks
         .iter()
         .find(|b| b.contains("#SBATCH --array="))
-        .expect("README: no job-array script (#SBATCH --array=)");
+        .unwrap_or_else(|| panic!("{RECIPE_DOC}: no job-array script (#SBATCH --array=)"));
     let arrays = script
         .lines()
         .filter(|l| l.starts_with("#SBATCH --array="))
         .count();
-    assert_eq!(arrays, 1, "README: the script's --array lines:\n{script}");
+    assert_eq!(arrays, 1, "{RECIPE_DOC}: the script's --array lines:\n{script}");
     let collect = blocks
         .iter()
         .filter(|b| b.lines().any(|l| l.starts_with("sbatch ")))
         .flat_map(|b| b.lines())
         .find(|l| l.starts_with("dynimp sweep "))
-        .expect("README: no collect line (dynimp sweep) beside `sbatch`");
+        .unwrap_or_else(|| panic!("{RECIPE_DOC}: no collect line (dynimp sweep) beside `sbatch`"));
     (script.to_string(), collect.to_string())
 }
 
-/// The recipe for this test: the README's sweep file and output folder
-/// (read from its `dynimp sweep FILE --out DIR` line) replaced by `sweep`
-/// and `out`, and its `--array=` by [`ARRAY`]; nothing else changes.
+/// The recipe for this test: on its `dynimp sweep` lines the documented
+/// sweep and output folder (whole words, read from the script's
+/// `dynimp sweep SWEEP --out DIR` line) replaced by `sweep` and `out`, and
+/// its `--array=` by [`ARRAY`]; nothing else changes.
 fn substituted(
     text: &str,
-    readme_file: &str,
-    readme_out: &str,
+    doc_sweep: &str,
+    doc_out: &str,
     sweep: &Path,
     out: &Path,
 ) -> String {
-    let text = text
-        .replace(readme_file, &sweep.display().to_string())
-        .replace(readme_out, &out.display().to_string());
+    let (sweep, out) = (sweep.display().to_string(), out.display().to_string());
     text.lines()
-        .map(|l| match l.strip_prefix("#SBATCH --array=") {
-            Some(_) => format!("#SBATCH --array={ARRAY}"),
-            None => l.to_string(),
+        .map(|l| {
+            if l.strip_prefix("#SBATCH --array=").is_some() {
+                format!("#SBATCH --array={ARRAY}")
+            } else if l.starts_with("dynimp sweep ") {
+                l.split(' ')
+                    .map(|w| match w {
+                        w if w == doc_sweep => sweep.as_str(),
+                        w if w == doc_out => out.as_str(),
+                        w => w,
+                    })
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            } else {
+                l.to_string()
+            }
         })
         .collect::<Vec<_>>()
         .join("\n")
@@ -440,13 +456,13 @@ fn sweep_and_out(script: &str) -> (String, String) {
     let line = script
         .lines()
         .find(|l| l.starts_with("dynimp sweep "))
-        .expect("README: the script runs no `dynimp sweep`");
+        .unwrap_or_else(|| panic!("{RECIPE_DOC}: the script runs no `dynimp sweep`"));
     let words: Vec<&str> = line.split_whitespace().collect();
     let out = words
         .iter()
         .position(|w| *w == "--out")
         .and_then(|i| words.get(i + 1))
-        .expect("README: the script's sweep has no --out");
+        .unwrap_or_else(|| panic!("{RECIPE_DOC}: the script's sweep has no --out"));
     (words[2].to_string(), out.to_string())
 }
 
@@ -490,7 +506,7 @@ fn finished(dir: &Path) -> Vec<(String, SystemTime)> {
 }
 
 /// `dynimp` on a PATH holding the built binary first, as a user's shell
-/// has it (the README's recipe calls `dynimp`).
+/// has it (the documented recipe calls `dynimp`).
 fn path_with_dynimp() -> std::ffi::OsString {
     let bin = Path::new(env!("CARGO_BIN_EXE_dynimp")).parent().unwrap();
     let rest = std::env::var_os("PATH").unwrap_or_default();
@@ -499,7 +515,7 @@ fn path_with_dynimp() -> std::ffi::OsString {
 }
 
 #[test]
-fn the_readme_job_array_gives_the_one_process_table() {
+fn the_documented_job_array_gives_the_one_process_table() {
     if !is_root() {
         return unavailable("not root (slurmd starts jobs as their user and needs root)");
     }
@@ -514,14 +530,23 @@ fn the_readme_job_array_gives_the_one_process_table() {
     let sweep = tmp.path().join("study.toml");
     std::fs::write(&sweep, SWEEP).unwrap();
     let out = tmp.path().join("study");
-    let (script, collect) = readme_recipe();
-    let (readme_file, readme_out) = sweep_and_out(&script);
+    let (script, collect) = documented_recipe();
+    let (doc_sweep, doc_out) = sweep_and_out(&script);
+    // A binary user has no sweep files: the recipe names a built-in sweep.
+    let builtin = doc_sweep
+        .chars()
+        .all(|c| c.is_ascii_alphanumeric() || c == '_');
     assert!(
-        collect.contains(&readme_file) && collect.contains(&readme_out),
-        "README: the collect line `{collect}` is not the script's sweep {readme_file} --out {readme_out}"
+        builtin,
+        "{RECIPE_DOC}: the script sweeps `{doc_sweep}`, not a built-in sweep's name"
     );
-    let script = substituted(&script, &readme_file, &readme_out, &sweep, &out);
-    let collect = substituted(&collect, &readme_file, &readme_out, &sweep, &out);
+    let collect_words: Vec<&str> = collect.split_whitespace().collect();
+    assert!(
+        collect_words.get(2) == Some(&doc_sweep.as_str()) && collect_words.contains(&doc_out.as_str()),
+        "{RECIPE_DOC}: the collect line `{collect}` is not the script's sweep {doc_sweep} --out {doc_out}"
+    );
+    let script = substituted(&script, &doc_sweep, &doc_out, &sweep, &out);
+    let collect = substituted(&collect, &doc_sweep, &doc_out, &sweep, &out);
     let script_file = tmp.path().join("study.sh");
     std::fs::write(&script_file, &script).unwrap();
 
@@ -592,7 +617,7 @@ fn the_readme_job_array_gives_the_one_process_table() {
     let runs = finished(&out);
     assert_eq!(runs.len(), RUNS, "run folders (staging left?): {runs:?}");
 
-    // The README's collect pass: reruns nothing, (re)writes the table.
+    // The documented collect pass: reruns nothing, (re)writes the table.
     let (status, text) = run_bounded(
         Command::new("bash")
             .arg("-c")

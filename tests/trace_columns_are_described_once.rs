@@ -1,5 +1,5 @@
 //! The trace's columns are described once: the CSV header, the rows and the
-//! README's table all come from the same column table.
+//! table in docs/outputs.md all come from the same column table.
 
 use std::path::Path;
 
@@ -15,16 +15,19 @@ fn nominal(duration_s: f64) -> Scenario {
     Scenario::from_file(file, "short".into(), &path).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The document that lists the trace's columns, from the crate's root.
+const OUTPUTS_DOC: &str = "docs/outputs.md";
+
 #[test]
-fn the_readme_lists_exactly_the_trace_columns() {
+fn the_outputs_doc_lists_exactly_the_trace_columns() {
     let scenario = nominal(0.8);
     let sim = sim::build(&scenario).unwrap();
     let table = markdown_table(&trace::column_groups(sim.controller()));
-    let readme =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(OUTPUTS_DOC))
+        .unwrap_or_else(|e| panic!("{OUTPUTS_DOC}: {e}"));
     assert!(
-        readme.contains(&table),
-        "README.md must contain the trace table exactly as the code describes it:\n{table}"
+        doc.contains(&table),
+        "{OUTPUTS_DOC} must contain the trace table exactly as the code describes it:\n{table}"
     );
 }
 
