@@ -407,7 +407,10 @@ fn documented_recipe() -> (String, String) {
         .lines()
         .filter(|l| l.starts_with("#SBATCH --array="))
         .count();
-    assert_eq!(arrays, 1, "{RECIPE_DOC}: the script's --array lines:\n{script}");
+    assert_eq!(
+        arrays, 1,
+        "{RECIPE_DOC}: the script's --array lines:\n{script}"
+    );
     let collect = blocks
         .iter()
         .filter(|b| b.lines().any(|l| l.starts_with("sbatch ")))
@@ -421,13 +424,7 @@ fn documented_recipe() -> (String, String) {
 /// sweep and output folder (whole words, read from the script's
 /// `dynimp sweep SWEEP --out DIR` line) replaced by `sweep` and `out`, and
 /// its `--array=` by [`ARRAY`]; nothing else changes.
-fn substituted(
-    text: &str,
-    doc_sweep: &str,
-    doc_out: &str,
-    sweep: &Path,
-    out: &Path,
-) -> String {
+fn substituted(text: &str, doc_sweep: &str, doc_out: &str, sweep: &Path, out: &Path) -> String {
     let (sweep, out) = (sweep.display().to_string(), out.display().to_string());
     text.lines()
         .map(|l| {
@@ -542,7 +539,8 @@ fn the_documented_job_array_gives_the_one_process_table() {
     );
     let collect_words: Vec<&str> = collect.split_whitespace().collect();
     assert!(
-        collect_words.get(2) == Some(&doc_sweep.as_str()) && collect_words.contains(&doc_out.as_str()),
+        collect_words.get(2) == Some(&doc_sweep.as_str())
+            && collect_words.contains(&doc_out.as_str()),
         "{RECIPE_DOC}: the collect line `{collect}` is not the script's sweep {doc_sweep} --out {doc_out}"
     );
     let script = substituted(&script, &doc_sweep, &doc_out, &sweep, &out);
