@@ -1,5 +1,5 @@
 //! What a trace column is: its name, unit, frame and meaning, written once
-//! and read by the trace writer, the CSV header, the README's table and the
+//! and read by the trace writer, the CSV header, docs/outputs.md's table and the
 //! figures.
 
 /// One column of `trace.csv`.
@@ -16,7 +16,7 @@ pub struct Column {
 }
 
 /// A group of columns that share unit, frame and meaning (`q1..q6`), as
-/// the README's table lists them.
+/// docs/outputs.md's table lists them.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ColumnGroup {
     /// Names in order.
@@ -71,7 +71,7 @@ impl ColumnGroup {
         })
     }
 
-    /// The group's names as the README lists them, each in backticks,
+    /// The group's names as docs/outputs.md lists them, each in backticks,
     /// separated by spaces.
     pub fn label(&self) -> String {
         match self.names.as_slice() {
@@ -82,7 +82,7 @@ impl ColumnGroup {
 }
 
 /// The Markdown table of `groups` (columns | meaning | unit | frame), as the
-/// README shows it.
+/// trace columns table of docs/outputs.md shows it.
 pub fn markdown_table(groups: &[ColumnGroup]) -> String {
     let mut s = String::from("| columns | meaning | unit | frame |\n| --- | --- | --- | --- |\n");
     for g in groups {

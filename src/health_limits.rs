@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::params::{ParamError, check_positive};
 
-/// The health thresholds: `[health]`. Every default is the rule the README
+/// The health thresholds: `[health]`. Every default is the rule docs/outputs.md
 /// states; each bound says why it has its value.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

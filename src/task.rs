@@ -7,7 +7,7 @@
 //! constant speed (after an optional smooth speed ramp, [`path_progress`]), with a fixed
 //! posture, pressing a constant force along the tool axes.
 //! [`SurfacePath`] follows a curved surface, its frame turning with the
-//! surface normal (issue 10).
+//! surface normal.
 
 use crate::math::{Mat3, Pose, Vec3};
 
@@ -128,7 +128,7 @@ pub trait Projection: Send + Sync {
 /// ~1e-6 rad over it on the shipped curves, far above rounding.
 const TWIST_STEP_S: f64 = 1e-5;
 
-/// A wipe that follows a surface (issue 10): the polyline `waypoints_w`
+/// A wipe that follows a surface: the polyline `waypoints_w`
 /// (m, world) is traversed over `duration_s` at constant speed after the
 /// velocity ramp `ramp_s` ([`path_progress`]) and then
 /// stays at its end; each point is projected onto the surface at that

@@ -1,4 +1,4 @@
-//! The arm's links against the surfaces (issue 10, section 4): the URDF's
+//! The arm's links against the surfaces: the URDF's
 //! collision shapes as read, hand-placed links against a plane, a box (also
 //! moving) and a pipe's inner wall with depths from hand formulas, and the
 //! the mesh branch against a mesh plane, and the

@@ -1,4 +1,4 @@
-//! Mode `matched` (issue 9's ablation): a fixed impedance whose K_i is the
+//! Mode `matched` (the impedance ablation): a fixed impedance whose K_i is the
 //! mean |K_i| its dynamic twin takes over 0.05-0.8 s, with the dynamic
 //! mode's poles. Checked against the dynamic run's own trace: the mean of
 //! its `K_<axis>` columns over the window, computed here from the CSV rows,

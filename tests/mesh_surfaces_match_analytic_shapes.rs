@@ -1,7 +1,7 @@
 //! Triangle-mesh surfaces against the analytic shapes they stand for
-//! (issue 10, section 5): the shipped two-triangle plane equals the wall's
+//! (the shipped two-triangle plane equals the wall's
 //! half-space, a tessellated sphere stays within its tessellation bound of
-//! the ball, and bad meshes are refused in one line naming the file.
+//! the ball, and bad meshes are refused in one line naming the file).
 
 use dynimp::math::{Mat3, Pose, SplitMix64, Vec3};
 use dynimp::physics::{

@@ -50,7 +50,7 @@ fn measured(case: &str, what: &str, value: f64, bound: f64) -> bool {
 }
 
 /// Asserts the trace's `angle` column (deg) within FLUSH_TOL_DEG of the
-/// tilt over the late window: the pad turned flush (issue 9).
+/// tilt over the late window: the pad turned flush.
 fn assert_flush(out: &RunOutput, case: &str, angle: &str) {
     let t = out.trace.column("t").unwrap();
     let a = out.trace.column(angle).unwrap();
@@ -88,9 +88,9 @@ const TILTED_MX_NM: f64 = 0.0058;
 const TILTED_MZ_NM: f64 = 0.0007;
 /// Tilt of the walls (deg), as the trace's roll and yaw columns give it.
 const TILT_DEG: f64 = 30.0;
-/// Issue 9: the pad turns flush, its roll or yaw within 1.5 deg of the tilt.
+/// the pad turns flush, its roll or yaw within 1.5 deg of the tilt.
 const FLUSH_TOL_DEG: f64 = 1.5;
-/// Issue 9: flush over the late window 0.5-0.8 s.
+/// flush over the late window 0.5-0.8 s.
 const LATE_START_S: f64 = 0.5;
 /// Tilt of the walls (rad): 30 degrees.
 const TILT_RAD: f64 = std::f64::consts::PI / 6.0;
@@ -162,7 +162,7 @@ fn tilted_wall_about_x() {
     let fy_met = measured(case, "Fy excluding spikes (%)", fy, TILTED_FY_PCT);
     let mx_met = measured(case, "Mx excluding spikes (N m)", mx, TILTED_MX_NM);
     // NOT MET, so reported, not asserted: the run reaches about 1.6e-2 N m
-    // against the paper's 0.0007 (issue 9).
+    // against the paper's 0.0007.
     measured(case, "Mz excluding spikes (N m)", mz, TILTED_MZ_NM);
     // Mx: NOT MET since the pad starts edge-first and turns flush over about
     // 0.4 s, longer than the 20 ms spike rule, so the edge moment F a is no
@@ -183,9 +183,9 @@ fn tilted_wall_about_z_tracks_the_inclined_surface() {
     let mx = spike_free_max(&out, "Mx");
     let fy_met = measured(case, "Fy excluding spikes (%)", fy, TILTED_FY_PCT);
     // NOT MET, so reported, not asserted: the run reaches about 2.1e-2 N m
-    // against the paper's 0.0058 (issue 9).
+    // against the paper's 0.0058.
     measured(case, "Mx excluding spikes (N m)", mx, TILTED_MX_NM);
-    // Met since the force derivative damps the edge contact (issue 9):
+    // Met since the force derivative damps the edge contact:
     assert!(fy_met, "{case}: Fy excluding spikes {fy} %");
     // The pad turns flush:
     assert_flush(&out, case, "yaw");

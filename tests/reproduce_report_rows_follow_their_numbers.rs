@@ -17,7 +17,7 @@ use dynimp::scenario::Scenario;
 /// enough for the suite.
 const HORIZON_S: f64 = 0.25;
 
-/// Rows per configuration: one per scalar quantity per case (issue 9).
+/// Rows per configuration: one per scalar quantity per case.
 const ROWS_PER_CONFIG: usize = 21;
 /// Claims per case: dynamic against fixed, none and matched.
 const CLAIMS_PER_CASE: usize = 3;

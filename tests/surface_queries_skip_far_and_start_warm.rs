@@ -1,4 +1,4 @@
-//! The cheap-query machinery of issue 10 ("Queries stay cheap") changes no
+//! The cheap-query machinery ("Queries stay cheap") changes no
 //! answer: a mesh query warm-started from each point's last triangle gives
 //! exactly (bit for bit) the answer of a fresh search, and a surface that
 //! says the pad's bounding ball cannot touch it has no point of that ball

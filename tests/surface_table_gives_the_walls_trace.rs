@@ -1,6 +1,6 @@
 //! `[wall]` is a shorthand for one `[[surface]]` plane named `wall`: the
 //! nominal tuned wipe written either way gives a byte-identical trace.csv
-//! (issue 10, section 1). The plane's `rpy_deg = [90, 0, 0]` turns its +z
+//!. The plane's `rpy_deg = [90, 0, 0]` turns its +z
 //! normal to world -y exactly (quarter turns are exact).
 
 use std::path::Path;

@@ -1,4 +1,4 @@
-//! Samples issue 9's robustness envelope (section 3) with the tuned
+//! Samples the robustness envelope with the tuned
 //! configuration's one gain set (`scenarios/tuned/wipe_dynamic.toml`), each
 //! factor varied alone from the nominal case: wall stiffness 1e4 and 1e6
 //! N/m; tilt 45 degrees about x and about z; the wall vibrating at the
@@ -21,9 +21,9 @@ use std::path::Path;
 use dynimp::scenario::{Override, Scenario};
 use dynimp::sim::{RunOptions, run};
 
-/// The requirement on the Fy error (% of the reference), issue 9 section 3.
+/// The requirement on the Fy error (% of the reference).
 const FY_BOUND_PCT: f64 = 1.0;
-/// The window starts this long after first contact (s), issue 9 section 3.
+/// The window starts this long after first contact (s).
 const AFTER_CONTACT_S: f64 = 0.05;
 
 /// (name, overrides) of each sampled point.

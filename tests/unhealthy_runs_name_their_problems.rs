@@ -38,7 +38,7 @@ fn the_nominal_wipe_is_healthy() {
 #[test]
 fn a_stiff_wall_loses_contact() {
     // 1e8 N/m, a thousand times the default and a hundred times the tuned
-    // configuration's envelope (issue 9: it holds 1e6; with the force
+    // configuration's envelope (it holds 1e6; with the force
     // derivative it still keeps contact on 1e7, unhealthy for its torque and
     // force error): the pad bounces off.
     let (kinds, h) = kinds_of(|f| {

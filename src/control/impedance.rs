@@ -51,7 +51,7 @@ pub enum ImpedanceParams {
     },
     /// Dynamic impedance, Sections 4.2-4.3.
     Dynamic(ScheduleParams),
-    /// A fixed impedance matched to the dynamic one (issue 9's ablation):
+    /// A fixed impedance matched to the dynamic one (the impedance ablation):
     /// the dynamic mode's zeta and omega_n, with K_i the mean |K_i| that a
     /// dynamic run of the same scenario (its twin, run first) takes over
     /// [`MATCHED_WINDOW_S`]. It answers whether the scheduling adds anything

@@ -1,4 +1,4 @@
-//! The `matched` impedance mode's twin run (issue 9's ablation).
+//! The `matched` impedance mode's twin run (the impedance ablation).
 //!
 //! A `matched` run is a fixed impedance with the dynamic mode's zeta and
 //! omega_n and K_i equal to the mean |K_i| that the dynamic impedance takes

@@ -2,7 +2,7 @@
 //!
 //! [`base_groups`] is the loop's own part of the table: each group names its
 //! columns (with unit, frame and meaning) and fills their values from a
-//! [`StepView`], so the header, the rows, the README table and
+//! [`StepView`], so the header, the rows, the trace columns table of docs/outputs.md and
 //! `trace.columns.json` cannot disagree. The controller's columns follow
 //! ([`crate::control::Controller::trace_columns`]).
 

@@ -1,4 +1,4 @@
-//! `replay.html`: a self-contained 3D replay of a run (issue 14).
+//! `replay.html`: a self-contained 3D replay of a run.
 //!
 //! One HTML file that opens from disk (`file://`) offline: it embeds the
 //! vendored three.js (`assets/replay/vendor/`, wrapped so that it needs no

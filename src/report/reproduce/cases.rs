@@ -17,7 +17,7 @@ use super::super::figures::FigureKind;
 /// The impedance modes every case runs with, in order.
 pub const MODES: [ImpedanceMode; 4] = ImpedanceMode::ALL;
 
-/// The two configurations of every case (issue 9, `docs/paper-config.md`).
+/// The two configurations of every case (`docs/paper-config.md`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Config {
@@ -189,7 +189,7 @@ pub const PAPER_CASES: [CaseSpec; 6] = [
 ];
 
 /// How our number of a row is measured: the window the paper's sentence
-/// implies (issue 9), from t = 0 unless said.
+/// implies, from t = 0 unless said.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) enum Measure {
     /// |e| at the run's end as % of |reference| there; the run must end at

@@ -1,4 +1,4 @@
-//! The paper's claim, judged case by case (issue 9): does dynamic
+//! The paper's claim, judged case by case: does dynamic
 //! impedance beat fixed impedance (Table 5), no impedance, and a fixed
 //! impedance matched to it? Each claim is judged on the late-window
 //! (`metrics.late_window_s`, 0.5-0.8 s) Fy max error, and "beats" means at

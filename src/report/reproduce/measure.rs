@@ -15,7 +15,7 @@ use super::cases::{Config, Measure, PAPER_CASES, PAPER_END_S, RowSpec};
 use super::spikes::{Spike, excluding_spikes};
 
 /// How a row of the paper's table compares with ours, on magnitudes
-/// (issue 9): within a factor 3 either way is a reproduction.
+/// (within a factor 3 either way is a reproduction).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Verdict {
     /// |paper|/3 <= |ours| <= 3 |paper|.

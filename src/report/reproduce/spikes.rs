@@ -1,4 +1,4 @@
-//! The paper's "excluding spikes" as a documented rule (issue 9).
+//! The paper's "excluding spikes" as a documented rule.
 //!
 //! A *spike* is an excursion of |e| above a level L that lasts less than
 //! [`SPIKE_MAX_S`]; the spikes together may take at most
