@@ -24,6 +24,7 @@
 pub mod file;
 pub mod overrides;
 mod parse;
+mod reach;
 pub mod surfaces;
 
 use std::path::{Path, PathBuf};
@@ -31,12 +32,11 @@ use std::sync::Arc;
 
 use crate::control::impedance::{ImpedanceParams, ScheduleParams};
 use crate::control::{ControllerSpec, HybridAxes};
-use crate::ik::{self, IkOptions};
-use crate::math::{Mat3, Pose, Vec3, exp_so3, rpy_deg_to_rot, rpy_to_rot};
+use crate::math::{Mat3, Vec3, exp_so3, rpy_deg_to_rot, rpy_to_rot};
 use crate::model::{Arm, JointVec};
 use crate::params::{ParamError, check_all_finite, check_nonneg, check_positive, check_vector};
 use crate::physics::{Surface, Wall, WallParams, bounds, pad_points_tool};
-use crate::task::{Projection, Reference, ScenarioReference, StraightPath, SurfacePath};
+use crate::task::{Projection, ScenarioReference, StraightPath, SurfacePath};
 
 pub use file::{ScenarioFile, StartMode, SurfaceFile, SurfaceShapeKind, TaskParams, WallFile};
 pub use overrides::{Override, OverrideError};
@@ -45,9 +45,6 @@ pub use surfaces::{BuiltSurface, MeshFile};
 /// The file name of the URDF in a run folder, which its
 /// `scenario.resolved.toml` names.
 pub const RUN_URDF: &str = "robot.urdf";
-
-/// Samples of the path checked with IK before a run.
-const PATH_CHECK_SAMPLES: usize = 81;
 
 /// The URDF file a scenario at `scenario_path` names (see
 /// [`ScenarioFile::urdf`]); `None` for the built-in arm.
@@ -116,7 +113,7 @@ pub struct Scenario {
     /// Joint rates at t = 0 (rad/s): zero, except on a pressed start against
     /// a moving `[wall]`, where the tool moves with the wall
     /// (`J(q0) v0 = [v_wall(0); 0]`, world axes), so the pad starts at rest
-    /// relative to the surface it presses ([`start_rates`]).
+    /// relative to the surface it presses ([`reach::start_rates`]).
     pub v0: JointVec<6>,
     /// Force- and moment-controlled axes.
     pub axes: HybridAxes,
@@ -220,8 +217,8 @@ impl Scenario {
             }
         };
         let reference = make_reference(&file.task, geometry.task_rotation, &built_surfaces);
-        let q0 = check_reachable(&file, &arm, &geometry, &reference).map_err(bad)?;
-        let v0 = start_rates(&file, &arm, geometry.wall.as_ref(), &q0).map_err(bad)?;
+        let q0 = reach::check_reachable(&file, &arm, &geometry, &reference).map_err(bad)?;
+        let v0 = reach::start_rates(&file, &arm, geometry.wall.as_ref(), &q0).map_err(bad)?;
         let t = &file.task;
         Ok(Scenario {
             name,
@@ -708,107 +705,4 @@ fn make_reference(
             ramp_s: t.ramp_s,
         }),
     }
-}
-
-/// The joint rates at t = 0 (rad/s): on a pressed start against a `[wall]`
-/// that moves, those that give the tool the wall's velocity at t = 0 and no
-/// rotation (the wall translates), so the pad presses it at rest relative to
-/// it, as a steady contact would; otherwise zero. The paper's vibrating-wall
-/// figure (Section 6.3) has no start spike, which a pad at rest in the world
-/// against a wall moving at full speed would give (the contact damper alone:
-/// C_w |v_w|, about 94 N at 0.31 m/s and 300 N s/m).
-fn start_rates(
-    file: &ScenarioFile,
-    arm: &Arm,
-    wall: Option<&WallParams>,
-    q0: &JointVec<6>,
-) -> Result<JointVec<6>, ParamError> {
-    let Some(wall) = wall.filter(|_| file.task.start == StartMode::Pressed) else {
-        return Ok(JointVec::zeros());
-    };
-    let v_wall = Wall::new(wall)?.velocity_w(0.0);
-    if v_wall == Vec3::zeros() {
-        return Ok(JointVec::zeros());
-    }
-    let mut twist = JointVec::<6>::zeros();
-    twist.fixed_rows_mut::<3>(0).copy_from(&v_wall);
-    crate::kinematics::tool_jacobian(arm, q0)
-        .lu()
-        .solve(&twist)
-        .ok_or_else(|| {
-            ParamError::new(
-                "task.start",
-                "\"pressed\"",
-                "a start configuration away from a singularity: the tool cannot move with the moving wall there",
-            )
-        })
-}
-
-/// IK of the reference's pose along the whole run, warm-started along it,
-/// and of the wall's surface from the start; returns the start
-/// configuration q0 (rad).
-fn check_reachable(
-    file: &ScenarioFile,
-    arm: &Arm,
-    g: &Geometry,
-    reference: &dyn Reference,
-) -> Result<JointVec<6>, ParamError> {
-    let t = &file.task;
-    let method = file.controller.ik_method;
-    let options = IkOptions::default();
-    // The key the user wrote with its value as written; the pose that
-    // fails (a point on the way) goes in the message.
-    let unreachable =
-        |(key, value): &(&str, String), time: f64, p: &Vec3, e: &dyn std::fmt::Display| {
-            ParamError::new(
-                *key,
-                value,
-                format!(
-                    "reachable: the tool pose at t = {time} s, at {:?} m, is unreachable: {e}",
-                    [p.x, p.y, p.z]
-                ),
-            )
-        };
-    let (start_key, path_key) = if t.surface.is_some() {
-        let path = ("task.path_m", format!("{:?}", t.path_m));
-        (path.clone(), path)
-    } else {
-        (
-            ("task.start_m", format!("{:?}", t.start_m)),
-            ("task.end_m", format!("{:?}", t.end_m)),
-        )
-    };
-    let seed = JointVec::<6>::from(t.start_seed_rad);
-    let start_pose = reference.at(0.0).pose;
-    let q0 = ik::solve(arm, &start_pose, &seed, method, &options)
-        .map_err(|e| unreachable(&start_key, 0.0, &start_pose.translation, &e))?
-        .q;
-    let mut q = q0;
-    for k in 1..PATH_CHECK_SAMPLES {
-        let time = t.duration_s * k as f64 / (PATH_CHECK_SAMPLES - 1) as f64;
-        let pose = reference.at(time).pose;
-        q = ik::solve(arm, &pose, &q, method, &options)
-            .map_err(|e| unreachable(&path_key, time, &pose.translation, &e))?
-            .q;
-    }
-    // The wall's surface must be within reach of the pad from the start.
-    let Some(w) = &file.wall else {
-        return Ok(q0);
-    };
-    let contact_point = g.start - g.tilt * g.normal * w.offset_m;
-    ik::solve(
-        arm,
-        &Pose::new(g.task_rotation, contact_point),
-        &q0,
-        method,
-        &options,
-    )
-    .map_err(|e| {
-        ParamError::new(
-            "wall.offset_m",
-            w.offset_m,
-            format!("within reach: the pad never reaches the wall: {e}"),
-        )
-    })?;
-    Ok(q0)
 }
