@@ -1,5 +1,5 @@
 //! Build script: fixes the build's provenance (git commit and dirty flag)
-//! and lists the shipped scenarios to embed.
+//! and lists the shipped scenarios and sweeps to embed.
 //!
 //! - `$OUT_DIR/provenance.rs` and the `DYNIMP_GIT_COMMIT` environment
 //!   variable (see `src/provenance.rs`). git is asked only when the manifest
@@ -11,6 +11,8 @@
 //!   without `.toml`. Generated here rather than with a crate such as
 //!   `include_dir` so that no dependency is added and a new file in any
 //!   subfolder is picked up (`rerun-if-changed` on the folder scans it).
+//! - `$OUT_DIR/builtin_sweeps.rs`: the same for the shipped sweep files,
+//!   `sweeps/**/*.toml`.
 //! - `$OUT_DIR/builtin_meshes.rs`: one `(path, include_bytes!(..))` per
 //!   `assets/meshes/*`, the path relative to the crate root, for the
 //!   built-in scenarios' mesh surfaces.
@@ -26,7 +28,8 @@ fn main() {
     let out_dir = PathBuf::from(std::env::var("OUT_DIR").expect("set by cargo"));
     println!("cargo:rerun-if-changed=build.rs");
     provenance(&manifest_dir, &out_dir);
-    builtin_scenarios(&manifest_dir, &out_dir);
+    builtin_tomls(&manifest_dir, &out_dir, "scenarios", "builtin_scenarios.rs");
+    builtin_tomls(&manifest_dir, &out_dir, "sweeps", "builtin_sweeps.rs");
     builtin_meshes(&manifest_dir, &out_dir);
 }
 
@@ -72,7 +75,14 @@ fn provenance(manifest_dir: &Path, out_dir: &Path) {
         for p in watched.iter().filter_map(|p| git_path(p)) {
             watch(&manifest_dir.join(p));
         }
-        for p in ["src", "scenarios", "assets", "Cargo.toml", "Cargo.lock"] {
+        for p in [
+            "src",
+            "scenarios",
+            "sweeps",
+            "assets",
+            "Cargo.toml",
+            "Cargo.lock",
+        ] {
             watch(&manifest_dir.join(p));
         }
         git(manifest_dir, &["rev-parse", "HEAD"])
@@ -128,19 +138,21 @@ fn toml_files(root: &Path, dir: &Path, found: &mut Vec<(String, PathBuf)>) {
     }
 }
 
-fn builtin_scenarios(manifest_dir: &Path, out_dir: &Path) {
-    let root = manifest_dir.join("scenarios");
+/// Writes `out_dir/out_name`: one `(name, include_str!(..))` per
+/// `folder/**/*.toml` of the crate, sorted by name.
+fn builtin_tomls(manifest_dir: &Path, out_dir: &Path, folder: &str, out_name: &str) {
+    let root = manifest_dir.join(folder);
     watch(&root);
     let mut found = Vec::new();
     toml_files(&root, &root, &mut found);
     found.sort();
     let mut code = String::from("&[\n");
     for (name, path) in &found {
-        let path = path.to_str().expect("scenario paths are UTF-8");
+        let path = path.to_str().expect("built-in paths are UTF-8");
         code.push_str(&format!("    ({name:?}, include_str!({path:?})),\n"));
     }
     code.push_str("]\n");
-    std::fs::write(out_dir.join("builtin_scenarios.rs"), code).expect("write builtin_scenarios.rs");
+    std::fs::write(out_dir.join(out_name), code).expect("write the list of built-ins");
 }
 
 fn builtin_meshes(manifest_dir: &Path, out_dir: &Path) {

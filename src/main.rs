@@ -126,9 +126,10 @@ enum Command {
     /// Run a parameter sweep (grid and/or Monte Carlo) of a sweep file: every run not yet
     /// finished in DIR, then DIR/results.csv, results.jsonl, maps/ and summary.md.
     Sweep {
-        /// The sweep file (TOML: `base` or `bases`, `[grid]`, `[random]`).
+        /// The sweep file (TOML: `base` or `bases`, `[grid]`, `[random]`), or a built-in
+        /// sweep's name (`dynimp sweeps`); a file of that name wins.
         file: PathBuf,
-        /// Output folder; default `runs/<sweep file stem>/`.
+        /// Output folder; default `runs/<sweep file stem or name>/`.
         #[arg(long)]
         out: Option<PathBuf>,
         /// Runs at the same time (at most 256); default the number of cores.
@@ -149,6 +150,17 @@ enum Command {
     Scenarios {
         #[command(subcommand)]
         action: Option<ScenariosAction>,
+    },
+    /// List the built-in sweeps with what each plans, or print one.
+    Sweeps {
+        #[command(subcommand)]
+        action: Option<ScenariosAction>,
+    },
+    /// Print every scenario key: unit, default, allowed values or range, meaning.
+    Keys {
+        /// As Markdown (`dynimp keys --markdown > docs/scenario-keys.md`).
+        #[arg(long)]
+        markdown: bool,
     },
     /// Write a commented scenario file to start from (never overwrites).
     Init {
@@ -219,12 +231,12 @@ enum Command {
     },
 }
 
-/// What `dynimp scenarios` does besides listing.
+/// What `dynimp scenarios` and `dynimp sweeps` do besides listing.
 #[derive(Subcommand)]
 enum ScenariosAction {
-    /// Print a built-in scenario's TOML.
+    /// Print a built-in's TOML.
     Show {
-        /// The built-in's name, e.g. `wipe_dynamic`.
+        /// The built-in's name, e.g. `wipe_dynamic`, `robustness_envelope`.
         name: String,
     },
 }
@@ -382,6 +394,10 @@ fn main() -> ExitCode {
             figures,
         } => cmd_sweep(&file, out, jobs, shard.as_deref(), quiet, figures),
         Command::Scenarios { action } => cmd_scenarios(action),
+        Command::Sweeps { action } => cmd_sweeps(action),
+        Command::Keys { markdown } => {
+            console::print(&dynimp::scenario::keys::listing(markdown)).map_err(Failure::stdout)
+        }
         Command::Init { file, from } => cmd_init(&file, &from),
         Command::Completions { shell } => cmd_completions(shell),
         Command::Crosscheck { urdf, dt, duration } => cmd_crosscheck(urdf.as_deref(), dt, duration),
@@ -1066,6 +1082,17 @@ fn cmd_scenarios(action: Option<ScenariosAction>) -> Result<(), Failure> {
             out!("{text}");
         }
     }
+    Ok(())
+}
+
+fn cmd_sweeps(action: Option<ScenariosAction>) -> Result<(), Failure> {
+    let text = match action {
+        None => sweep::builtin::listing(),
+        Some(ScenariosAction::Show { name }) => sweep::builtin::show(&name)
+            .map_err(|e| Failure::input(anyhow!(e)))?
+            .to_string(),
+    };
+    out!("{text}");
     Ok(())
 }
 

@@ -30,7 +30,7 @@ pub struct TaskParams {
     /// Time over which the force reference ramps linearly from 0 (s; default
     /// 0: a step at t = 0, the paper's case).
     pub force_ramp_s: f64,
-    /// Time over which the wipe's speed ramps linearly from 0 (s, >= 0; a
+    /// Time over which the wipe's speed ramps up from 0 as a raised cosine (s, >= 0; a
     /// wipe shorter than it ramps over its whole duration; default 0: the
     /// paper's velocity step at t = 0). The
     /// path still ends at `duration_s` (`task::path_progress`). A departure
@@ -176,6 +176,18 @@ pub enum SurfaceShapeKind {
     Capsule,
     /// A triangle mesh read from `file` (STL or OBJ), vertices in the frame.
     Mesh,
+}
+
+impl SurfaceShapeKind {
+    /// Every shape, in the order plane, box, sphere, cylinder, capsule, mesh.
+    pub const ALL: [SurfaceShapeKind; 6] = [
+        SurfaceShapeKind::Plane,
+        SurfaceShapeKind::Box,
+        SurfaceShapeKind::Sphere,
+        SurfaceShapeKind::Cylinder,
+        SurfaceShapeKind::Capsule,
+        SurfaceShapeKind::Mesh,
+    ];
 }
 
 /// Motion of a `[[surface]]`: the wall's law

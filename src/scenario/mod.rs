@@ -22,6 +22,7 @@
 //! Position references do not tilt.
 
 pub mod file;
+pub mod keys;
 pub mod overrides;
 mod parse;
 pub mod surfaces;

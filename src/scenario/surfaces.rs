@@ -107,7 +107,7 @@ pub fn build(
 }
 
 /// Fails with `surface[i].KEY` when a size key is given that `shape` does not take.
-fn only_for(i: usize, s: &SurfaceFile) -> Result<(), ParamError> {
+pub(super) fn only_for(i: usize, s: &SurfaceFile) -> Result<(), ParamError> {
     use SurfaceShapeKind as K;
     let given: [(&str, bool, &[K]); 5] = [
         ("half_extents_m", s.half_extents_m.is_some(), &[K::Box]),

@@ -132,25 +132,61 @@ impl SweepFile {
                 }
             }
         }
-        let runs = grid
-            .iter()
-            .map(|(_, v)| v.len())
-            .chain(random.iter().map(|r| r.samples))
-            .try_fold(bases.len(), |n, k| n.checked_mul(k))
-            .filter(|&n| n <= MAX_RUNS);
-        if runs.is_none() {
-            return Err(bad(
-                "grid",
-                &"",
-                &format!("the sweep plans more than {MAX_RUNS} runs"),
-            ));
-        }
-        Ok(SweepFile {
+        let file = SweepFile {
             path: path.to_path_buf(),
             bases,
             grid,
             random,
-        })
+        };
+        match file.run_count() {
+            Some(n) if n <= MAX_RUNS => Ok(file),
+            _ => Err(bad(
+                "grid",
+                &"",
+                &format!("the sweep plans more than {MAX_RUNS} runs"),
+            )),
+        }
+    }
+
+    /// How many runs the sweep plans: bases x every grid list's length x
+    /// random samples (`None` past `usize`).
+    pub fn run_count(&self) -> Option<usize> {
+        self.grid
+            .iter()
+            .map(|(_, v)| v.len())
+            .chain(self.random.iter().map(|r| r.samples))
+            .try_fold(self.bases.len(), |n, k| n.checked_mul(k))
+    }
+
+    /// One line saying what the sweep plans: its runs, its bases, its
+    /// grid keys with their value counts and its random keys with the
+    /// sample count (`dynimp sweeps`).
+    pub fn outline(&self) -> String {
+        let runs = self
+            .run_count()
+            .map_or_else(|| "too many".to_string(), |n| n.to_string());
+        let mut parts = vec![format!(
+            "base{} {}",
+            if self.bases.len() == 1 { "" } else { "s" },
+            self.bases.join(", ")
+        )];
+        if !self.grid.is_empty() {
+            let keys: Vec<String> = self
+                .grid
+                .iter()
+                .map(|(k, v)| format!("{k} ({})", v.len()))
+                .collect();
+            parts.push(format!("grid {}", keys.join(", ")));
+        }
+        if let Some(r) = &self.random {
+            let keys: Vec<&str> = r.keys.iter().map(|k| k.key.as_str()).collect();
+            parts.push(format!(
+                "random {} ({} samples)",
+                keys.join(", "),
+                r.samples
+            ));
+        }
+        format!("{runs} runs: {}", parts.join("; "))
     }
 
     /// The folder relative bases are read against.

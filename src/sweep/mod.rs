@@ -1,5 +1,5 @@
 //! `dynimp sweep FILE`: a grid and/or Monte Carlo study over scenario keys
-//! ([`file`]), expanded into runs in a canonical order ([`plan`]), each
+//! ([`file`]; FILE may name a built-in sweep, [`builtin`]), expanded into runs in a canonical order ([`plan`]), each
 //! identified by a hash of what determines it ([`run_id`]), split into
 //! array-job shards ([`shard`]), run in parallel on the batch engine
 //! ([`crate::report::batch::run_each`]) and written one folder per run
@@ -13,6 +13,7 @@
 //! `DIR` at the same time; the table, the maps and `summary.md` are written
 //! (each staged and renamed) by whichever process finds every run finished.
 
+pub mod builtin;
 pub mod file;
 pub mod heatmap;
 pub mod maps;
@@ -63,8 +64,9 @@ impl SweepError {
     }
 }
 
-/// Loads, expands and validates the sweep file at `path`; every run is
-/// checked before anything runs, and the first bad one is named.
+/// Loads, expands and validates the sweep file at `path`, or the built-in
+/// sweep of that name ([`builtin::resolve`]); every run is checked before
+/// anything runs, and the first bad one is named.
 pub fn load(path: &Path) -> Result<Plan, SweepError> {
     load_with_progress(path, None)
 }
@@ -74,7 +76,7 @@ pub fn load_with_progress(
     path: &Path,
     progress: Option<&(dyn Fn(f64) + Sync)>,
 ) -> Result<Plan, SweepError> {
-    let file = SweepFile::load(path)?;
+    let file = builtin::resolve(path)?;
     plan::plan_with_progress(&file, progress).map_err(|mut e| {
         if !e.file.starts_with(&file.path.display().to_string()) {
             e.file = format!("{}: {}", file.path.display(), e.file);

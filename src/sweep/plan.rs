@@ -4,7 +4,7 @@
 //! with every grid point). Run k of this order is the same run on every
 //! machine, which is what `--shard` splits on.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rand_chacha::ChaCha8Rng;
@@ -92,7 +92,7 @@ pub fn plan_with_progress(
     let bases = file
         .bases
         .iter()
-        .map(|b| load_base(b, file.folder()))
+        .map(|b| load_base(b, file))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| SweepError {
             file: format!("{}: base", file.path.display()),
@@ -167,9 +167,13 @@ pub fn plan_with_progress(
 }
 
 /// A base as the sweep names it: a file relative to the sweep file's folder
-/// if there is one, else a built-in's name.
-fn load_base(name: &str, folder: &Path) -> Result<Scenario, crate::scenario::ScenarioError> {
-    let path: PathBuf = folder.join(name);
+/// if there is one, else a built-in's name; a built-in sweep's bases are
+/// always built-ins.
+fn load_base(name: &str, file: &SweepFile) -> Result<Scenario, crate::scenario::ScenarioError> {
+    if super::builtin::is_builtin(file) {
+        return builtins::load_builtin(name);
+    }
+    let path: PathBuf = file.folder().join(name);
     if path.is_file() {
         Scenario::load(&path)
     } else {
