@@ -28,8 +28,8 @@ pub struct Key {
     /// The dotted key as `--set` and sweep files name it (`task.start_m`,
     /// `surface[I].radius_m`: I the entry's index from 0).
     pub name: String,
-    /// Its default as TOML, or what leaving it out means.
-    pub default: String,
+    /// Its default.
+    pub default: KeyDefault,
     /// Its unit and frame (`-` for none).
     pub unit: String,
     /// The values it may take, as validated.
@@ -39,6 +39,24 @@ pub struct Key {
     /// The `[impedance]` modes or `[[surface]]` shapes it belongs to; empty
     /// when it belongs to every one (and for keys of other tables).
     pub only_for: Vec<String>,
+}
+
+/// A key's default.
+#[derive(Debug, Clone, PartialEq)]
+pub enum KeyDefault {
+    /// The value it takes when left out, as TOML.
+    Value(String),
+    /// What leaving it out means, for a key written only when set
+    /// (`required` for one that must be given).
+    Omitted(String),
+}
+
+impl std::fmt::Display for KeyDefault {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            KeyDefault::Value(v) | KeyDefault::Omitted(v) => f.write_str(v),
+        }
+    }
 }
 
 /// A key as found in the serialised defaults: its name, its default (None
@@ -319,9 +337,9 @@ pub fn keys() -> Vec<Key> {
             let missing = || format!("(undocumented: {})", f.name);
             Key {
                 default: match (&f.default, doc.and_then(|d| d.omitted)) {
-                    (Some(v), _) => v.to_string(),
-                    (None, Some(omitted)) => omitted.to_string(),
-                    (None, None) => missing(),
+                    (Some(v), _) => KeyDefault::Value(v.to_string()),
+                    (None, Some(omitted)) => KeyDefault::Omitted(omitted.to_string()),
+                    (None, None) => KeyDefault::Omitted(missing()),
                 },
                 unit: doc.map_or_else(missing, |d| d.unit.to_string()),
                 range: doc.map_or_else(missing, |d| d.range.clone()),
@@ -396,8 +414,8 @@ pub fn markdown(keys: &[Key]) -> String {
          `surface[I].KEY`, I the entry's index from 0 in file order. \
          \"for\" names the `[impedance]` modes or `[[surface]]` shapes a key \
          belongs to (- : every one); `--set impedance.mode=MODE` resets the \
-         table to that mode's defaults. A default is the value the key takes \
-         when left out, as TOML.\n",
+         table to that mode's defaults. A default in code is the value the key \
+         takes when left out, as TOML; in words, what leaving it out means.\n",
     );
     let mut current = None;
     for k in keys {
@@ -413,11 +431,14 @@ pub fn markdown(keys: &[Key]) -> String {
                 "\n## {title}\n\n| key | unit | default | allowed values or range | for | meaning |\n| --- | --- | --- | --- | --- | --- |\n"
             ));
         }
+        let default = match &k.default {
+            KeyDefault::Value(v) => format!("`{}`", cell(v)),
+            KeyDefault::Omitted(text) => cell(text),
+        };
         out.push_str(&format!(
-            "| `{}` | {} | `{}` | {} | {} | {} |\n",
+            "| `{}` | {} | {default} | {} | {} | {} |\n",
             k.name,
             cell(&k.unit),
-            cell(&k.default),
             cell(&k.range),
             cell(&owners(k)),
             cell(&k.meaning)

@@ -151,7 +151,7 @@ fn defaults_are_the_file_types_own() {
             .find(|k| k.name == name)
             .unwrap()
             .default
-            .clone()
+            .to_string()
     };
     // Leaving out [impedance] gives fixed impedance.
     assert_eq!(
