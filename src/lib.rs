@@ -8,7 +8,7 @@
 //! Rapier) -> [`metrics`], [`health_limits`] -> [`scenario`] (configuration; never imports
 //! [`sim`]) -> [`sim`] (the loop and its recorders) -> [`report`];
 //! [`crosscheck`] checks [`physics`] against [`dynamics`].
-//! [`builtins`] embeds the arm and the shipped scenarios; [`provenance`] is
+//! [`builtins`] embeds the arm, the shipped scenarios and sweeps; [`provenance`] is
 //! the build's git commit ([`PROVENANCE`]); [`console`] is the command
 //! line's text output.
 

@@ -92,6 +92,24 @@ mod tests {
         assert_eq!(own.bases, ["wipe_dynamic"]);
     }
 
+    /// `dynimp sweep robustness_envelope` and `dynimp sweep
+    /// sweeps/robustness_envelope.toml` plan the same runs under the same
+    /// ids, so either resumes the other's folder.
+    #[test]
+    fn the_built_in_and_the_shipped_file_plan_the_same_runs() {
+        let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("sweeps/robustness_envelope.toml");
+        let ids = |file: &SweepFile| -> Vec<String> {
+            let plan = super::super::plan(file).unwrap();
+            plan.runs.into_iter().map(|r| r.run_id).collect()
+        };
+        let from_file = ids(&resolve(&shipped).unwrap());
+        assert_eq!(from_file.len(), 48);
+        assert_eq!(
+            ids(&resolve(Path::new("robustness_envelope")).unwrap()),
+            from_file
+        );
+    }
+
     #[test]
     fn a_missing_name_is_one_line_listing_the_built_ins() {
         let e = resolve(Path::new("nope")).unwrap_err().to_string();
