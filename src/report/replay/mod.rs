@@ -40,7 +40,7 @@ pub use page::{check_page_replaceable, html, read_html_data, write_html};
 pub const DISPLAY_RATE_HZ: f64 = 100.0;
 
 /// Most frames a replay keeps, whatever the run's duration: 30 s at
-/// [`DISPLAY_RATE_HZ`] (about 12 MB of page for the shipped arm); a longer
+/// [`DISPLAY_RATE_HZ`] (7.4 MB of page for the shipped arm, measured); a longer
 /// run is recorded at a lower rate ([`budgeted_rate_hz`]), so a replay's
 /// memory and page size stay flat for any duration.
 pub const MAX_REPLAY_FRAMES: usize = 3001;
