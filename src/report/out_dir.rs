@@ -301,7 +301,20 @@ pub fn process_is_gone(pid: u32) -> Option<bool> {
 /// host's are never touched (the folder may be shared), nor anything when
 /// `/proc` is absent.
 fn remove_stale_staging(dir: &Path) {
-    let parent = match dir.parent() {
+    remove_stale_siblings(dir, &["tmp", "old"], |entry| {
+        let marked = entry.file_type().is_ok_and(|t| t.is_dir())
+            && entry.path().join(STAGING_MARKER).is_file();
+        if marked {
+            let _ = fs::remove_dir_all(entry.path());
+        }
+    });
+}
+
+/// Calls `remove` on each sibling of `path` named `.NAME.KIND-HOST-PID`
+/// (NAME `path`'s own name, KIND one of `kinds`) whose HOST is this host
+/// and whose PID is gone.
+fn remove_stale_siblings(path: &Path, kinds: &[&str], remove: impl Fn(&fs::DirEntry)) {
+    let parent = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     };
@@ -309,23 +322,17 @@ fn remove_stale_staging(dir: &Path) {
         return;
     };
     let host = host_name();
-    let name = output_name(dir);
+    let name = output_name(path);
     for entry in entries.flatten() {
         let file_name = entry.file_name().to_string_lossy().into_owned();
         let Some((h, pid)) = staging_owner(&file_name) else {
             continue;
         };
-        let ours = [".tmp-", ".old-"]
+        let named = kinds
             .iter()
-            .any(|kind| file_name == format!(".{name}{kind}{h}-{pid}"));
-        let is_dir = entry.file_type().is_ok_and(|t| t.is_dir());
-        if ours
-            && is_dir
-            && h == host
-            && process_is_gone(pid) == Some(true)
-            && entry.path().join(STAGING_MARKER).is_file()
-        {
-            let _ = fs::remove_dir_all(entry.path());
+            .any(|kind| file_name == format!(".{name}.{kind}-{h}-{pid}"));
+        if named && h == host && process_is_gone(pid) == Some(true) {
+            remove(&entry);
         }
     }
 }
@@ -349,28 +356,11 @@ pub fn write_file_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 /// its own name) left by dead processes of this host. Only regular files
 /// named exactly so are removed.
 fn remove_stale_staging_files(path: &Path) {
-    let parent = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let Ok(entries) = fs::read_dir(parent) else {
-        return;
-    };
-    let host = host_name();
-    let name = output_name(path);
-    for entry in entries.flatten() {
-        let file_name = entry.file_name().to_string_lossy().into_owned();
-        let Some((h, pid)) = staging_owner(&file_name) else {
-            continue;
-        };
-        if file_name == format!(".{name}.tmp-{h}-{pid}")
-            && h == host
-            && entry.file_type().is_ok_and(|t| t.is_file())
-            && process_is_gone(pid) == Some(true)
-        {
+    remove_stale_siblings(path, &["tmp"], |entry| {
+        if entry.file_type().is_ok_and(|t| t.is_file()) {
             let _ = fs::remove_file(entry.path());
         }
-    }
+    });
 }
 
 #[cfg(test)]
