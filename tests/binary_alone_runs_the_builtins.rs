@@ -294,3 +294,40 @@ fn completions_and_the_man_page_are_printed() {
     let man = stdout(&ok(run_in(dir.path(), &bin, &["completions", "man"])));
     assert!(man.contains(".TH") && man.contains("dynimp"), "{man}");
 }
+
+/// Every command of the README's tour is one the binary has, with flags it
+/// takes and built-in names it knows: each line, given `--help` at its end,
+/// parses (clap refuses an unknown subcommand or flag before it reaches
+/// `--help`), and every built-in name the tour uses is listed by
+/// `dynimp scenarios` or `dynimp sweeps`.
+#[test]
+fn the_readme_tour_is_what_the_binary_does() {
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let tour = readme
+        .split("## A ten-line tour")
+        .nth(1)
+        .and_then(|s| s.split("```sh").nth(1))
+        .and_then(|s| s.split("```").next())
+        .expect("the README has a tour");
+    let (dir, bin) = lonely_binary();
+    let listed = stdout(&run_in(dir.path(), &bin, &["scenarios"]))
+        + &stdout(&run_in(dir.path(), &bin, &["sweeps"]));
+    let mut lines = 0;
+    for line in tour.lines().filter(|l| l.starts_with("dynimp ")) {
+        let command = line.split(" #").next().unwrap();
+        let mut args: Vec<&str> = command.split_whitespace().skip(1).collect();
+        args.push("--help");
+        let o = run_in(dir.path(), &bin, &args);
+        assert!(o.status.success(), "{command}: {}", stderr(&o));
+        // The built-in the line names (the argument after the subcommand).
+        if let ["run" | "compare" | "sweep", name, ..] = args.as_slice()
+            && !name.starts_with('-')
+            && !name.contains('.')
+        {
+            assert!(listed.contains(name), "{command}: no built-in {name}");
+        }
+        lines += 1;
+    }
+    assert!(lines >= 8, "{lines} tour lines");
+}

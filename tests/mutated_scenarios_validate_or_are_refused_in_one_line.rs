@@ -84,7 +84,7 @@ fn mutate(rng: &mut SplitMix64, v: &mut Value) {
         // An array one longer or shorter.
         3 => {
             if let Value::Array(a) = target {
-                if rng.next_u64() % 2 == 0 || a.is_empty() {
+                if rng.next_u64().is_multiple_of(2) || a.is_empty() {
                     let x = a.first().cloned().unwrap_or(Value::Float(1.0));
                     a.push(x);
                 } else {

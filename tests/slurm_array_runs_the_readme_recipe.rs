@@ -44,7 +44,7 @@ const ARRAY: &str = "1-5:2";
 /// The array's task ids.
 const TASK_IDS: [usize; 3] = [1, 3, 5];
 // Each shard then holds RUNS / 3 runs.
-const _: () = assert!(RUNS % TASK_IDS.len() == 0);
+const _: () = assert!(RUNS.is_multiple_of(TASK_IDS.len()));
 
 /// Bound on the cluster's start (daemons up, the node idle), s: measured
 /// at about 1 s on a 2-core machine; 60 s covers a loaded CI runner.

@@ -181,7 +181,7 @@ impl Simulation {
     /// recorders, integrate.
     pub fn step(&mut self, recorders: &mut [&mut dyn Recorder]) -> Result<(), PhysicsError> {
         let target = self.reference.at(self.world.time());
-        if self.step % self.control_every == 0 {
+        if self.step.is_multiple_of(self.control_every) {
             let sensors = Sensors {
                 q: self.world.q(),
                 v: self.world.v(),
@@ -389,7 +389,7 @@ pub fn run_attempt(
             break;
         }
         if let Some(progress) = options.progress
-            && step % progress_every == 0
+            && step.is_multiple_of(progress_every)
         {
             progress(step as f64 / steps as f64);
         }

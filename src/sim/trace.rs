@@ -309,7 +309,7 @@ impl<'s> TraceRecorder<'s> {
 
 impl Recorder for TraceRecorder<'_> {
     fn record(&mut self, view: &StepView) {
-        if view.step % self.every != 0 || self.error.is_some() {
+        if !view.step.is_multiple_of(self.every) || self.error.is_some() {
             return;
         }
         self.row.clear();
@@ -327,7 +327,7 @@ impl Recorder for TraceRecorder<'_> {
         {
             self.error = Some(e);
         }
-        if view.step % self.memory_every == 0 {
+        if view.step.is_multiple_of(self.memory_every) {
             self.trace.values.extend_from_slice(&self.row);
         }
     }
