@@ -57,12 +57,17 @@ pub fn arm() -> Result<Arm, ModelError> {
     Arm::from_urdf_str(ARM_URDF)
 }
 
-/// The text of the built-in scenario `name`, if there is one.
-pub fn scenario_text(name: &str) -> Option<&'static str> {
-    SCENARIOS
+/// The text of the built-in `name` of `table` ([`SCENARIOS`], [`SWEEPS`]).
+fn text_in(table: &'static [(&'static str, &'static str)], name: &str) -> Option<&'static str> {
+    table
         .iter()
         .find(|(n, _)| *n == name)
         .map(|(_, text)| *text)
+}
+
+/// The text of the built-in scenario `name`, if there is one.
+pub fn scenario_text(name: &str) -> Option<&'static str> {
+    text_in(SCENARIOS, name)
 }
 
 /// The names of the built-in scenarios, sorted.
@@ -72,10 +77,7 @@ pub fn names() -> impl Iterator<Item = &'static str> {
 
 /// The text of the built-in sweep file `name`, if there is one.
 pub fn sweep_text(name: &str) -> Option<&'static str> {
-    SWEEPS
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, text)| *text)
+    text_in(SWEEPS, name)
 }
 
 /// The names of the built-in sweeps, sorted.
@@ -168,27 +170,55 @@ impl ScenarioSource {
 /// there is one, else the built-in of that name (a trailing `.toml` is
 /// ignored). The error for neither names both places looked in.
 pub fn resolve(arg: &str) -> Result<Scenario, ScenarioError> {
-    let path = Path::new(arg);
-    if path.exists() {
-        return Scenario::load(path);
+    match named(Path::new(arg), SCENARIOS) {
+        Named::File(path) => Scenario::load(path),
+        Named::BuiltIn(name, _) => load_builtin(name),
+        Named::Neither { name, looked } => Err(ScenarioError {
+            file: arg.to_string(),
+            key: "(file)".to_string(),
+            value: looked.display().to_string(),
+            message: format!(
+                "no such file, and no built-in scenario named '{name}' \
+                 (built-ins: {}; `dynimp scenarios` lists them)",
+                list_names()
+            ),
+        }),
     }
-    let name = arg.strip_suffix(".toml").unwrap_or(arg);
-    if scenario_text(name).is_some() {
-        return load_builtin(name);
+}
+
+/// What a command-line argument names among the files and the built-ins
+/// of `table`: a file at that path wins; else the built-in of that name
+/// (a trailing `.toml` ignored).
+pub enum Named<'a> {
+    /// The file at the argument's path.
+    File(&'a Path),
+    /// The built-in (name, TOML text).
+    BuiltIn(&'a str, &'static str),
+    /// Neither: the name looked up, and the path looked at (absolute).
+    Neither {
+        /// The argument less a trailing `.toml`.
+        name: &'a str,
+        /// The argument's path from the working directory.
+        looked: PathBuf,
+    },
+}
+
+/// The file or built-in of `table` that `arg` names ([`Named`]).
+pub fn named<'a>(arg: &'a Path, table: &'static [(&'static str, &'static str)]) -> Named<'a> {
+    if arg.exists() {
+        return Named::File(arg);
     }
-    let looked = std::env::current_dir()
-        .map(|cwd| cwd.join(path))
-        .unwrap_or_else(|_| path.to_path_buf());
-    Err(ScenarioError {
-        file: arg.to_string(),
-        key: "(file)".to_string(),
-        value: looked.display().to_string(),
-        message: format!(
-            "no such file, and no built-in scenario named '{name}' \
-             (built-ins: {}; `dynimp scenarios` lists them)",
-            list_names()
-        ),
-    })
+    let shown = arg.to_str().unwrap_or_default();
+    let name = shown.strip_suffix(".toml").unwrap_or(shown);
+    match text_in(table, name) {
+        Some(text) => Named::BuiltIn(name, text),
+        None => Named::Neither {
+            name,
+            looked: std::env::current_dir()
+                .map(|cwd| cwd.join(arg))
+                .unwrap_or_else(|_| arg.to_path_buf()),
+        },
+    }
 }
 
 /// The text `dynimp init FILE --from NAME` writes: a header saying how to

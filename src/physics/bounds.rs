@@ -6,7 +6,7 @@
 //! magnitudes where parry's shape code squares a size into overflow (a
 //! cylinder's `half_height_m = 1e200` panics inside parry).
 
-use crate::params::ParamError;
+use crate::params::{ParamError, number_text};
 
 /// Largest size (m) of a surface: a radius, a half extent, a half height.
 /// A sphere of 100 m radius departs from its tangent plane by
@@ -31,12 +31,6 @@ pub const MAX_AMPLITUDE_M: f64 = 1.0;
 /// is one no controller here can follow; the paper's wall moves at 1 Hz.
 pub const MAX_FREQUENCY_HZ: f64 = 1e3;
 
-/// `value` of `key` as an error shows it: exponent form for huge and tiny
-/// magnitudes (`1e200`, not 201 digits).
-fn shown(value: f64) -> String {
-    crate::params::number_text(value)
-}
-
 /// Checks a size (m): finite, > 0 and at most [`MAX_SIZE_M`].
 pub fn check_size(key: &str, value: f64) -> Result<f64, ParamError> {
     if value.is_finite() && value > 0.0 && value <= MAX_SIZE_M {
@@ -44,7 +38,7 @@ pub fn check_size(key: &str, value: f64) -> Result<f64, ParamError> {
     } else {
         Err(ParamError::new(
             key,
-            shown(value),
+            number_text(value),
             format!("finite, > 0 and at most {MAX_SIZE_M} m (the workspace)"),
         ))
     }
@@ -76,7 +70,7 @@ pub fn check_offset(key: &str, value: f64) -> Result<f64, ParamError> {
     } else {
         Err(ParamError::new(
             key,
-            shown(value),
+            number_text(value),
             format!("finite and within {MAX_POSITION_M} m (the workspace)"),
         ))
     }
@@ -90,7 +84,7 @@ pub fn check_amplitude(key: &str, value: f64) -> Result<f64, ParamError> {
     } else {
         Err(ParamError::new(
             key,
-            shown(value),
+            number_text(value),
             format!("finite and between -{MAX_AMPLITUDE_M} and {MAX_AMPLITUDE_M} m"),
         ))
     }
@@ -104,7 +98,7 @@ pub fn check_frequency(key: &str, value: f64) -> Result<f64, ParamError> {
     } else {
         Err(ParamError::new(
             key,
-            shown(value),
+            number_text(value),
             format!("finite, >= 0 and at most {MAX_FREQUENCY_HZ:e} Hz"),
         ))
     }

@@ -8,25 +8,21 @@ use std::path::Path;
 
 use super::SweepError;
 use super::file::SweepFile;
-use crate::builtins;
+use crate::builtins::{self, Named};
 
 /// The sweep `arg` names: the file at that path if there is one, else the
 /// built-in of that name (a trailing `.toml` is ignored). The error for
 /// neither is one line naming both places looked in and the built-ins.
 pub fn resolve(arg: &Path) -> Result<SweepFile, SweepError> {
-    if arg.exists() {
-        return SweepFile::load(arg);
-    }
-    let shown = arg.to_string_lossy();
-    let name = shown.strip_suffix(".toml").unwrap_or(&shown);
-    if let Some(text) = builtins::sweep_text(name) {
-        return SweepFile::parse(text, &builtins::builtin_path(name));
-    }
-    let looked = std::env::current_dir()
-        .map(|cwd| cwd.join(arg))
-        .unwrap_or_else(|_| arg.to_path_buf());
+    let (name, looked) = match builtins::named(arg, builtins::SWEEPS) {
+        Named::File(path) => return SweepFile::load(path),
+        Named::BuiltIn(name, text) => {
+            return SweepFile::parse(text, &builtins::builtin_path(name));
+        }
+        Named::Neither { name, looked } => (name, looked),
+    };
     Err(SweepError::new(
-        &crate::params::one_line(&shown),
+        &crate::params::one_line(&arg.to_string_lossy()),
         "(file)",
         &crate::params::one_line(&looked.display().to_string()),
         format!(
