@@ -6,7 +6,8 @@
 //! -> [`model`] -> [`kinematics`] -> [`ik`], [`dynamics`] -> [`task`] ->
 //! [`physics`] (the only user of Rapier) and [`control`] (never touches
 //! Rapier) -> [`metrics`], [`health_limits`] -> [`scenario`] (configuration; never imports
-//! [`sim`]) -> [`sim`] (the loop and its recorders) -> [`report`];
+//! [`sim`]) -> [`sim`] (the loop and its recorders) -> [`report`] (the writers) ->
+//! [`study`] (the executor: every batch of runs) -> [`sweep`];
 //! [`crosscheck`] checks [`physics`] against [`dynamics`].
 //! [`builtins`] embeds the arm, the shipped scenarios and sweeps; [`provenance`] is
 //! the build's git commit ([`PROVENANCE`]); [`console`] is the command
@@ -31,6 +32,7 @@ pub mod provenance;
 pub mod report;
 pub mod scenario;
 pub mod sim;
+pub mod study;
 pub mod sweep;
 pub mod task;
 

@@ -30,12 +30,11 @@ use dynimp::metrics::Channel;
 use dynimp::model::{Arm, JointVec};
 use dynimp::names;
 use dynimp::report::replay::{self, ReplayError, ReplayRecorder};
-use dynimp::report::reproduce::{
-    self, Case, Config, PAPER_CASES, ReproduceError, ReproduceOptions,
-};
-use dynimp::report::{self, OutputKind, Provenance, RunDirError, RunFiles, RunWritten, compare};
+use dynimp::report::reproduce::{self, Case, Config, PAPER_CASES};
+use dynimp::report::{self, OutputKind, Provenance, RunFiles};
 use dynimp::scenario::{Override, OverrideError, Scenario};
 use dynimp::sim::{self, RunOptions};
+use dynimp::study::{self, ReproduceError, ReproduceOptions, RunOutcome, compare};
 use dynimp::sweep::{self, Shard};
 
 #[derive(Parser)]
@@ -525,20 +524,36 @@ fn cmd_run(
         trace: true,
         plots: !no_plots,
     };
-    let result = report::run_into(&dir, &scenario, &options, &mut extra, &provenance, files);
+    let result = study::run_into(&dir, &scenario, &options, &mut extra, &provenance, files);
     if let Some(bar) = &bar {
         bar.finish();
     }
     let output = match result {
-        Ok(RunWritten::Completed(output)) => output,
-        Ok(RunWritten::Failed { message, .. }) => {
+        Ok(RunOutcome::Completed(output)) => output,
+        Ok(RunOutcome::Failed {
+            error,
+            partial: Some(_),
+        }) => {
             return Err(Failure::run(anyhow!(
-                "{message} (trace and summary up to it in {})",
+                "{} (trace and summary up to it in {})",
+                study::failure_message(&scenario, &error),
                 dir.display()
             )));
         }
-        Err(e @ RunDirError::Interrupted(_)) => {
-            return Err(Failure::interrupted(anyhow!("{}: {e}", scenario.name)));
+        Ok(RunOutcome::Failed {
+            error,
+            partial: None,
+        }) => {
+            return Err(Failure::run(anyhow!(
+                "{}: the run could not start: {error}",
+                scenario.name
+            )));
+        }
+        Ok(RunOutcome::NotStarted | RunOutcome::Interrupted) => {
+            return Err(Failure::interrupted(anyhow!(
+                "{}: interrupted; nothing written",
+                scenario.name
+            )));
         }
         Err(e) => {
             return Err(Failure::run(anyhow!(e).context(format!(
@@ -628,7 +643,7 @@ fn cmd_compare(
             Failure::run(e.into())
         }
     })?;
-    compare::write_compare(&dir, &sa, &sb, &result)
+    report::compare::write_compare(&dir, &sa, &sb, &result)
         .with_context(|| format!("writing {}", dir.display()))
         .map_err(Failure::run)?;
     if !quiet {

@@ -124,7 +124,8 @@ impl Default for MetricsParams {
 }
 
 /// The statistics of one channel's error `e(t) = value - reference`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ChannelMetrics {
     /// Whether the controller controls this channel (position/posture on its
     /// position axes, force/moment on its force axes).

@@ -7,7 +7,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use dynimp::report::reproduce::{self, ReproduceOptions};
+use dynimp::report::reproduce;
+use dynimp::study::ReproduceOptions;
 use quick_xml::Reader;
 use quick_xml::events::{BytesStart, Event};
 
@@ -309,7 +310,7 @@ fn reproduce_figures_keep_text_off_the_data_and_runs_write_none() {
         horizon_s: Some(REPRODUCE_HORIZON_S),
         ..ReproduceOptions::default()
     };
-    let result = reproduce::reproduce(&cases, &options).unwrap();
+    let result = dynimp::study::reproduce(&cases, &options).unwrap();
     reproduce::write_reproduction(&dir, &result).unwrap();
     let svgs = check_folder(&dir);
     // The kinds the paper shows for each case (the nominal five, two for

@@ -4,7 +4,8 @@
 
 use std::path::Path;
 
-use dynimp::report::reproduce::{self, ReproduceOptions};
+use dynimp::report::reproduce;
+use dynimp::study::ReproduceOptions;
 use serde_json::Value;
 
 /// A short horizon: the check is on identity, not on the physics.
@@ -22,7 +23,7 @@ fn parallel_and_sequential_runs_are_identical() {
     let cases =
         reproduce::load_cases(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios")).unwrap();
     let run = |sequential| {
-        reproduce::reproduce(
+        dynimp::study::reproduce(
             &cases,
             &ReproduceOptions {
                 horizon_s: Some(HORIZON_S),

@@ -8,9 +8,10 @@ use std::path::Path;
 
 use dynimp::builtins;
 use dynimp::report::replay::{self, ReplayRecorder};
-use dynimp::report::{self, Provenance, RunDirError, RunFiles, RunWritten};
+use dynimp::report::{Provenance, RunFiles};
 use dynimp::scenario::Scenario;
 use dynimp::sim::{Recorder, RunOptions, StepView};
+use dynimp::study::{self as report, RunOutcome as RunWritten};
 
 /// The nominal scenario cut to 0.02 s (200 steps at dt = 1e-4 s).
 fn short() -> Scenario {
@@ -110,7 +111,7 @@ fn an_output_that_cannot_be_written_leaves_the_earlier_folder() {
     let summary = std::fs::read(out.join("summary.json")).unwrap();
     let result = run(true);
     assert!(
-        matches!(&result, Err(RunDirError::Io(e)) if e.to_string().contains("disk is full")),
+        matches!(&result, Err(e) if e.to_string().contains("disk is full")),
         "{result:?}"
     );
     assert_eq!(entries(&out), earlier);

@@ -9,9 +9,10 @@
 use std::path::{Path, PathBuf};
 
 use dynimp::report::reproduce::{
-    self, BEATS_RATIO, Case, Config, MODES, N_PAPER_ROWS, PAPER_CASES, Report, ReproduceOptions,
+    self, BEATS_RATIO, Case, Config, MODES, N_PAPER_ROWS, PAPER_CASES, Report,
 };
 use dynimp::scenario::Scenario;
+use dynimp::study::ReproduceOptions;
 
 /// Long enough to pass the transient window and the force spikes, short
 /// enough for the suite.
@@ -90,7 +91,11 @@ fn check_verdicts(report: &Report) {
             }
             None => {
                 let why = r.reason.as_deref().unwrap_or_default();
-                assert_eq!(r.verdict, "failed", "{what}: no number ({why})");
+                assert_eq!(
+                    r.verdict,
+                    reproduce::Verdict::Failed,
+                    "{what}: no number ({why})"
+                );
                 assert!(!why.is_empty(), "{what}: a row without a number says why");
             }
         }
@@ -112,7 +117,7 @@ fn the_report_holds_every_row_and_parses_back() {
     let dir: PathBuf =
         std::env::temp_dir().join(format!("dynimp-reproduce-{}", std::process::id()));
     let cases = cases();
-    let result = reproduce::reproduce(&cases, &options()).unwrap();
+    let result = dynimp::study::reproduce(&cases, &options()).unwrap();
     reproduce::write_reproduction(&dir, &result).unwrap();
 
     // 2 configurations x 6 cases x 4 modes + the half-step run.
@@ -170,7 +175,13 @@ fn the_report_holds_every_row_and_parses_back() {
     check_verdicts(&report);
     // The rows that need the full 0.8 s say so on the short horizon.
     for r in report.rows.iter().filter(|r| [1, 4].contains(&r.notes_row)) {
-        assert_eq!(r.verdict, "failed", "row {} {}", r.notes_row, r.channel);
+        assert_eq!(
+            r.verdict,
+            reproduce::Verdict::Failed,
+            "row {} {}",
+            r.notes_row,
+            r.channel
+        );
     }
     // The rest are measured when their run succeeded.
     for r in report
@@ -264,7 +275,7 @@ fn a_failing_run_is_reported_and_the_others_carry_on() {
         horizon_s: Some(0.06),
         ..ReproduceOptions::default()
     };
-    let result = reproduce::reproduce(&cases, &options).unwrap();
+    let result = dynimp::study::reproduce(&cases, &options).unwrap();
     for r in &result.runs {
         assert_eq!(
             r.result.is_err(),
@@ -281,7 +292,7 @@ fn a_failing_run_is_reported_and_the_others_carry_on() {
         .iter()
         .find(|r| r.notes_row == 8 && r.config == Config::Paper)
         .unwrap();
-    assert_eq!(row.verdict, "failed");
+    assert_eq!(row.verdict, reproduce::Verdict::Failed);
     assert!(row.reason.as_deref().unwrap().starts_with("run failed: "));
     assert!(row.ours.is_none());
     let line = result
@@ -290,7 +301,7 @@ fn a_failing_run_is_reported_and_the_others_carry_on() {
         .iter()
         .find(|r| r.case == "stiffer_wall_5pct" && r.config == Config::Paper && r.mode == "dynamic")
         .unwrap();
-    assert_eq!(line.status, "failed");
+    assert_eq!(line.status, dynimp::report::RunStatus::Failed);
     // A failed run is never healthy: its verdict starts with the failure.
     assert!(
         line.health.as_deref().unwrap().starts_with("run_failed"),

@@ -7,9 +7,10 @@ use std::io;
 use dynimp::builtins;
 use dynimp::columns::Column;
 use dynimp::report::trace_csv::write_trace;
-use dynimp::report::{self, Provenance, RunFiles, RunWritten};
+use dynimp::report::{Provenance, RunFiles};
 use dynimp::scenario::Scenario;
-use dynimp::sim::{self, RunOptions, RunStop, Trace, TraceSink};
+use dynimp::sim::{self, RunError, RunOptions, Trace, TraceSink};
+use dynimp::study::{self as report, RunOutcome as RunWritten};
 
 /// The nominal scenario cut to 0.05 s (500 steps at dt = 1e-4 s).
 fn short() -> Scenario {
@@ -119,13 +120,12 @@ fn a_failing_sink_stops_the_run_at_the_next_step() {
         ok_rows: 10,
         rows: 0,
     };
-    let attempt =
-        sim::run_attempt(&scenario, &RunOptions::default(), &mut [], Some(&mut sink)).unwrap();
-    match &attempt.error {
-        Some(RunStop::Trace(e)) => assert!(e.to_string().contains("disk full"), "{e}"),
+    let attempt = sim::run_attempt(&scenario, &RunOptions::default(), &mut [], Some(&mut sink));
+    match attempt.error() {
+        Some(RunError::Trace(e)) => assert!(e.to_string().contains("disk full"), "{e}"),
         other => panic!("expected a trace error, got {other:?}"),
     }
     // Row 11 failed (recorded before step 10 integrates); nothing after it.
     assert_eq!(sink.rows, 11);
-    assert_eq!(attempt.output.summary.steps, 11);
+    assert_eq!(attempt.output().unwrap().summary.steps, 11);
 }

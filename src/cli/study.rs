@@ -1,6 +1,7 @@
 //! `dynimp reproduce` and `dynimp sweep`: the many-run commands.
 
 use crate::*;
+use dynimp::report::RunStatus;
 
 pub(crate) fn cmd_reproduce(
     scenarios: Option<PathBuf>,
@@ -32,9 +33,10 @@ pub(crate) fn cmd_reproduce(
         stop: Some(interrupt_flag()),
         ..ReproduceOptions::default()
     };
-    let result = reproduce::reproduce(&cases, &options).map_err(|e| match e {
+    let result = study::reproduce(&cases, &options).map_err(|e| match e {
         ReproduceError::Interrupted => Failure::interrupted(anyhow!("reproduce: {e}")),
         ReproduceError::Scenario(_) => Failure::input(e.into()),
+        ReproduceError::Execute(_) => Failure::run(e.into()),
     })?;
     if let Some(bar) = &bar {
         bar.finish();
@@ -46,7 +48,11 @@ pub(crate) fn cmd_reproduce(
         let r = &result.report;
         out!("{}", r.rows_markdown());
         let met = r.rows.iter().filter(|row| row.verdict.reaches()).count();
-        let failed = r.runs.iter().filter(|run| run.status != "ok").count();
+        let failed = r
+            .runs
+            .iter()
+            .filter(|run| run.status != RunStatus::Ok)
+            .count();
         outln!(
             "{} runs ({failed} failed) in {:.2} s, {:.2} s in all; {met} of {} paper figures reproduced or better -> {}",
             r.runs.len(),
@@ -60,7 +66,7 @@ pub(crate) fn cmd_reproduce(
         .report
         .runs
         .iter()
-        .filter(|run| run.status != "ok")
+        .filter(|run| run.status != RunStatus::Ok)
         .count();
     if failed > 0 {
         return Err(Failure::run(anyhow!(
@@ -172,10 +178,10 @@ pub(crate) fn cmd_sweep(
             )))
         };
     };
-    let failed = rows.iter().filter(|r| r.status != "ok").count();
+    let failed = rows.iter().filter(|r| r.status != RunStatus::Ok).count();
     let unhealthy = rows
         .iter()
-        .filter(|r| r.status == "ok" && !r.is_good())
+        .filter(|r| r.status == RunStatus::Ok && !r.is_good())
         .count();
     if !quiet {
         outln!(

@@ -238,7 +238,8 @@ impl ImpedanceParams {
 }
 
 /// Running statistics of the impedance over a run, reported in `summary.json`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ImpedanceStats {
     /// The mode.
     pub mode: String,

@@ -396,7 +396,8 @@ pub struct HybridAxes {
 }
 
 /// Diagnostics of a controller run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ControllerStats {
     /// Control updates made.
     pub updates: u64,

@@ -1,11 +1,11 @@
-//! `dynimp compare A.toml B.toml`: two runs side by side, like the paper's
-//! before/after Figures 12-15.
+//! `dynimp compare A.toml B.toml`'s table and files: two runs side by side,
+//! like the paper's before/after Figures 12-15 (the runs are made by
+//! [`crate::study::compare`]).
 //!
-//! Both scenarios run (in parallel: they are independent, so the results are
-//! those of running them one after the other); the figures overlay them in
-//! two styles labelled with their file stems; the metric table lists every
-//! number of every channel of `summary.json` (and the run-level numbers)
-//! for A, B and B/A, written to `compare.md` and `compare.json`.
+//! The figures overlay them in two styles labelled with their file stems;
+//! the metric table lists every number of every channel of `summary.json`
+//! (and the run-level numbers) for A, B and B/A, written to `compare.md`
+//! and `compare.json`.
 
 use std::path::Path;
 
@@ -13,13 +13,11 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::control::impedance::TASK_AXIS_NAMES;
-use std::sync::atomic::AtomicBool;
-
 use crate::scenario::Scenario;
-use crate::sim::{self, RunOptions, RunOutput, RunStop, RunSummary};
+use crate::sim::{RunOutput, RunSummary};
 
 use super::figures::{self, PlotRun};
-use super::{Provenance, fmt_number};
+use super::{Provenance, SummaryFile, fmt_number};
 
 /// One line of the comparison table.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -404,71 +402,6 @@ pub struct CompareOutput {
     pub comparison: Comparison,
 }
 
-/// Runs `a` and `b` (in parallel) and tabulates them. A run that fails at
-/// run time is tabulated up to its failure, its health `failed` and its
-/// error in [`Comparison::errors`]; one that cannot start, or a `stop`
-/// (Ctrl-C), is an error.
-pub fn compare(
-    a: &Scenario,
-    b: &Scenario,
-    stop: Option<&AtomicBool>,
-) -> Result<CompareOutput, CompareError> {
-    let run = |s: &Scenario| {
-        let options = RunOptions {
-            stop,
-            ..RunOptions::default()
-        };
-        let failed = |error: RunStop| CompareError {
-            scenario: s.name.clone(),
-            error,
-        };
-        let attempt = sim::run_attempt(s, &options, &mut [], None).map_err(|e| failed(e.into()))?;
-        match attempt.error {
-            Some(stop @ RunStop::Interrupted { .. }) => Err(failed(stop)),
-            e => Ok((
-                attempt.output,
-                e.map(|e| super::run_dir::failure_message(s, &e)),
-            )),
-        }
-    };
-    let (ra, rb) = rayon::join(|| run(a), || run(b));
-    let ((ra, ea), (rb, eb)) = (ra?, rb?);
-    let side = |s: &Scenario| CompareSide {
-        label: s.name.clone(),
-        file: s.path.display().to_string(),
-    };
-    let mut comparison = Comparison::new(side(a), &ra.summary, side(b), &rb.summary);
-    comparison.differences = resolved_differences(a, b);
-    for (i, e) in [&ea, &eb].into_iter().enumerate() {
-        if e.is_some() {
-            comparison.health[i] = "failed".into();
-        }
-    }
-    comparison.errors = [ea, eb];
-    Ok(CompareOutput {
-        a: ra,
-        b: rb,
-        comparison,
-    })
-}
-
-/// One of the two runs of a comparison could not start, or was stopped.
-#[derive(Debug, thiserror::Error)]
-#[error("{scenario}: {error}")]
-pub struct CompareError {
-    /// The scenario's name.
-    pub scenario: String,
-    /// Why it stopped.
-    pub error: RunStop,
-}
-
-impl CompareError {
-    /// Whether the comparison was stopped (Ctrl-C).
-    pub fn interrupted(&self) -> bool {
-        matches!(self.error, RunStop::Interrupted { .. })
-    }
-}
-
 /// Writes `compare.md`, `compare.json`, the overlaid figures and each
 /// run's `a/summary.json` and `b/summary.json` (with `status: "failed"`
 /// and the error for a run that failed at run time) into `dir`, atomically.
@@ -486,10 +419,12 @@ pub fn write_compare(
         ]) {
             let dir = tmp.join(folder);
             std::fs::create_dir_all(&dir)?;
-            std::fs::write(
-                dir.join("summary.json"),
-                super::summary_json_with_error(o, &Provenance::current(&s.name), e.as_deref()),
-            )?;
+            let provenance = Provenance::current(&s.name);
+            let summary = match e {
+                Some(e) => SummaryFile::failed(&provenance, e, &o.summary),
+                None => SummaryFile::completed(&provenance, &o.summary),
+            };
+            std::fs::write(dir.join("summary.json"), summary.to_json())?;
         }
         let json = serde_json::to_string_pretty(&out.comparison).map_err(std::io::Error::other)?;
         std::fs::write(tmp.join("compare.json"), json + "\n")?;

@@ -1,15 +1,16 @@
-//! Run outputs on disk: `scenario.resolved.toml` and `robot.urdf`, `trace.csv`
-//! and `trace.columns.json` ([`trace_csv`]),
-//! `summary.json` and the figures ([`figures`], drawn by [`plot`]); the
-//! before/after comparison ([`compare`]) and the paper reproduction
-//! ([`reproduce`]).
+//! The writers of run outputs: `scenario.resolved.toml` and `robot.urdf`,
+//! `trace.csv` and `trace.columns.json` ([`trace_csv`]), `summary.json`
+//! ([`summary_file`], also read back by the sweep), the figures
+//! ([`figures`], drawn by [`plot`]), the replay page ([`replay`]), the
+//! before/after comparison's table ([`compare`]) and the paper
+//! reproduction's report ([`reproduce`]). Nothing here runs a simulation:
+//! the runs are made by [`crate::study`].
 //!
 //! Everything is written into a temporary sibling folder that is renamed
-//! onto the output folder only when complete, so a failure never leaves a
-//! half-written output behind; a run ([`run_dir`]) streams its trace into
+//! onto the output folder only when complete ([`out_dir`]), so a failure
+//! never leaves a half-written output behind; a run streams its trace into
 //! that folder as it goes.
 
-pub mod batch;
 pub mod compare;
 pub mod figures;
 pub mod out_dir;
@@ -17,15 +18,13 @@ pub mod plot;
 pub mod raster;
 pub mod replay;
 pub mod reproduce;
-pub mod run_dir;
+pub mod summary_file;
 pub mod trace_csv;
 
 use serde::Serialize;
 
-use crate::sim::{RunOutput, RunSummary};
-
 /// Provenance of a run, added to `summary.json`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Provenance {
     /// The scenario's name (file stem).
     pub scenario: String,
@@ -63,31 +62,13 @@ pub fn fmt_number(v: Option<f64>) -> String {
     }
 }
 
-/// `summary.json`: provenance plus the run's summary.
-#[derive(Debug, Clone, Serialize)]
-pub struct Summary<'a> {
-    /// Provenance keys.
-    #[serde(flatten)]
-    pub provenance: &'a Provenance,
-    /// `failed` for a run that stopped at a run-time error (absent for a
-    /// run that reached its end).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub status: Option<&'a str>,
-    /// The run-time error of a failed run.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub error: Option<&'a str>,
-    /// The run's own keys.
-    #[serde(flatten)]
-    pub run: &'a RunSummary,
-}
-
 pub use out_dir::{
-    OUTPUT_MARKER, OutputKind, check_output_dir, check_writable, host_name, staging_owner,
-    write_atomically,
+    OUTPUT_MARKER, OutputKind, Staged, check_output_dir, check_writable, host_name, stage,
+    staging_owner, write_atomically,
 };
-pub use run_dir::{RunDirError, RunWritten, run_into};
+pub use summary_file::{RunStatus, SummaryFile};
 
-/// Which of a run's files [`run_into`] writes besides
+/// Which of a run's files [`crate::study::run_into`] writes besides
 /// `scenario.resolved.toml` and `summary.json`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RunFiles {
@@ -105,25 +86,4 @@ impl Default for RunFiles {
             plots: true,
         }
     }
-}
-
-/// The text of `summary.json`.
-pub fn summary_json(output: &RunOutput, provenance: &Provenance) -> String {
-    summary_json_with_error(output, provenance, None)
-}
-
-/// The text of `summary.json`, with `status: "failed"` and the `error`
-/// when the run stopped at one.
-pub fn summary_json_with_error(
-    output: &RunOutput,
-    provenance: &Provenance,
-    error: Option<&str>,
-) -> String {
-    let summary = Summary {
-        provenance,
-        status: error.map(|_| "failed"),
-        error,
-        run: &output.summary,
-    };
-    serde_json::to_string_pretty(&summary).expect("a summary serialises") + "\n"
 }

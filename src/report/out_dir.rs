@@ -215,6 +215,26 @@ pub fn write_atomically(
     kind: OutputKind,
     fill: impl FnOnce(&Path) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
+    stage(dir, kind, |tmp| fill(tmp).map(Staged::Keep))
+}
+
+/// What a [`stage`] closure decided about the staging folder it filled.
+#[derive(Debug)]
+pub enum Staged<T> {
+    /// Rename it onto the output folder.
+    Keep(T),
+    /// Remove it and leave the output folder as it was.
+    Discard(T),
+}
+
+/// [`write_atomically`], where `fill` decides whether its staging folder
+/// replaces `dir` ([`Staged::Keep`]) or is thrown away
+/// ([`Staged::Discard`]); returns what `fill` returned.
+pub fn stage<T>(
+    dir: &Path,
+    kind: OutputKind,
+    fill: impl FnOnce(&Path) -> std::io::Result<Staged<T>>,
+) -> std::io::Result<T> {
     check_output_dir(dir, kind).map_err(std::io::Error::other)?;
     remove_stale_staging(dir);
     let tmp = temporary_sibling(dir, "tmp");
@@ -224,7 +244,13 @@ pub fn write_atomically(
         }
         fs::create_dir_all(&tmp)?;
         fs::write(tmp.join(STAGING_MARKER), staging_text(dir))?;
-        fill(&tmp)?;
+        let value = match fill(&tmp)? {
+            Staged::Keep(value) => value,
+            Staged::Discard(value) => {
+                fs::remove_dir_all(&tmp)?;
+                return Ok(value);
+            }
+        };
         fs::write(tmp.join(OUTPUT_MARKER), kind.marker_text())?;
         let old = temporary_sibling(dir, "old");
         if dir.exists() {
@@ -236,7 +262,7 @@ pub fn write_atomically(
         if old.exists() {
             fs::remove_dir_all(&old)?;
         }
-        Ok(())
+        Ok(value)
     })();
     if result.is_err() {
         let _ = fs::remove_dir_all(&tmp);

@@ -74,6 +74,7 @@ impl std::fmt::Display for ProblemKind {
 
 /// One problem of a run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Problem {
     /// What went wrong.
     pub kind: ProblemKind,
@@ -85,6 +86,7 @@ pub struct Problem {
 
 /// The verdict: `ok` when there are no problems.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
 pub struct Health {
     /// No problems.
     pub ok: bool,
@@ -137,7 +139,8 @@ pub struct ForceErrorStats {
 /// compliance frame (the measured tool axes, where the controller selects
 /// its axes), on the position-controlled axes only (the force axes are
 /// excluded: there the position yields to the force).
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct TrackingStats {
     /// The bound (m): [`HealthParams::tracking_bound_m`] of the task's path length.
     pub bound_m: f64,

@@ -1,25 +1,24 @@
-//! The `matched` impedance mode's twin run (the impedance ablation).
+//! The `matched` impedance mode's twin measurement (the impedance ablation).
 //!
 //! A `matched` run is a fixed impedance with the dynamic mode's zeta and
 //! omega_n and K_i equal to the mean |K_i| that the dynamic impedance takes
-//! on the same scenario over [`MATCHED_WINDOW_S`]. So that a matched run
-//! stands alone (in a sweep, a shard or `reproduce`), it runs that dynamic
-//! twin itself first: [`twin_stiffness`] steps the scenario with
-//! `mode = "dynamic"` and the same constants, and averages |K_i| per task
-//! axis over the physics steps in the window (K_i is held between control
-//! updates, so this is the time average). The run's summary records the
-//! result as `controller.impedance.matched_stiffness`.
+//! on the same scenario over [`MATCHED_WINDOW_S`]. [`StiffnessMean`] is the
+//! recorder that measures it on the dynamic twin run: it averages |K_i| per
+//! task axis over the physics steps in the window (K_i is held between
+//! control updates, so this is the time average). The study layer runs the
+//! twin (or reuses a dynamic run it made anyway) and hands the mean to the
+//! matched run ([`super::RunOptions::matched_stiffness`]); the run's summary
+//! records it as `controller.impedance.matched_stiffness`.
 
 use crate::control::impedance::{
     ImpedanceParams, MATCHED_WINDOW_S, ScheduleParams, TASK_AXES, TASK_AXIS_NAMES,
 };
-use crate::physics::PhysicsError;
 use crate::scenario::Scenario;
 
 use super::{Recorder, StepView};
 
 /// Averages |K_i| of the controller's `K_<axis>` trace columns over a window.
-struct StiffnessMean {
+pub struct StiffnessMean {
     /// Window (s).
     window: [f64; 2],
     /// Position of `K_x` .. `K_yaw` in the controller's trace values.
@@ -68,28 +67,37 @@ fn window(duration_s: f64) -> [f64; 2] {
     }
 }
 
-/// The mean |K_i| per task axis of `scenario` run with dynamic impedance
-/// of constants `schedule` (0 on axes the impedance does not act on).
-pub fn twin_stiffness(
-    scenario: &Scenario,
-    schedule: &ScheduleParams,
-) -> Result<[f64; TASK_AXES], PhysicsError> {
-    let mut twin = scenario.clone();
-    twin.file.impedance = ImpedanceParams::Dynamic(*schedule);
-    let mut sim = super::build(&twin)?;
-    let mut mean = StiffnessMean {
-        window: window(twin.file.task.duration_s),
-        columns: None,
-        sum: [0.0; TASK_AXES],
-        samples: 0,
-        values: Vec::new(),
-    };
-    for _ in 0..super::steps(&twin) {
-        sim.step(&mut [&mut mean])?;
+impl StiffnessMean {
+    /// A mean over the window of a run of `duration_s` (s).
+    pub fn new(duration_s: f64) -> Self {
+        Self {
+            window: window(duration_s),
+            columns: None,
+            sum: [0.0; TASK_AXES],
+            samples: 0,
+            values: Vec::new(),
+        }
     }
-    sim.observe(&mut [&mut mean]);
-    let n = mean.samples.max(1) as f64;
-    Ok(mean.sum.map(|s| s / n))
+
+    /// The mean |K_i| per task axis of the steps seen (0 on axes the
+    /// impedance does not act on, and without steps).
+    pub fn mean(&self) -> [f64; TASK_AXES] {
+        let n = self.samples.max(1) as f64;
+        self.sum.map(|s| s / n)
+    }
+}
+
+/// The dynamic twin of a `matched` scenario: the same scenario with
+/// `mode = "dynamic"` and the same constants `schedule`; `None` for a
+/// scenario of another mode.
+pub fn twin(scenario: &Scenario) -> Option<Scenario> {
+    let schedule: ScheduleParams = match &scenario.file.impedance {
+        ImpedanceParams::Matched(schedule) => *schedule,
+        _ => return None,
+    };
+    let mut twin = scenario.clone();
+    twin.file.impedance = ImpedanceParams::Dynamic(schedule);
+    Some(twin)
 }
 
 #[cfg(test)]

@@ -12,21 +12,24 @@
 
 pub mod health;
 pub mod matched;
+pub mod outcome;
 pub mod summary;
 pub mod trace;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use crate::control::impedance::ImpedanceParams;
+use crate::control::impedance::{ImpedanceParams, TASK_AXES};
 use crate::control::{self, Controller, ControllerSpec, JointTorques, Sensors};
 use crate::kinematics::ChainPoses;
 use crate::math::{Vec3, log_so3};
 use crate::model::JointVec;
+use crate::params::ParamError;
 use crate::physics::{ContactState, PhysicsError, World};
 use crate::scenario::Scenario;
 use crate::task::{Reference, TaskTarget};
 
+pub use outcome::{RunError, RunOutcome};
 pub use summary::{ChannelTable, MetricsRecorder, RunSummary};
 pub use trace::{Trace, TraceRecorder, TraceSink};
 
@@ -220,18 +223,23 @@ impl Simulation {
 }
 
 /// Options of one run.
+#[derive(Clone, Copy)]
 pub struct RunOptions<'a> {
     /// Keep every N-th physics step in the trace (1 = all).
     pub trace_every: usize,
     /// Called with the fraction done (0..1) now and then.
     pub progress: Option<&'a dyn Fn(f64)>,
     /// When set (by a Ctrl-C handler, say), the run stops before its next
-    /// step with [`RunStop::Interrupted`].
+    /// step: [`RunOutcome::Interrupted`].
     pub stop: Option<&'a AtomicBool>,
     /// Most rows of the trace's in-memory copy ([`trace::MAX_MEMORY_ROWS`]
     /// by default; the rule that thins it is documented there); the trace
     /// sink gets every kept row whatever this is.
     pub memory_rows: u64,
+    /// The constant K_i per task axis of a run with impedance `matched`:
+    /// the mean |K_i| of its dynamic twin run ([`matched::StiffnessMean`]),
+    /// which the study layer runs first (`None` for the other modes).
+    pub matched_stiffness: Option<[f64; TASK_AXES]>,
 }
 
 impl Default for RunOptions<'_> {
@@ -241,27 +249,9 @@ impl Default for RunOptions<'_> {
             progress: None,
             stop: None,
             memory_rows: trace::MAX_MEMORY_ROWS,
+            matched_stiffness: None,
         }
     }
-}
-
-/// Why a run stopped before its end.
-#[derive(Debug, thiserror::Error)]
-pub enum RunStop {
-    /// The physics failed (divergence, quarantine, penetration).
-    #[error(transparent)]
-    Failed(#[from] PhysicsError),
-    /// [`RunOptions::stop`] was set.
-    #[error("interrupted at t = {t_s} s (step {step})")]
-    Interrupted {
-        /// Simulated time reached (s).
-        t_s: f64,
-        /// Steps made.
-        step: u64,
-    },
-    /// The trace sink failed (a full disk, say).
-    #[error("writing the trace failed: {0}")]
-    Trace(std::io::Error),
 }
 
 /// A finished run.
@@ -279,10 +269,35 @@ pub fn steps(scenario: &Scenario) -> u64 {
 }
 
 /// Builds a scenario's simulation: its world at the start state, its
-/// controller and its reference. With impedance `matched`, this first runs
-/// the dynamic twin ([`matched::twin_stiffness`]) for the constant K_i.
+/// controller and its reference. A scenario with impedance `matched` is
+/// refused: it needs its twin's stiffness ([`build_with`]).
 pub fn build(scenario: &Scenario) -> Result<Simulation, PhysicsError> {
+    build_with(scenario, None)
+}
+
+/// [`build`], with the mean stiffness of a `matched` scenario's dynamic
+/// twin run (`matched_stiffness`, see [`RunOptions::matched_stiffness`]);
+/// a `matched` scenario without it is refused.
+pub fn build_with(
+    scenario: &Scenario,
+    matched_stiffness: Option<[f64; TASK_AXES]>,
+) -> Result<Simulation, PhysicsError> {
     let file = &scenario.file;
+    let mut spec = scenario.controller_spec();
+    if let ControllerSpec::Hybrid {
+        impedance: ImpedanceParams::Matched(_),
+        matched_stiffness: k,
+        ..
+    } = &mut spec
+    {
+        *k = Some(matched_stiffness.ok_or_else(|| {
+            ParamError::new(
+                "impedance.mode",
+                "matched",
+                "needs the mean stiffness of its dynamic twin run (run it through dynimp::study)",
+            )
+        })?);
+    }
     let world = World::new(
         &scenario.arm,
         &scenario.q0,
@@ -292,15 +307,6 @@ pub fn build(scenario: &Scenario) -> Result<Simulation, PhysicsError> {
         &file.contact,
     )?;
     let gravity_w = Vec3::new(0.0, 0.0, -file.physics.gravity);
-    let mut spec = scenario.controller_spec();
-    if let ControllerSpec::Hybrid {
-        impedance: ImpedanceParams::Matched(schedule),
-        matched_stiffness,
-        ..
-    } = &mut spec
-    {
-        *matched_stiffness = Some(matched::twin_stiffness(scenario, schedule)?);
-    }
     let controller = control::build(&scenario.arm, &spec, gravity_w);
     let control_every = (file.controller.control_dt_s / file.physics.dt)
         .round()
@@ -313,18 +319,8 @@ pub fn build(scenario: &Scenario) -> Result<Simulation, PhysicsError> {
     ))
 }
 
-/// A run that may have stopped early: the output up to the end or up to
-/// the failure, and the failure.
-#[derive(Debug)]
-pub struct RunAttempt {
-    /// The trace (its in-memory copy) and the summary of the steps made.
-    pub output: RunOutput,
-    /// Why the run stopped before its end, if it did.
-    pub error: Option<RunStop>,
-}
-
 /// Runs a validated scenario to its end, with the trace and metrics recorders.
-pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, RunStop> {
+pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, RunError> {
     run_with(scenario, options, &mut [])
 }
 
@@ -334,26 +330,36 @@ pub fn run_with(
     scenario: &Scenario,
     options: &RunOptions,
     extra: &mut [&mut dyn Recorder],
-) -> Result<RunOutput, RunStop> {
-    let attempt = run_attempt(scenario, options, extra, None)?;
-    match attempt.error {
-        Some(e) => Err(e),
-        None => Ok(attempt.output),
+) -> Result<RunOutput, RunError> {
+    match run_attempt(scenario, options, extra, None) {
+        RunOutcome::Completed(output) => Ok(output),
+        RunOutcome::Failed { error, .. } => Err(error),
+        RunOutcome::NotStarted | RunOutcome::Interrupted => Err(RunError::Stopped),
     }
 }
 
 /// Runs a validated scenario to its end or to its first run-time failure
-/// (or [`RunOptions::stop`]), keeping the summary and the in-memory trace
-/// up to it (an error only when the simulation cannot even be built);
-/// every kept trace row also goes to `sink` as it is recorded, and `extra`
-/// recorders watch beside the trace and the metrics.
+/// (or [`RunOptions::stop`]): [`RunOutcome::Completed`] with its output,
+/// [`RunOutcome::Failed`] with the summary and the in-memory trace up to
+/// the failure (none when the simulation cannot even be built), or
+/// [`RunOutcome::Interrupted`]. Every kept trace row also goes to `sink` as
+/// it is recorded, and `extra` recorders watch beside the trace and the
+/// metrics.
 pub fn run_attempt(
     scenario: &Scenario,
     options: &RunOptions,
     extra: &mut [&mut dyn Recorder],
     sink: Option<&mut dyn TraceSink>,
-) -> Result<RunAttempt, PhysicsError> {
-    let mut sim = build(scenario)?;
+) -> RunOutcome<RunOutput> {
+    let mut sim = match build_with(scenario, options.matched_stiffness) {
+        Ok(sim) => sim,
+        Err(e) => {
+            return RunOutcome::Failed {
+                error: RunError::Build(e),
+                partial: None,
+            };
+        }
+    };
     let steps = steps(scenario);
     let trace = TraceRecorder::with_memory_rows(
         sim.controller(),
@@ -374,14 +380,10 @@ pub fn run_attempt(
     let mut error = None;
     for step in 0..steps {
         if options.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
-            error = Some(RunStop::Interrupted {
-                t_s: sim.world().time(),
-                step,
-            });
-            break;
+            return RunOutcome::Interrupted;
         }
         if let Err(e) = sim.step(&mut recorders) {
-            error = Some(e.into());
+            error = Some(RunError::Physics(e));
             break;
         }
         if recorders.iter().any(|r| r.failed()) {
@@ -403,13 +405,18 @@ pub fn run_attempt(
     let mut summary = metrics.finish(&sim, scenario, wall_time_s);
     let (trace, error) = match trace.finish() {
         Ok(trace) => (trace, error),
-        Err(e) => (Trace::default(), Some(RunStop::Trace(e))),
+        Err(e) => (Trace::default(), Some(RunError::Trace(e))),
     };
-    if let Some(e) = &error {
-        summary.health.fail(e.to_string(), Some(sim.world().time()));
+    match error {
+        None => RunOutcome::Completed(RunOutput { trace, summary }),
+        Some(error) => {
+            summary
+                .health
+                .fail(error.to_string(), Some(sim.world().time()));
+            RunOutcome::Failed {
+                error,
+                partial: Some(Box::new(RunOutput { trace, summary })),
+            }
+        }
     }
-    Ok(RunAttempt {
-        output: RunOutput { trace, summary },
-        error,
-    })
 }

@@ -2,7 +2,7 @@
 //! saturation statistics, manipulability, the controller's diagnostics and
 //! the error metrics of every channel, gathered by [`MetricsRecorder`].
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::health::{ForceErrorStats, Health, HealthInputs, LinkInSurface, TrackingStats};
 use super::{Recorder, Simulation, StepView};
@@ -16,7 +16,8 @@ use crate::scenario::Scenario;
 
 /// What a run reports besides its trace (`summary.json` without the
 /// provenance keys the CLI adds).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RunSummary {
     /// Physics steps.
     pub steps: u64,
@@ -51,7 +52,7 @@ pub struct RunSummary {
 
 /// The metrics of every channel, serialised as a JSON object keyed by
 /// channel name in the order of [`Channel::ALL`].
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ChannelTable(pub Vec<(Channel, ChannelMetrics)>);
 
 impl ChannelTable {
@@ -69,6 +70,24 @@ impl Serialize for ChannelTable {
             map.serialize_entry(channel.name(), m)?;
         }
         map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for ChannelTable {
+    /// The channels by name, put back in the order of [`Channel::ALL`]; an
+    /// unknown channel name is refused.
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let named = std::collections::BTreeMap::<String, ChannelMetrics>::deserialize(d)?;
+        let mut table = named
+            .into_iter()
+            .map(|(name, m)| {
+                Channel::from_name(&name).map(|c| (c, m)).ok_or_else(|| {
+                    serde::de::Error::custom(format!("metrics.{name}: not a channel"))
+                })
+            })
+            .collect::<Result<Vec<_>, D::Error>>()?;
+        table.sort_by_key(|(c, _)| c.index());
+        Ok(ChannelTable(table))
     }
 }
 

@@ -86,7 +86,7 @@ fn worst(values: impl Iterator<Item = f64>, worse: Worse) -> Option<f64> {
 fn aggregate(rows: &[Row], members: &[usize], m: usize) -> (Option<f64>, bool) {
     let value = worst(
         members.iter().filter_map(|&i| rows[i].metrics[m]),
-        HEADLINE[m].1,
+        HEADLINE[m].2,
     );
     (value, members.iter().any(|&i| !rows[i].is_good()))
 }
@@ -254,7 +254,7 @@ pub fn write_figure_files(dir: &Path, stem: &str, svg: &str) -> std::io::Result<
 /// Writes every map of the study into `dir`.
 pub fn write_maps(dir: &Path, plan: &Plan, rows: &[Row]) -> std::io::Result<()> {
     let dims = dimensions(plan, rows);
-    for (m, (metric, _)) in HEADLINE.iter().enumerate() {
+    for (m, (metric, _, _)) in HEADLINE.iter().enumerate() {
         for d in 0..dims.len() {
             if let Some(figure) = line_plot(&dims, d, rows, m) {
                 write_figure_files(
@@ -287,7 +287,7 @@ mod tests {
             run_id: String::new(),
             base: "b".into(),
             values: vec![Value::Float(x)],
-            status: "ok".into(),
+            status: crate::report::RunStatus::Ok,
             healthy: Some(true),
             problems: Vec::new(),
             metrics: vec![Some(metric); HEADLINE.len()],

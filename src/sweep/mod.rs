@@ -1,8 +1,8 @@
 //! `dynimp sweep FILE`: a grid and/or Monte Carlo study over scenario keys
 //! ([`file`]; FILE may name a built-in sweep, [`builtin`]), expanded into runs in a canonical order ([`plan`]), each
 //! identified by a hash of what determines it ([`run_id`]), split into
-//! array-job shards ([`shard`]), run in parallel on the batch engine
-//! ([`crate::report::batch::run_each`]) and written one folder per run
+//! array-job shards ([`shard`]), run in parallel on the study executor
+//! ([`crate::study::execute`], resuming) and written one folder per run
 //! under `DIR/runs/<run_id>/`, then tabulated ([`results`]), mapped
 //! ([`maps`]) and summarised ([`summary_md`]).
 //!
@@ -26,12 +26,10 @@ pub mod summary_md;
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use crate::report::batch::{self, BatchOptions};
-use crate::report::{
-    self, OUTPUT_MARKER, OutputKind, Provenance, RunDirError, RunFiles, RunWritten,
-};
+use crate::report::{self, OUTPUT_MARKER, OutputKind, Provenance, RunFiles, SummaryFile};
 use crate::scenario::Scenario;
-use crate::sim::RunOptions;
+use crate::sim::{RunError, RunOptions, RunOutcome, RunOutput};
+use crate::study::{self, ExecuteOptions};
 
 pub use file::SweepFile;
 pub use plan::{Plan, PlannedRun, plan};
@@ -128,22 +126,20 @@ pub fn run_dir(dir: &Path, run: &PlannedRun) -> PathBuf {
     dir.join("runs").join(&run.run_id)
 }
 
-/// The parsed `summary.json` of a finished run in `folder`: the folder was
+/// The `summary.json` of a finished run in `folder`: the folder was
 /// renamed into place (it holds the marker written last before the rename)
-/// and its summary parses.
-pub fn finished_summary(folder: &Path) -> Option<serde_json::Value> {
+/// and its summary reads as a [`SummaryFile`].
+pub fn finished_summary(folder: &Path) -> Option<SummaryFile> {
     if !folder.join(OUTPUT_MARKER).is_file() {
         return None;
     }
     let text = fs::read_to_string(folder.join("summary.json")).ok()?;
-    serde_json::from_str::<serde_json::Value>(&text)
-        .ok()
-        .filter(serde_json::Value::is_object)
+    SummaryFile::from_json(&text).ok()
 }
 
 /// What makes one run's folder: the run of a scenario written into the
-/// folder, as [`report::run_into`] does.
-type Simulate<'a> = dyn Fn(&Scenario, &Path) -> Result<RunWritten, RunDirError> + Sync + 'a;
+/// folder, as [`study::run_into`] does.
+type Simulate<'a> = dyn Fn(&Scenario, &Path) -> std::io::Result<RunOutcome<RunOutput>> + Sync + 'a;
 
 /// Runs every run of `plan` in `options.shard` that `options.out` does not
 /// hold finished, then, if every run of the sweep is finished, writes
@@ -159,7 +155,7 @@ pub fn run_sweep(plan: &Plan, options: &SweepOptions) -> std::io::Result<SweepOu
     run_sweep_with(plan, options, &|scenario, folder| {
         let provenance = Provenance::current(&scenario.name);
         let run_options = RunOptions::default();
-        report::run_into(folder, scenario, &run_options, &mut [], &provenance, files)
+        study::run_into(folder, scenario, &run_options, &mut [], &provenance, files)
     })
 }
 
@@ -181,28 +177,41 @@ fn run_sweep_with(
         .iter()
         .filter(|r| options.shard.is_none_or(|s| s.has(r.index)))
         .collect();
-    let todo: Vec<&PlannedRun> = mine
-        .iter()
-        .copied()
-        .filter(|r| finished_summary(&run_dir(dir, r)).is_none())
-        .collect();
-    let ran = todo.len();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.jobs.max(1))
-        .build()
-        .map_err(std::io::Error::other)?;
-    let batch_options = BatchOptions {
-        sequential: false,
+    let in_shard = mine.len();
+    let runs: study::Plan<&PlannedRun> = mine.into_iter().collect();
+    let execute_options = ExecuteOptions {
+        jobs: Some(options.jobs.max(1)),
         progress: options.progress,
         stop: None,
     };
-    let outcomes = pool.install(|| {
-        batch::run_each(todo, &batch_options, |run| {
-            execute(plan, run, &run_dir(dir, run), simulate)
-                .map_err(|e| format!("{}: writing {}: {e}", plan.describe(run), run.run_id))
+    let finished = |run: &&PlannedRun| finished_summary(&run_dir(dir, run)).map(|_| ());
+    let executed = study::execute(
+        &runs,
+        &execute_options,
+        Some(&finished),
+        |run, _| match execute(plan, run, &run_dir(dir, run), simulate) {
+            Ok(()) => RunOutcome::Completed(()),
+            Err(e) => RunOutcome::Failed {
+                error: RunError::Write(e),
+                partial: None,
+            },
+        },
+    )
+    .map_err(std::io::Error::other)?;
+    let write_errors: Vec<String> = runs
+        .specs()
+        .iter()
+        .zip(&executed.outcomes)
+        .filter_map(|(run, outcome)| {
+            let e = outcome.error()?;
+            Some(format!(
+                "{}: writing {}: {e}",
+                plan.describe(run),
+                run.run_id
+            ))
         })
-    });
-    let write_errors: Vec<String> = outcomes.into_iter().filter_map(Result::err).collect();
+        .collect();
+    let ran = in_shard - executed.resumed;
     let rows = plan
         .runs
         .iter()
@@ -213,9 +222,9 @@ fn run_sweep_with(
     }
     Ok(SweepOutcome {
         total: plan.runs.len(),
-        in_shard: mine.len(),
+        in_shard,
         ran,
-        skipped: mine.len() - ran,
+        skipped: executed.resumed,
         write_errors,
         rows,
     })
@@ -237,19 +246,28 @@ fn execute(
     let outcome =
         std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| simulate(&scenario, folder)));
     let error = match outcome {
-        Ok(Ok(_)) => return Ok(()),
-        Ok(Err(RunDirError::Build(e))) => e.to_string(),
-        Ok(Err(RunDirError::Interrupted(stop))) => {
-            return Err(std::io::Error::other(stop.to_string()));
+        Ok(Ok(
+            RunOutcome::Completed(_)
+            | RunOutcome::Failed {
+                partial: Some(_), ..
+            },
+        )) => {
+            return Ok(());
         }
-        Ok(Err(RunDirError::Io(e))) => return Err(e),
-        Err(payload) => format!("the run panicked: {}", panic_message(payload.as_ref())),
+        Ok(Ok(RunOutcome::Failed {
+            error,
+            partial: None,
+        })) => error,
+        Ok(Ok(RunOutcome::NotStarted | RunOutcome::Interrupted)) => {
+            return Err(std::io::Error::other("the run was stopped before its end"));
+        }
+        Ok(Err(e)) => return Err(e),
+        Err(payload) => RunError::Panicked(panic_message(payload.as_ref()).to_string()),
     };
     report::write_atomically(folder, OutputKind::Run, |tmp| {
         scenario.write_run_folder_files(tmp)?;
-        let health = crate::sim::health::Health::failed(error.clone());
-        let summary = serde_json::json!({"status": "failed", "error": error, "health": health});
-        fs::write(tmp.join("summary.json"), format!("{summary:#}\n"))
+        let summary = SummaryFile::not_run(&error.to_string());
+        fs::write(tmp.join("summary.json"), summary.to_json())
     })
 }
 
@@ -283,6 +301,7 @@ fn write_study(dir: &Path, plan: &Plan, rows: &[Row]) -> std::io::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::report::RunStatus;
 
     /// A sweep whose middle run panics: the panic is that run's failed row,
     /// the other runs and the table are written, and a resume reruns
@@ -311,7 +330,7 @@ mod tests {
                 trace: false,
                 plots: false,
             };
-            report::run_into(
+            study::run_into(
                 folder,
                 scenario,
                 &RunOptions::default(),
@@ -329,11 +348,11 @@ mod tests {
         let rows = outcome
             .rows
             .expect("every run finished: the table is written");
-        let status: Vec<&str> = rows.iter().map(|r| r.status.as_str()).collect();
-        assert_eq!(status, ["ok", "failed", "ok"]);
+        let status: Vec<RunStatus> = rows.iter().map(|r| r.status).collect();
+        assert_eq!(status, [RunStatus::Ok, RunStatus::Failed, RunStatus::Ok]);
         assert!(out.join("results.csv").is_file() && out.join("summary.md").is_file());
         let summary = finished_summary(&out.join("runs").join(&doomed)).unwrap();
-        let error = summary["error"].as_str().unwrap();
+        let error = summary.error().unwrap();
         assert!(error.contains("a bug met by one run"), "{error}");
 
         let resumed = run_sweep_with(&plan, &options, &|_, _| panic!("rerun")).unwrap();

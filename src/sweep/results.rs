@@ -5,13 +5,17 @@
 //!
 //! Columns: `run_id`, `base`, every swept key, `status`, `health`,
 //! `health.problems`, then the [`HEADLINE`] metrics named by their path in
-//! `summary.json`. No column holds a path, a time stamp, a host or a shard,
+//! `summary.json` and read through the typed summary ([`SummaryFile`]), so a
+//! renamed field is a compile error, not an empty column. No column holds a path, a time stamp, a host or a shard,
 //! and `wall_time_s` is left out, so the table of a sweep is bit-identical
 //! on every repeat.
 
 use serde_json::Value as Json;
 
 use super::plan::{Plan, PlannedRun};
+use crate::metrics::{Channel, ChannelMetrics};
+use crate::report::{RunStatus, SummaryFile};
+use crate::sim::RunSummary;
 
 /// Which way a metric gets worse.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -22,17 +26,53 @@ pub enum Worse {
     Lower,
 }
 
-/// The headline metrics: the path in `summary.json` and which way is worse.
-pub const HEADLINE: [(&str, Worse); 6] = [
+/// A headline metric's value in a run's summary (`None` when null).
+pub type Read = fn(&RunSummary) -> Option<f64>;
+
+/// A statistic of one channel of a summary.
+fn channel(s: &RunSummary, c: Channel, stat: fn(&ChannelMetrics) -> Option<f64>) -> Option<f64> {
+    s.metrics.get(c).and_then(stat)
+}
+
+/// A number of `summary.json` as its reader gets it: null (a NaN or an
+/// infinity written) is none.
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+/// The headline metrics: the path in `summary.json` (the column's name),
+/// how it is read, and which way is worse.
+pub const HEADLINE: [(&str, Read, Worse); 6] = [
     (
         "metrics.Fy.max_abs_error_after_transient_pct",
+        |s| channel(s, Channel::Fy, |m| m.max_abs_error_after_transient_pct),
         Worse::Higher,
     ),
-    ("metrics.Fy.max_abs_error_late_pct", Worse::Higher),
-    ("metrics.Mx.max_abs_error_after_transient", Worse::Higher),
-    ("metrics.z.max_abs_error", Worse::Higher),
-    ("contact_loss_fraction", Worse::Higher),
-    ("min_manipulability", Worse::Lower),
+    (
+        "metrics.Fy.max_abs_error_late_pct",
+        |s| channel(s, Channel::Fy, |m| m.max_abs_error_late_pct),
+        Worse::Higher,
+    ),
+    (
+        "metrics.Mx.max_abs_error_after_transient",
+        |s| channel(s, Channel::Mx, |m| m.max_abs_error_after_transient),
+        Worse::Higher,
+    ),
+    (
+        "metrics.z.max_abs_error",
+        |s| channel(s, Channel::Z, |m| finite(m.max_abs_error)),
+        Worse::Higher,
+    ),
+    (
+        "contact_loss_fraction",
+        |s| s.contact_loss_fraction,
+        Worse::Higher,
+    ),
+    (
+        "min_manipulability",
+        |s| finite(s.min_manipulability),
+        Worse::Lower,
+    ),
 ];
 
 /// One row of the table.
@@ -45,7 +85,7 @@ pub struct Row {
     /// The swept values, in [`Plan::keys`] order.
     pub values: Vec<toml::Value>,
     /// `ok`, or `failed` for a run stopped by a run-time error.
-    pub status: String,
+    pub status: RunStatus,
     /// Whether the health verdict is ok (`None` when the run has none).
     pub healthy: Option<bool>,
     /// The health problems' kinds.
@@ -55,41 +95,30 @@ pub struct Row {
 }
 
 impl Row {
-    /// The row of `run` from its parsed `summary.json`.
-    pub fn new(plan: &Plan, run: &PlannedRun, summary: &Json) -> Row {
-        let at = |path: &str| {
-            path.split('.')
-                .try_fold(summary, |v, part| v.get(part))
-                .filter(|v| !v.is_null())
-        };
-        let problems = at("health.problems")
-            .and_then(Json::as_array)
-            .map(|ps| {
-                ps.iter()
-                    .filter_map(|p| p.get("kind")?.as_str().map(str::to_string))
-                    .collect()
-            })
-            .unwrap_or_default();
+    /// The row of `run` from its `summary.json`.
+    pub fn new(plan: &Plan, run: &PlannedRun, summary: &SummaryFile) -> Row {
+        let health = summary.health();
         Row {
             run_id: run.run_id.clone(),
             base: plan.base_names[run.base].clone(),
             values: run.overrides.iter().map(|o| o.value.clone()).collect(),
-            status: at("status")
-                .and_then(Json::as_str)
-                .unwrap_or("ok")
-                .to_string(),
-            healthy: at("health.ok").and_then(Json::as_bool),
-            problems,
+            status: summary.status(),
+            healthy: Some(health.ok),
+            problems: health
+                .problems
+                .iter()
+                .map(|p| p.kind.name().to_string())
+                .collect(),
             metrics: HEADLINE
                 .iter()
-                .map(|(path, _)| at(path).and_then(Json::as_f64))
+                .map(|(_, read, _)| summary.run().and_then(read))
                 .collect(),
         }
     }
 
     /// Whether the run completed with a healthy verdict.
     pub fn is_good(&self) -> bool {
-        self.status == "ok" && self.healthy == Some(true)
+        self.status == RunStatus::Ok && self.healthy == Some(true)
     }
 
     /// The `health` column: `ok`, `unhealthy`, or empty without a verdict.
@@ -107,7 +136,7 @@ pub fn header(plan: &Plan) -> Vec<String> {
     let mut h = vec!["run_id".to_string(), "base".to_string()];
     h.extend(plan.keys.iter().cloned());
     h.extend(["status", "health", "health.problems"].map(String::from));
-    h.extend(HEADLINE.iter().map(|(p, _)| p.to_string()));
+    h.extend(HEADLINE.iter().map(|(p, _, _)| p.to_string()));
     h
 }
 
@@ -131,7 +160,7 @@ pub fn to_csv(plan: &Plan, rows: &[Row]) -> Result<Vec<u8>, csv::Error> {
     for r in rows {
         let mut cells = vec![r.run_id.clone(), r.base.clone()];
         cells.extend(r.values.iter().map(value_text));
-        cells.push(r.status.clone());
+        cells.push(r.status.to_string());
         cells.push(r.health_text().to_string());
         cells.push(r.problems.join(";"));
         cells.extend(r.metrics.iter().map(|m| number_text(*m)));
@@ -152,7 +181,7 @@ pub fn to_jsonl(plan: &Plan, rows: &[Row]) -> String {
     for r in rows {
         let mut cells: Vec<Json> = vec![r.run_id.clone().into(), r.base.clone().into()];
         cells.extend(r.values.iter().map(toml_to_json));
-        cells.push(r.status.clone().into());
+        cells.push(r.status.as_str().into());
         cells.push(match r.healthy {
             Some(_) => r.health_text().into(),
             None => Json::Null,

@@ -7,7 +7,7 @@ use std::fmt::Write;
 use super::maps::{as_number, dimensions};
 use super::plan::Plan;
 use super::results::{HEADLINE, Row, Worse, value_text};
-use crate::report::fmt_number;
+use crate::report::{RunStatus, fmt_number};
 
 /// Worst runs listed per metric.
 pub const WORST_LISTED: usize = 3;
@@ -39,10 +39,10 @@ fn label(plan: &Plan, row: &Row) -> String {
 /// The text of `summary.md`.
 pub fn summary_md(plan: &Plan, rows: &[Row]) -> String {
     let mut s = String::new();
-    let failed = rows.iter().filter(|r| r.status != "ok").count();
+    let failed = rows.iter().filter(|r| r.status != RunStatus::Ok).count();
     let unhealthy = rows
         .iter()
-        .filter(|r| r.status == "ok" && !r.is_good())
+        .filter(|r| r.status == RunStatus::Ok && !r.is_good())
         .count();
     let _ = writeln!(
         s,
@@ -54,7 +54,7 @@ pub fn summary_md(plan: &Plan, rows: &[Row]) -> String {
     s.push_str(
         "## Worst runs\n\n| metric | value | run_id | values |\n| --- | --- | --- | --- |\n",
     );
-    for (m, (metric, worse)) in HEADLINE.iter().enumerate() {
+    for (m, (metric, _, worse)) in HEADLINE.iter().enumerate() {
         let mut ranked: Vec<(f64, &Row)> = rows
             .iter()
             .filter_map(|r| Some((r.metrics[m].filter(|v| v.is_finite())?, r)))
@@ -164,11 +164,22 @@ mod tests {
             "base = \"wipe_dynamic\"\n[grid]\ndescription = [\"a|b\", \"c\\nd\", \"e\\r\\n|\"]\n";
         let file = SweepFile::parse(text, std::path::Path::new("s.toml")).unwrap();
         let plan = plan::plan(&file).unwrap();
-        let summary = serde_json::json!({"health": {"ok": false}, "contact_loss_fraction": 0.5});
+        // Unhealthy rows with only `contact_loss_fraction` = 0.5.
         let rows: Vec<Row> = plan
             .runs
             .iter()
-            .map(|r| Row::new(&plan, r, &summary))
+            .map(|r| Row {
+                run_id: r.run_id.clone(),
+                base: plan.base_names[r.base].clone(),
+                values: r.overrides.iter().map(|o| o.value.clone()).collect(),
+                status: RunStatus::Ok,
+                healthy: Some(false),
+                problems: Vec::new(),
+                metrics: HEADLINE
+                    .iter()
+                    .map(|(p, _, _)| (*p == "contact_loss_fraction").then_some(0.5))
+                    .collect(),
+            })
             .collect();
         let md = summary_md(&plan, &rows);
         // Each line of a table has as many cells as the table's header.

@@ -99,7 +99,7 @@ pub enum ReplayError {
     Scenario(#[from] crate::scenario::ScenarioError),
     /// The re-run failed.
     #[error("replay: the re-run failed: {0}")]
-    Run(#[from] crate::sim::RunStop),
+    Run(#[from] crate::sim::RunError),
     /// The page could not be written.
     #[error("replay: {0}")]
     Io(#[from] std::io::Error),
@@ -603,17 +603,22 @@ pub fn replay_run_dir(run_dir: &Path, page: &Path) -> Result<WrittenReplay, Repl
         scenario.name = name;
     }
     let mut recorder = ReplayRecorder::new(&scenario, DISPLAY_RATE_HZ)?;
-    let attempt = crate::sim::run_attempt(
+    let outcome = crate::sim::run_attempt(
         &scenario,
         &crate::sim::RunOptions::default(),
         &mut [&mut recorder],
         None,
-    )
-    .map_err(crate::sim::RunStop::from)?;
-    let failure = match attempt.error {
-        None => None,
-        Some(crate::sim::RunStop::Failed(e)) => Some(e.to_string()),
-        Some(stop) => return Err(stop.into()),
+    );
+    let failure = match outcome {
+        crate::sim::RunOutcome::Completed(_) => None,
+        crate::sim::RunOutcome::Failed {
+            error: e @ crate::sim::RunError::Physics(_),
+            ..
+        } => Some(e.to_string()),
+        crate::sim::RunOutcome::Failed { error, .. } => return Err(error.into()),
+        crate::sim::RunOutcome::NotStarted | crate::sim::RunOutcome::Interrupted => {
+            return Err(crate::sim::RunError::Stopped.into());
+        }
     };
     let (mut scene, frames) = recorder.finish();
     scene.failure.clone_from(&failure);

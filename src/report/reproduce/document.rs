@@ -186,7 +186,7 @@ impl Report {
     /// The report of `runs` (in plan order) of `cases`; `horizon_s` is the
     /// horizon override (s), `wall_time_s` the wall-clock time of all the
     /// runs (s) and `threads` the threads they used.
-    pub(super) fn build(
+    pub fn build(
         cases: &[Case],
         runs: &[RunRecord],
         horizon_s: Option<f64>,

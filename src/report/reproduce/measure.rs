@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::impedance::ImpedanceMode;
 use crate::metrics::{Channel, ChannelMetrics};
+use crate::report::RunStatus;
 use crate::sim::health::ProblemKind;
 use crate::sim::{RunOutput, RunSummary};
 use crate::task::Reference;
@@ -59,44 +60,6 @@ impl Verdict {
 impl std::fmt::Display for Verdict {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.as_str())
-    }
-}
-
-impl PartialEq<&str> for Verdict {
-    fn eq(&self, other: &&str) -> bool {
-        self.as_str() == *other
-    }
-}
-
-/// Whether a run finished.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum RunStatus {
-    /// The run reached the end of its scenario.
-    Ok,
-    /// The run stopped with an error.
-    Failed,
-}
-
-impl RunStatus {
-    /// The status as the report writes it.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            RunStatus::Ok => "ok",
-            RunStatus::Failed => "failed",
-        }
-    }
-}
-
-impl std::fmt::Display for RunStatus {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-impl PartialEq<&str> for RunStatus {
-    fn eq(&self, other: &&str) -> bool {
-        self.as_str() == *other
     }
 }
 

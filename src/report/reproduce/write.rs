@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use crate::control::impedance::ImpedanceMode;
 
 use super::super::figures::{self, FigureKind, PlotRun};
-use super::super::{Provenance, fmt_number, summary_json, summary_json_with_error};
+use super::super::{Provenance, SummaryFile, fmt_number};
 use super::Reproduction;
 use super::cases::{Config, MODES, PAPER_CASES};
 use super::claims::BEATS_RATIO;
@@ -282,13 +282,14 @@ pub fn write_reproduction(dir: &Path, reproduction: &Reproduction) -> std::io::R
             )?;
             let provenance = Provenance::current(&r.scenario.name);
             match (&r.result, &r.partial) {
-                (Ok(out), _) => {
-                    std::fs::write(run_dir.join("summary.json"), summary_json(out, &provenance))?
-                }
+                (Ok(out), _) => std::fs::write(
+                    run_dir.join("summary.json"),
+                    SummaryFile::completed(&provenance, &out.summary).to_json(),
+                )?,
                 // Failed at run time: the summary up to the failure, `status: "failed"`.
                 (Err(e), Some(out)) => std::fs::write(
                     run_dir.join("summary.json"),
-                    summary_json_with_error(out, &provenance, Some(e)),
+                    SummaryFile::failed(&provenance, e, &out.summary).to_json(),
                 )?,
                 (Err(e), None) => std::fs::write(run_dir.join("error.txt"), format!("{e}\n"))?,
             }
