@@ -59,9 +59,9 @@ pub enum SummaryFile {
         /// The run-time error of a failed run.
         #[serde(skip_serializing_if = "Option::is_none")]
         error: Option<String>,
-        /// The run's own keys.
+        /// The run's own keys (boxed: the other shape is small).
         #[serde(flatten)]
-        run: RunSummary,
+        run: Box<RunSummary>,
     },
     /// A run of a sweep that could not start, or that panicked.
     NotRun {
@@ -81,7 +81,7 @@ impl SummaryFile {
             provenance: provenance.clone(),
             status: None,
             error: None,
-            run: run.clone(),
+            run: Box::new(run.clone()),
         }
     }
 
@@ -92,7 +92,7 @@ impl SummaryFile {
             provenance: provenance.clone(),
             status: Some(RunStatus::Failed),
             error: Some(error.to_string()),
-            run: run.clone(),
+            run: Box::new(run.clone()),
         }
     }
 
@@ -178,8 +178,9 @@ impl<'de> Deserialize<'de> for SummaryFile {
         };
         let status = Option::deserialize(take("status")).map_err(de::Error::custom)?;
         let error = Option::deserialize(take("error")).map_err(de::Error::custom)?;
-        let run =
-            RunSummary::deserialize(Lenient(Value::Object(map))).map_err(de::Error::custom)?;
+        let run = Box::new(
+            RunSummary::deserialize(Lenient(Value::Object(map))).map_err(de::Error::custom)?,
+        );
         Ok(SummaryFile::Ran {
             provenance,
             status,
@@ -279,5 +280,71 @@ impl<'de> MapAccess<'de> for LenientMap {
             .take()
             .ok_or_else(|| de::Error::custom("a value without its key"))?;
         seed.deserialize(Lenient(value))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The summary of a short run of the nominal wipe (a NaN where no
+    /// number was made is written null and read back NaN).
+    fn summary() -> RunSummary {
+        let mut scenario = crate::builtins::resolve("wipe_dynamic").unwrap();
+        scenario.file.task.duration_s = 0.02;
+        crate::sim::run(&scenario, &crate::sim::RunOptions::default())
+            .unwrap()
+            .summary
+    }
+
+    /// Equality of two summaries read as JSON values (NaN != NaN in f64).
+    fn same(a: &SummaryFile, b: &SummaryFile) -> bool {
+        serde_json::to_value(a).unwrap() == serde_json::to_value(b).unwrap()
+    }
+
+    #[test]
+    fn a_written_summary_reads_back_equal_and_rewrites_to_the_same_bytes() {
+        let run = summary();
+        let provenance = Provenance::current("wipe_dynamic");
+        for file in [
+            SummaryFile::completed(&provenance, &run),
+            SummaryFile::failed(&provenance, "wipe_dynamic: the run failed: x", &run),
+            SummaryFile::not_run("the run panicked: a bug"),
+        ] {
+            let text = file.to_json();
+            let back = SummaryFile::from_json(&text).unwrap();
+            assert!(same(&file, &back), "{text}");
+            assert_eq!(back.to_json(), text);
+            assert_eq!(back.status(), file.status());
+        }
+        let back = SummaryFile::from_json(&SummaryFile::completed(&provenance, &run).to_json());
+        assert_eq!(back.unwrap().run().unwrap().steps, run.steps);
+    }
+
+    #[test]
+    fn a_renamed_key_is_refused() {
+        let text = SummaryFile::completed(&Provenance::current("w"), &summary()).to_json();
+        for (from, to) in [
+            ("\"min_manipulability\"", "\"min_manip\""),
+            ("\"first_contact_s\"", "\"first_contact\""),
+            ("\"max_abs_error_late_pct\"", "\"late_pct\""),
+            ("\"Fy\"", "\"Fyy\""),
+        ] {
+            assert!(text.contains(from), "{from}");
+            let renamed = text.replace(from, to);
+            assert!(SummaryFile::from_json(&renamed).is_err(), "{to} read");
+        }
+        let not_run = SummaryFile::not_run("x")
+            .to_json()
+            .replace("\"error\"", "\"err\"");
+        assert!(SummaryFile::from_json(&not_run).is_err());
+    }
+
+    #[test]
+    fn a_not_run_summary_keeps_the_sweeps_key_order() {
+        let text = SummaryFile::not_run("boom").to_json();
+        let health = serde_json::to_value(Health::failed("boom".into())).unwrap();
+        let expected = serde_json::json!({"status": "failed", "error": "boom", "health": health});
+        assert_eq!(text, format!("{expected:#}\n"));
     }
 }

@@ -132,6 +132,10 @@ pub enum ExecuteError {
     },
 }
 
+/// The resume check of [`execute`]: what a run already completed gave, or
+/// `None` for a run still to make.
+pub type Resume<'a, S, T> = dyn Fn(&S) -> Option<T> + Sync + 'a;
+
 /// Runs every run of `plan` with `run` (handed the spec and, for a run
 /// that waits, the outcome of the run it waits for), and returns the
 /// outcomes in plan order. A run for which `resume` gives a value is
@@ -139,7 +143,7 @@ pub enum ExecuteError {
 pub fn execute<S, T>(
     plan: &Plan<S>,
     options: &ExecuteOptions,
-    resume: Option<&(dyn Fn(&S) -> Option<T> + Sync)>,
+    resume: Option<&Resume<'_, S, T>>,
     run: impl Fn(&S, Option<&RunOutcome<T>>) -> RunOutcome<T> + Sync,
 ) -> Result<Executed<T>, ExecuteError>
 where
