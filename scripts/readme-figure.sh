@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the README's figure, docs/reproduce_wipe_dynamic_force.svg: the nominal wipe's force with
 # no, fixed and dynamic impedance, as `dynimp reproduce` draws it (Figure 14's counterpart).
-# tests/readme_figure_is_current.rs fails when the committed file differs from what this writes.
+# tests/it/readme_figure_is_current.rs fails when the committed file differs from what this writes.
 #
 #   scripts/readme-figure.sh
 set -euo pipefail

@@ -1,3 +1,9 @@
+//! Its own test binary, not a module of `tests/it/`: an external harness.
+//! It drives headless Chromium (WebGL rendered on the CPU by SwiftShader),
+//! the heaviest child process of the suite, and is run alone by
+//! `DYNIMP_UPDATE_DOCS=1 cargo test --release --test replay_opens_in_browser`
+//! to regenerate the README's picture.
+//!
 //! replay.html opens in a real browser: headless Chromium (Debian's
 //! package, WebGL through SwiftShader) loads the replays of the nominal run
 //! and of the tilted wall from `file://`, offline, and screenshots them at

@@ -1,3 +1,9 @@
+//! Its own test binary, not a module of `tests/it/`: an external harness.
+//! It starts a Slurm cluster of root daemons whose PIDs it owns and whose
+//! bounded waits (`START_TIMEOUT`, `ARRAY_TIMEOUT`) were measured with the
+//! array's tasks alone on the cores, so it does not share its process and
+//! cores with the rest of the suite.
+//!
 //! The Slurm recipe of docs/sweeps.md, run on a real Slurm: the test starts a
 //! single-node cluster on localhost from Debian's packages (`munged`,
 //! `slurmctld`, `slurmd`, with a `slurm.conf` it writes into a temporary

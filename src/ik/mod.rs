@@ -51,7 +51,7 @@
 //! the nearest reachable configuration (the `acos` arguments clamped).
 //!
 //! Project choices, because the literal alternation does not converge often
-//! enough (measured in `tests/ik_round_trips_random_poses.rs`: about 60 % of
+//! enough (measured in `tests/it/ik_round_trips_random_poses.rs`: about 60 % of
 //! random poses even when warm-started 0.05 rad away, mean 34 iterations,
 //! W_p = 0.5 worse): with W_p = 1 the alternation is a fixed-point map of the
 //! wrist angles, `y -> Phi(y)`, whose linearisation is

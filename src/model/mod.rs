@@ -6,7 +6,7 @@
 //! links' inertias are lumped into the moving body they hang from. Every
 //! algorithm (kinematics, dynamics, the Rapier arm) reads this one value, so a
 //! misread URDF shows up everywhere at once and is caught by the hand-derived
-//! fixture test in `tests/urdf_fixture_matches_hand_derivation.rs`.
+//! fixture test in `tests/it/urdf_fixture_matches_hand_derivation.rs`.
 //!
 //! urdf-rs fills silent defaults (a revolute joint without `<limit>` parses as
 //! [0, 0], a link without `<inertial>` gets mass 0) and accepts `nan`; the

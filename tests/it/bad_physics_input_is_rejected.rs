@@ -1,8 +1,10 @@
 //! Bad physics input gets an error naming the quantity and its value.
 
-use dynimp::model::{Arm, JointVec};
+use dynimp::model::JointVec;
 use dynimp::physics::WallMotion;
 use dynimp::physics::{ContactParams, PhysicsError, PhysicsParams, Wall, WallParams, World};
+
+use crate::support;
 
 fn wall_error(params: WallParams) -> String {
     Wall::new(&params).unwrap_err().to_string()
@@ -83,7 +85,7 @@ fn bad_friction_and_physics_settings() {
 
 #[test]
 fn non_finite_joint_state_and_torque() {
-    let model = Arm::from_urdf_file("assets/rpy6.urdf").unwrap();
+    let model = support::arm();
     let physics = PhysicsParams::default();
     let contact = ContactParams::default();
     let mut q0 = JointVec::<6>::zeros();

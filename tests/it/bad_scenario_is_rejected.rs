@@ -1,20 +1,19 @@
 //! Every bad scenario input gets a one-line error naming the file, the key
 //! and the value, and exit code 2; no output folder is left behind.
 
-use std::process::Command;
+use crate::support;
 
 /// Runs `dynimp run FILE --out DIR --quiet` on a scenario text; returns the
 /// exit code, stderr, and whether the output folder exists afterwards.
 fn run_scenario(name: &str, text: Option<&str>) -> (i32, String, bool) {
-    let dir = std::env::temp_dir().join(format!("dynimp-bad-{}-{name}", std::process::id()));
+    let dir = support::temp_path(&format!("bad-{name}"));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join(format!("{name}.toml"));
     if let Some(text) = text {
         std::fs::write(&file, text).unwrap();
     }
     let out = dir.join("out");
-    let result = Command::new(env!("CARGO_BIN_EXE_dynimp"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+    let result = support::dynimp()
         .arg("run")
         .arg(&file)
         .arg("--out")
@@ -220,11 +219,10 @@ fn zero_damping_ratio_says_positive() {
 
 #[test]
 fn a_foreign_output_folder_is_never_replaced() {
-    let dir = std::env::temp_dir().join(format!("dynimp-foreign-{}", std::process::id()));
+    let dir = support::temp_path("foreign");
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("notes.txt"), "precious").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_dynimp"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+    let out = support::dynimp()
         .args(["run", "scenarios/wipe_dynamic.toml", "--quiet", "--out"])
         .arg(&dir)
         .output()

@@ -1,7 +1,7 @@
 //! A bad sweep file or flag is refused before anything runs, with exit 2
 //! and one line naming the file, the key and the value; nothing is written.
 
-use std::process::Command;
+use crate::support;
 
 /// Runs `dynimp sweep FILE --out DIR ARGS` on a sweep of `text`; returns
 /// the error line and checks the exit code and that DIR was not created.
@@ -10,13 +10,12 @@ fn refused(text: &str, args: &[&str]) -> String {
     let file = tmp.path().join("bad.toml");
     std::fs::write(&file, text).unwrap();
     let out = tmp.path().join("out");
-    let o = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    let o = support::dynimp()
         .arg("sweep")
         .arg(&file)
         .arg("--out")
         .arg(&out)
         .args(args)
-        .env_remove("SLURM_ARRAY_TASK_ID")
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr).into_owned();

@@ -5,10 +5,10 @@
 //! or M overflow, a wall tilt beyond a right angle, a huge integer, a
 //! duplicate key, an inertia no rigid body has, and an unwritable `--out`.
 
-use std::process::Command;
-
 use dynimp::builtins;
 use dynimp::model::{Arm, ModelError};
+
+use crate::support;
 
 /// The longest error line accepted (characters): the value is cut to ~80.
 const MAX_ERROR_LINE_CHARS: usize = 400;
@@ -27,7 +27,7 @@ fn run(text: &str, out: Option<&str>) -> (i32, String, bool) {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("s.toml"), text).unwrap();
     let out_dir = out.map_or(dir.path().join("out"), Into::into);
-    let o = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    let o = support::dynimp()
         .current_dir(dir.path())
         .arg("run")
         .arg("s.toml")

@@ -8,6 +8,8 @@ use std::process::{Command, Output};
 
 use dynimp::PROVENANCE;
 
+use crate::support::{self, ok, stderr, stdout, summary};
+
 /// An empty temporary folder holding nothing but a copy of the binary.
 fn lonely_binary() -> (tempfile::TempDir, PathBuf) {
     let dir = tempfile::tempdir().unwrap();
@@ -31,25 +33,6 @@ fn run_in(dir: &Path, bin: &Path, args: &[&str]) -> Output {
         }
     }
     panic!("{} stayed busy", bin.display())
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn ok(o: Output) -> Output {
-    assert!(
-        o.status.success(),
-        "exit {:?}\nstdout: {}\nstderr: {}",
-        o.status.code(),
-        stdout(&o),
-        stderr(&o)
-    );
-    o
 }
 
 /// `wipe_dynamic` cut to its first `duration_s` (same start, same speed),
@@ -86,10 +69,6 @@ fn short_wipe(duration_s: f64, description: &str) -> String {
     toml::to_string(&table).unwrap()
 }
 
-fn summary(dir: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
-}
-
 #[test]
 fn scenarios_lists_and_shows_the_built_ins() {
     let (dir, bin) = lonely_binary();
@@ -110,7 +89,7 @@ fn scenarios_lists_and_shows_the_built_ins() {
         &bin,
         &["scenarios", "show", "wipe_dynamic"],
     )));
-    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wipe_dynamic.toml");
+    let file = support::repo().join("scenarios/wipe_dynamic.toml");
     assert_eq!(shown, std::fs::read_to_string(file).unwrap());
     let bad = run_in(dir.path(), &bin, &["scenarios", "show", "nope"]);
     assert_eq!(bad.status.code(), Some(2));
@@ -140,7 +119,7 @@ fn a_built_in_runs_with_nothing_beside_the_binary_and_matches_the_urdf_on_disk()
     );
 
     // The same scenario naming the repository's URDF file: the same trace.
-    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/rpy6.urdf");
+    let urdf = support::repo().join("assets/rpy6.urdf");
     let text = dynimp::builtins::scenario_text("wipe_dynamic").unwrap();
     let with_urdf = format!("urdf = {:?}\n{text}", urdf.to_str().unwrap());
     std::fs::write(dir.path().join("on_disk.toml"), with_urdf).unwrap();
@@ -302,8 +281,7 @@ fn completions_and_the_man_page_are_printed() {
 /// `dynimp scenarios` or `dynimp sweeps`.
 #[test]
 fn the_readme_tour_is_what_the_binary_does() {
-    let readme =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let readme = std::fs::read_to_string(support::repo().join("README.md")).unwrap();
     let tour = readme
         .split("## A ten-line tour")
         .nth(1)

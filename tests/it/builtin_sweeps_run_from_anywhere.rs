@@ -5,13 +5,13 @@
 //! built-ins.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
+
+use crate::support;
 
 fn dynimp(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    support::dynimp()
         .current_dir(cwd)
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .env_remove("SLURM_ARRAY_TASK_COUNT")
         .args(args)
         .output()
         .unwrap()
@@ -129,7 +129,7 @@ fn dynimp_sweeps_lists_and_shows_the_built_ins() {
     );
     let o = dynimp(dir.path(), &["sweeps", "show", "robustness_envelope"]);
     assert!(o.status.success());
-    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("sweeps/robustness_envelope.toml");
+    let shipped = support::repo().join("sweeps/robustness_envelope.toml");
     assert_eq!(text(&o.stdout), std::fs::read_to_string(shipped).unwrap());
     let o = dynimp(dir.path(), &["sweeps", "show", "nope"]);
     assert_eq!(o.status.code(), Some(2));

@@ -2,13 +2,15 @@
 //! numbers against the library, and every bad argument's one-line error
 //! with exit code 2.
 
-use std::process::{Command, Output};
+use std::process::Output;
 
 use dynimp::dynamics::{mass_matrix, rnea};
 use dynimp::kinematics::tool_pose;
 use dynimp::math::{Vec3, rpy_to_rot};
-use dynimp::model::{Arm, JointVec};
+use dynimp::model::JointVec;
 use serde_json::Value;
+
+use crate::support::{self, arm};
 
 /// Agreement between the CLI's printed numbers and the library (printed
 /// with round-trip precision, so exact up to the last bit).
@@ -19,15 +21,7 @@ const IK_POSITION_TOL_M: f64 = 1e-9;
 const IK_ORIENTATION_TOL_RAD: f64 = 1e-9;
 
 fn dynimp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dynimp"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn arm() -> Arm {
-    Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap()
+    support::dynimp().args(args).output().unwrap()
 }
 
 fn floats(v: &Value) -> Vec<f64> {

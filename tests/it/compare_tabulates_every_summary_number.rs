@@ -4,10 +4,10 @@
 //! figures overlaying both runs.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use dynimp::report::compare::Comparison;
-use serde_json::Value;
+
+use crate::support::{self, summary};
 
 const A: &str = "scenarios/wipe_fixed.toml";
 const B: &str = "scenarios/wipe_dynamic.toml";
@@ -17,8 +17,7 @@ const B: &str = "scenarios/wipe_dynamic.toml";
 const RATIO_REL_TOL: f64 = 1e-15;
 
 fn dynimp(args: &[&str], out: &Path) {
-    let status = Command::new(env!("CARGO_BIN_EXE_dynimp"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+    let status = support::dynimp()
         .args(args)
         .arg("--quiet")
         .arg("--out")
@@ -28,13 +27,9 @@ fn dynimp(args: &[&str], out: &Path) {
     assert!(status.success(), "dynimp {args:?}");
 }
 
-fn summary(path: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(path.join("summary.json")).unwrap()).unwrap()
-}
-
 #[test]
 fn the_table_holds_both_summaries_and_their_ratio() {
-    let base: PathBuf = std::env::temp_dir().join(format!("dynimp-compare-{}", std::process::id()));
+    let base: PathBuf = support::temp_path("compare");
     let (dir_a, dir_b, dir_c) = (base.join("a"), base.join("b"), base.join("c"));
     dynimp(&["run", A, "--no-plots"], &dir_a);
     dynimp(&["run", B, "--no-plots"], &dir_b);

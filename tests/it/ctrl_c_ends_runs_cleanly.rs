@@ -6,6 +6,8 @@ use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
+use crate::support::{self, entries};
+
 /// Longest wait (s) for a signalled process to exit: it stops before its
 /// next physics step, and removing the staging folder is quick.
 const EXIT_WAIT_S: f64 = 30.0;
@@ -14,22 +16,13 @@ const EXIT_WAIT_S: f64 = 30.0;
 const START_WAIT_S: f64 = 60.0;
 
 fn spawn(dir: &Path, args: &[&str]) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    support::dynimp()
         .current_dir(dir)
         .args(args)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap()
-}
-
-fn entries(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
 }
 
 /// Waits until a `.tmp-` staging folder appears in `dir`.
@@ -96,7 +89,7 @@ fn sigint_stops_a_run_and_leaves_nothing() {
 fn sigterm_stops_a_run_and_keeps_the_earlier_output() {
     let dir = tempfile::tempdir().unwrap();
     // An earlier output of the same folder.
-    let earlier = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    let earlier = support::dynimp()
         .current_dir(dir.path())
         .args([
             "run",

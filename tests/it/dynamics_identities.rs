@@ -12,6 +12,8 @@ use dynimp::kinematics::forward_kinematics;
 use dynimp::math::{SplitMix64, Vec3};
 use dynimp::model::{Arm, JointMat, JointVec};
 
+use crate::support::arm;
+
 /// Gravity acceleration (m/s^2), along world -z.
 const G_M_S2: f64 = 9.81;
 /// Relative agreement of RNEA with `M a + h`, relative to the torque scale
@@ -29,10 +31,6 @@ const FD_STEP_RAD: f64 = 1e-6;
 const FD_TOL_NM: f64 = 1e-8;
 /// Random states checked per test.
 const SAMPLES: usize = 500;
-
-fn arm() -> Arm {
-    Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap()
-}
 
 fn gravity() -> Vec3 {
     Vec3::new(0.0, 0.0, -G_M_S2)

@@ -6,19 +6,16 @@
 //! naming the mode it belongs to.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
+
+use crate::support::{self, stderr};
 
 fn dynimp(cwd: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    support::dynimp()
         .current_dir(cwd)
-        .env_remove("SLURM_ARRAY_TASK_ID")
         .args(args)
         .output()
         .unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// `dynimp run` of `args` into `dir/out`, a 30 ms wipe without figures.

@@ -7,11 +7,12 @@
 //! unmarked one stay.
 
 use std::path::Path;
-use std::process::Command;
 
 use dynimp::builtins;
 use dynimp::report::out_dir::STAGING_MARKER;
 use dynimp::report::{host_name, staging_owner};
+
+use crate::support;
 
 /// A PID above Linux's largest `pid_max` (2^22): never a live process.
 const DEAD_PID: u32 = 4_194_305;
@@ -24,7 +25,7 @@ fn nominal_short() -> String {
 
 fn run(dir: &Path, text: &str) -> (i32, String) {
     std::fs::write(dir.join("s.toml"), text).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    let o = support::dynimp()
         .current_dir(dir)
         .args(["run", "s.toml", "--out", "out", "--quiet", "--no-plots"])
         .output()
@@ -59,8 +60,7 @@ fn a_run_failing_at_run_time_keeps_its_trace_and_says_failed() {
     assert_eq!(code, 1, "{stderr}");
     assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
     let out = dir.path().join("out");
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value = support::summary(&out);
     assert_eq!(summary["status"], "failed");
     assert!(
         summary["error"].as_str().unwrap().contains("penetrates"),
@@ -138,7 +138,7 @@ fn compare_records_a_run_failing_at_run_time() {
         nominal_short()
     );
     std::fs::write(dir.path().join("bad.toml"), bad).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    let o = support::dynimp()
         .current_dir(dir.path())
         .args([
             "compare",

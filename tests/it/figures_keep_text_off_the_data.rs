@@ -5,11 +5,12 @@
 //! five figures, each as SVG and as a PNG of at least 800 x 600 px.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use dynimp::report::reproduce::{self, ReproduceOptions};
 use quick_xml::Reader;
 use quick_xml::events::{BytesStart, Event};
+
+use crate::support::{self, temp_path as temp};
 
 /// Width of one character (em) assumed for every text: wider than DejaVu
 /// Sans's advances of digits (0.636 em), lower-case letters (at most 0.67 em
@@ -201,18 +202,8 @@ fn png_size(path: &Path) -> (u32, u32) {
     (info.info().width, info.info().height)
 }
 
-fn temp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("dynimp-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
 fn dynimp(args: &[&str]) {
-    let out = Command::new(env!("CARGO_BIN_EXE_dynimp"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .output()
-        .unwrap();
+    let out = support::dynimp().args(args).output().unwrap();
     assert!(
         out.status.success(),
         "dynimp {args:?}: {}",
@@ -303,8 +294,7 @@ const REPRODUCE_HORIZON_S: f64 = 0.25;
 #[test]
 fn reproduce_figures_keep_text_off_the_data_and_runs_write_none() {
     let dir = temp("figures-reproduce");
-    let cases =
-        reproduce::load_cases(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios")).unwrap();
+    let cases = reproduce::load_cases(&support::repo().join("scenarios")).unwrap();
     let options = ReproduceOptions {
         horizon_s: Some(REPRODUCE_HORIZON_S),
         ..ReproduceOptions::default()

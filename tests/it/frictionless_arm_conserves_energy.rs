@@ -6,6 +6,8 @@ use dynimp::dynamics::{JointState, kinetic_energy, potential_energy, rk4_step};
 use dynimp::math::Vec3;
 use dynimp::model::{Arm, JointVec};
 
+use crate::support::arm;
+
 /// Integration step (s).
 const DT_S: f64 = 1e-4;
 /// Simulated time (s).
@@ -14,10 +16,6 @@ const DURATION_S: f64 = 1.0;
 const ENERGY_DRIFT_REL_TOL: f64 = 1e-8;
 /// Round-off allowance (J) on "energy never increases" with friction.
 const ENERGY_ROUND_OFF_J: f64 = 1e-12;
-
-fn arm() -> Arm {
-    Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap()
-}
 
 fn gravity() -> Vec3 {
     Vec3::new(0.0, 0.0, -9.81)

@@ -2,12 +2,12 @@
 //! damping and then holds the 10 N reference; with no force reference and
 //! no contact the free axis does not run away.
 
-use std::path::Path;
-
 use dynimp::control::impedance::{ImpedanceParams, ScheduleParams};
 use dynimp::metrics::Channel;
 use dynimp::scenario::{Scenario, ScenarioFile};
 use dynimp::sim::{RunOptions, RunSummary, run};
+
+use crate::support;
 
 /// Force agreement in the late window (% of 10 N).
 const LATE_FORCE_TOL_PCT: f64 = 1.0;
@@ -32,7 +32,7 @@ fn dynamic() -> ScenarioFile {
 }
 
 fn run_file(file: ScenarioFile) -> RunSummary {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("approach.toml");
+    let path = support::repo().join("approach.toml");
     let scenario = Scenario::from_file(file, "approach".into(), &path).unwrap();
     run(&scenario, &RunOptions::default()).unwrap().summary
 }

@@ -8,11 +8,13 @@
 //! follows the bytes of the meshes it reads.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 use dynimp::builtins;
 use dynimp::sim::health::ProblemKind;
 use dynimp::sim::{self, RunOptions};
+
+use crate::support::{self, stderr};
 
 /// Exit code of invalid input.
 const EXIT_INVALID: i32 = 2;
@@ -27,19 +29,8 @@ const PATH_TOL_M: f64 = 1e-12;
 const ZERO6: &str = "[0,0,0,0,0,0]";
 
 fn dynimp(args: &[&str], cwd: &Path) -> Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_dynimp"));
-    for v in [
-        "SLURM_ARRAY_TASK_ID",
-        "SLURM_ARRAY_TASK_MIN",
-        "SLURM_ARRAY_TASK_COUNT",
-    ] {
-        c.env_remove(v);
-    }
+    let mut c = support::dynimp();
     c.args(args).current_dir(cwd).output().unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// `dynimp run SCENARIO --out DIR/out [--strict] SETS...` without figures;
@@ -454,7 +445,7 @@ fn nested_arrays_of_the_wrong_length_are_refused_in_files_and_in_set() {
 fn a_changed_mesh_file_gives_a_new_run_id_and_resume_reruns_it() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = support::repo();
     let mesh = root.join("assets/meshes/plane.stl");
     std::fs::copy(&mesh, d.join("plane.stl")).unwrap();
     let text = std::fs::read_to_string(root.join("scenarios/surfaces/plane_as_mesh.toml"))

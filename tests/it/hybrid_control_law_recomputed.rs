@@ -9,17 +9,15 @@ use dynimp::dynamics::gravity_torque;
 use dynimp::ik::{self, IkOptions};
 use dynimp::kinematics::{forward_kinematics, tool_jacobian_from};
 use dynimp::math::{Mat3, Pose, Vec3, Wrench, rot_x, rot_y, rot_z};
-use dynimp::model::{Arm, JointVec};
+use dynimp::model::JointVec;
 use dynimp::task::TaskTarget;
+
+use crate::support::arm;
 
 /// Agreement between the controller and the recomputation (N m).
 const TORQUE_TOL_NM: f64 = 1e-9;
 /// Agreement of the hand posture decomposition with the posture (rotation-matrix norm).
 const DECOMPOSITION_TOL: f64 = 1e-12;
-
-fn arm() -> Arm {
-    Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap()
-}
 
 /// The paper's task axes: force on tool y, moments about tool x and z.
 fn axes() -> HybridAxes {

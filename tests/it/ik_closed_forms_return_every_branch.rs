@@ -8,7 +8,9 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use dynimp::ik::{process1, process2};
 use dynimp::kinematics::tool_pose;
 use dynimp::math::{SplitMix64, Vec3, log_so3, wrap_angle};
-use dynimp::model::{Arm, JointVec};
+use dynimp::model::JointVec;
+
+use crate::support::arm;
 
 /// FK of a branch against its target (m for Process 1, rad for Process 2).
 const BRANCH_TOL: f64 = 1e-12;
@@ -16,10 +18,6 @@ const BRANCH_TOL: f64 = 1e-12;
 const SAME_BRANCH_RAD: f64 = 1e-9;
 /// Random poses per test.
 const SAMPLES: usize = 2000;
-
-fn arm() -> Arm {
-    Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap()
-}
 
 fn random_q(rng: &mut SplitMix64) -> JointVec<6> {
     JointVec::from_fn(|_, _| rng.range(-PI, PI))

@@ -7,16 +7,14 @@ use dynimp::kinematics::tool_pose;
 use dynimp::math::{Mat3, Pose, Vec3};
 use dynimp::model::{Arm, JointVec};
 
+use crate::support::{self, arm};
+
 /// The arm reaches at most L2 + .. + L6 = 0.729 m from the shoulder, so at
 /// most 0.904 m from the base; a target 2 m away misses by at least this (m).
 const MIN_MISS_M: f64 = 2.0 - 0.904;
 
 fn urdf() -> String {
-    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap()
-}
-
-fn arm() -> Arm {
-    Arm::from_urdf_str(&urdf()).unwrap()
+    std::fs::read_to_string(support::repo().join("assets/rpy6.urdf")).unwrap()
 }
 
 /// Agreement of reported distances with their hand values (m).

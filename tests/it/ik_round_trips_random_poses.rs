@@ -11,12 +11,14 @@
 //!
 //! The success rates of both methods are asserted (each bound's reason at
 //! its constant); the statistics (rates, iteration counts) print with
-//! `cargo test --release --test ik_round_trips_random_poses -- --nocapture`.
+//! `cargo test --release --test it ik_round_trips_random_poses -- --nocapture`.
 
 use dynimp::ik::{IkMethod, IkOptions, IkSolution, solve};
 use dynimp::kinematics::{manipulability, tool_jacobian, tool_pose};
 use dynimp::math::{Pose, SplitMix64, log_so3};
 use dynimp::model::{Arm, JointVec};
+
+use crate::support::arm;
 
 /// Random poses.
 const SAMPLES: usize = 1000;
@@ -45,10 +47,6 @@ const DLS_WARM_RATE: f64 = 1.0;
 /// method (`fallback_to_dls`), so it must reach what that method must reach
 /// cold, SEARCH_COLD_RATE.
 const DLS_COLD_RATE: f64 = SEARCH_COLD_RATE;
-
-fn arm() -> Arm {
-    Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap()
-}
 
 #[derive(Default)]
 struct Tally {

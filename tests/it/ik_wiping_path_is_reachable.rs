@@ -7,7 +7,9 @@
 use dynimp::ik::{IkMethod, IkOptions, solve};
 use dynimp::kinematics::{manipulability, tool_jacobian, tool_pose};
 use dynimp::math::{Mat3, Pose, Vec3, log_so3};
-use dynimp::model::{Arm, JointVec};
+use dynimp::model::JointVec;
+
+use crate::support::arm;
 
 /// Path start and end x (m), and the fixed y, z (m).
 const X_START_M: f64 = 0.10;
@@ -25,10 +27,6 @@ const MIN_PATH_MANIPULABILITY: f64 = 1e-3;
 /// Largest joint change between neighbouring path points (rad): a warm start
 /// stays on one branch.
 const MAX_JOINT_STEP_RAD: f64 = 0.02;
-
-fn arm() -> Arm {
-    Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap()
-}
 
 #[test]
 fn wiping_path_is_reachable_within_limits_and_far_from_singular() {

@@ -10,6 +10,8 @@ use dynimp::kinematics::{forward_kinematics, tool_jacobian, tool_pose};
 use dynimp::math::{Mat3, SplitMix64, Vec3, log_so3, rot_x, rot_y, rot_z};
 use dynimp::model::{Arm, JointVec};
 
+use crate::support::arm;
+
 /// Agreement of FK with a hand-computed pose (m for positions, entries of
 /// rotation matrices for orientations).
 const FK_TOL: f64 = 1e-12;
@@ -20,10 +22,6 @@ const FD_TOL: f64 = 1e-8;
 
 /// Link lengths L1..L6 (m), Table 3.
 const L: [f64; 6] = [0.175, 0.2, 0.18, 0.105, 0.07, 0.174];
-
-fn arm() -> Arm {
-    Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap()
-}
 
 fn q(values: [f64; 6]) -> JointVec<6> {
     JointVec::from_row_slice(&values)

@@ -14,11 +14,13 @@ use dynimp::math::{Mat3, Pose, Vec3, rot_x, rot_y};
 use dynimp::model::{Arm, CollisionGeometry, LinkCollision, ModelError};
 use dynimp::physics::links::RIM_SAMPLES;
 use dynimp::physics::{
-    ContactMaterial, FrictionParams, LinkCheck, LinkHit, MeshData, MeshSurface, Placement,
-    PrimitiveShape, PrimitiveSurface, Side, Surface, Wall, WallMotion, WallParams,
+    LinkCheck, LinkHit, MeshData, MeshSurface, Placement, PrimitiveShape, PrimitiveSurface, Side,
+    Surface, Wall, WallMotion, WallParams,
 };
 use dynimp::sim::health::ProblemKind;
 use dynimp::sim::{self, Recorder, RunOptions, StepView};
+
+use crate::support::{self, arm, material};
 
 /// Depth agreement (m) for a link against a half-space: parry's answer is
 /// the link's support point, exact up to rounding of a few products.
@@ -26,10 +28,6 @@ const PLANE_DEPTH_TOL_M: f64 = 1e-12;
 /// Depth agreement (m) for a cylinder against a box: GJK/EPA on a curved
 /// support map stops within its convergence tolerance (well below 1 um).
 const EPA_DEPTH_TOL_M: f64 = 1e-6;
-
-fn arm() -> Arm {
-    builtins::arm().unwrap()
-}
 
 /// Any chain pose: the hand-placed shapes hang from the fixed root.
 fn poses() -> ChainPoses<6> {
@@ -53,14 +51,6 @@ fn hits(check: &LinkCheck, surface: Box<dyn Surface>, t: f64) -> Vec<LinkHit> {
 }
 
 /// The default wall's material (1e5 N/m, 300 N s/m in total).
-fn material() -> ContactMaterial {
-    ContactMaterial {
-        stiffness_n_per_m: 1e5,
-        damping_n_s_per_m: 300.0,
-        friction: FrictionParams::default(),
-    }
-}
-
 fn primitive(shape: PrimitiveShape, at: Vec3, side: Side, motion: WallMotion) -> Box<dyn Surface> {
     Box::new(
         PrimitiveSurface::new(
@@ -342,11 +332,7 @@ fn the_nominal_wipe_reports_no_link() {
 /// lying along the plane or standing through it the deepest ball is exactly
 /// as deep as the cylinder.
 fn mesh_wall() -> Box<dyn Surface> {
-    let bytes = std::fs::read(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/assets/meshes/plane.stl"
-    ))
-    .unwrap();
+    let bytes = std::fs::read(support::repo().join("assets/meshes/plane.stl")).unwrap();
     let data = MeshData::from_bytes(&bytes, "plane.stl").unwrap();
     let at = Pose::new(Mat3::identity(), Vec3::new(0.0, 0.37, 0.6));
     let placement = Placement::new(at, Side::Outside, WallMotion::default(), [0.0; 3]).unwrap();

@@ -5,9 +5,10 @@
 
 use dynimp::math::{Mat3, Pose, SplitMix64, Vec3};
 use dynimp::physics::{
-    ContactMaterial, FrictionParams, MeshData, MeshNormals, MeshSurface, Placement, Side, Surface,
-    Wall, WallMotion, WallParams,
+    MeshData, MeshNormals, MeshSurface, Placement, Side, Surface, Wall, WallMotion, WallParams,
 };
+
+use crate::support::material;
 
 /// Agreement (m) of the mesh plane and the half-space: both are one
 /// subtraction and one projection from the same numbers, so rounding of
@@ -15,14 +16,6 @@ use dynimp::physics::{
 const PLANE_TOL_M: f64 = 1e-13;
 /// Slack (m) on the tessellation bound for rounding.
 const ROUNDING_M: f64 = 1e-12;
-
-fn material() -> ContactMaterial {
-    ContactMaterial {
-        stiffness_n_per_m: 1e5,
-        damping_n_s_per_m: 300.0,
-        friction: FrictionParams::default(),
-    }
-}
 
 fn mesh(data: &MeshData, at: Vec3) -> MeshSurface {
     let placement = Placement::new(

@@ -17,6 +17,8 @@ use dynimp::physics::{
 use dynimp::sim::{Recorder, Simulation, StepView};
 use dynimp::task::{Reference, TaskTarget};
 
+use crate::support;
+
 /// Agreement of the world's contact force with the hand sum (N): both sum
 /// the same 35 products in possibly different order, ~1e-15 relative.
 const FORCE_TOL_N: f64 = 1e-10;
@@ -127,8 +129,7 @@ impl Recorder for Log {
 
 #[test]
 fn a_sphere_and_a_hold_controller_run_through_the_public_api() {
-    let model = Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf"))
-        .expect("the project's arm loads");
+    let model = support::arm();
     let q0 = JointVec::<6>::new(0.0, 0.2, -0.85, 0.0, -0.95, 0.0);
     let tool = forward_kinematics(&model, &q0).tool;
     let normal_t = tool.rotation.column(1).into_owned();

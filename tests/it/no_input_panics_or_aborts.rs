@@ -14,13 +14,15 @@ use std::process::{Command, Output, Stdio};
 
 use dynimp::model::xml_depth::MAX_URDF_DEPTH;
 
+use crate::support::{self, stderr};
+
 /// Longest error line (characters) for a huge value: the value in
 /// exponent form keeps it short (200 digits would not).
 const MAX_ERROR_LINE_CHARS: usize = 300;
 
 /// The binary in `dir` with `args`, stdout and stderr captured.
 fn dynimp(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    support::dynimp()
         .current_dir(dir)
         .args(args)
         .output()
@@ -39,17 +41,13 @@ fn closed_pipe() -> Stdio {
 /// The binary with `args`, its stdout a pipe whose reader is already
 /// closed (`| head -c0` before anything is written).
 fn with_closed_stdout(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    support::dynimp()
         .current_dir(dir)
         .args(args)
         .stdout(closed_pipe())
         .stderr(Stdio::piped())
         .output()
         .unwrap()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
 /// Exit 2 with one short line on stderr holding every needle.
@@ -194,7 +192,7 @@ fn a_closed_stdout_ends_the_output_quietly() {
 fn a_reader_that_stops_early_ends_a_long_listing() {
     use std::io::BufRead;
     let dir = tempfile::tempdir().unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    let mut child = support::dynimp()
         .current_dir(dir.path())
         .args(["dynamics", "--random", "100000"])
         .stdout(Stdio::piped())
@@ -249,7 +247,7 @@ fn a_full_stdout_is_an_error_line() {
         &["dynamics", "--random", "10"],
         &["completions", "man"],
     ] {
-        let out = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+        let out = support::dynimp()
             .current_dir(dir.path())
             .args(args)
             .stdout(std::fs::File::create(full).unwrap())
@@ -322,7 +320,7 @@ fn a_deeply_nested_urdf_is_refused_before_parsing() {
 #[test]
 fn random_states_and_jobs_are_bounded() {
     let dir = tempfile::tempdir().unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    let out = support::dynimp()
         .current_dir(dir.path())
         .args(["dynamics", "--random", "1000001"])
         .stdout(Stdio::null())

@@ -1,10 +1,10 @@
 //! A pad held still against a static wall converges to the 10 N reference,
 //! flush, with all 35 points in contact.
 
-use std::path::Path;
-
 use dynimp::scenario::{Scenario, ScenarioFile};
 use dynimp::sim::{RunOptions, run};
+
+use crate::support;
 
 /// Force agreement at the end of the hold (N).
 const FORCE_TOL_N: f64 = 1e-3;
@@ -14,7 +14,7 @@ fn pressing_in_place_settles_at_ten_newtons() {
     let mut file = ScenarioFile::default();
     file.task.end_m = file.task.start_m;
     file.task.duration_s = 0.5;
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("hold.toml");
+    let path = support::repo().join("hold.toml");
     let scenario = Scenario::from_file(file, "hold".into(), &path).unwrap();
     let out = run(&scenario, &RunOptions::default()).unwrap();
     let fy = out.trace.column("Fy").unwrap();

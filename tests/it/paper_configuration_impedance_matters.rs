@@ -4,8 +4,6 @@
 //! at least 20 %; and the
 //! dynamic schedule K_i = K |s_i| holds exactly for a hand-set joint velocity.
 
-use std::path::Path;
-
 use dynimp::control::impedance::{
     Impedance, ImpedanceParams, ScheduleMap, ScheduleParams, ScheduleSource, TASK_AXES,
 };
@@ -16,15 +14,15 @@ use dynimp::model::JointVec;
 use dynimp::scenario::Scenario;
 use dynimp::sim::{RunOptions, run};
 
+use crate::support;
+
 /// "Changes": the smaller late error is at most this fraction of the larger.
 const CHANGE_RATIO: f64 = 0.8;
 /// K_i against K |s_i| (relative).
 const SCHEDULE_REL_TOL: f64 = 1e-12;
 
 fn late_fy_pct(file: &str, mode: Option<ImpedanceParams>) -> f64 {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios")
-        .join(file);
+    let path = support::repo().join("scenarios").join(file);
     let mut scenario = Scenario::load(&path).unwrap();
     if let Some(m) = mode {
         scenario.file.impedance = m;

@@ -10,18 +10,15 @@
 //! tuned configuration's files (`scenarios/tuned/`, docs/paper-config.md).
 //! The measurements print with `-- --nocapture`.
 
-use std::path::Path;
-
 use dynimp::physics::{N_PAD_POINTS, pad_points_tool};
 use dynimp::report::reproduce::spikes::excluding_spikes;
 use dynimp::scenario::Scenario;
 use dynimp::sim::{RunOptions, RunOutput, RunSummary, run};
 
+use crate::support;
+
 fn tuned_scenario(file: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios")
-        .join("tuned")
-        .join(file);
+    let path = support::repo().join("scenarios").join("tuned").join(file);
     Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 

@@ -2,10 +2,10 @@
 //! of running them one after another: every trace value and every summary
 //! number except the measured wall-clock time.
 
-use std::path::Path;
-
 use dynimp::report::reproduce::{self, ReproduceOptions};
 use serde_json::Value;
+
+use crate::support;
 
 /// A short horizon: the check is on identity, not on the physics.
 const HORIZON_S: f64 = 0.08;
@@ -19,8 +19,7 @@ fn summary_without_timing(r: &reproduce::RunRecord) -> Value {
 
 #[test]
 fn parallel_and_sequential_runs_are_identical() {
-    let cases =
-        reproduce::load_cases(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios")).unwrap();
+    let cases = reproduce::load_cases(&support::repo().join("scenarios")).unwrap();
     let run = |sequential| {
         reproduce::reproduce(
             &cases,

@@ -3,13 +3,13 @@
 //! moving with the wall, so the pad presses it at rest relative to it and the
 //! sensor reads the reference force at t = 0, not the contact damper's kick.
 
-use std::path::Path;
-
 use dynimp::kinematics::tool_pose;
 use dynimp::model::JointVec;
 use dynimp::physics::Wall;
 use dynimp::scenario::{Override, Scenario};
 use dynimp::sim::{RunOptions, run};
+
+use crate::support;
 
 /// Time step of the central difference of the forward kinematics along
 /// q0 +- v0 h (s): its truncation error (h^2 |d^3 p/dt^3| / 6, below 1e-12
@@ -24,7 +24,7 @@ const VELOCITY_TOL_M_PER_S: f64 = 3e-7;
 const START_FORCE_TOL_N: f64 = 1.0;
 
 fn vibrating_wall() -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/vibrating_wall.toml");
+    let path = support::repo().join("scenarios/vibrating_wall.toml");
     Scenario::load(&path).unwrap()
 }
 
@@ -76,9 +76,7 @@ fn the_sensor_reads_the_reference_force_at_the_start() {
 
 #[test]
 fn a_still_wall_or_a_touching_start_starts_at_rest() {
-    let still =
-        Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wipe_dynamic.toml"))
-            .unwrap();
+    let still = Scenario::load(&support::repo().join("scenarios/wipe_dynamic.toml")).unwrap();
     assert_eq!(still.v0, JointVec::<6>::zeros());
     let touching = vibrating_wall()
         .with_overrides(&["task.start=\"touching\"".parse::<Override>().unwrap()])

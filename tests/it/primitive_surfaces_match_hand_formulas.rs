@@ -3,9 +3,9 @@
 //! both sides, posed and moving.
 
 use dynimp::math::{Mat3, Pose, Vec3, rot_x, rot_z};
-use dynimp::physics::{
-    ContactMaterial, FrictionParams, PrimitiveShape, PrimitiveSurface, Side, Surface, WallMotion,
-};
+use dynimp::physics::{PrimitiveShape, PrimitiveSurface, Side, Surface, WallMotion};
+
+use crate::support::material;
 
 /// Agreement with the hand formulas (m, and unit-vector components): parry
 /// projects primitives in closed form, so only rounding remains.
@@ -14,14 +14,6 @@ const GEOMETRY_TOL: f64 = 1e-12;
 const R: f64 = 0.25;
 /// Half height (m) of the cylinder and capsule.
 const H: f64 = 0.3;
-
-fn material() -> ContactMaterial {
-    ContactMaterial {
-        stiffness_n_per_m: 1e5,
-        damping_n_s_per_m: 300.0,
-        friction: FrictionParams::default(),
-    }
-}
 
 fn surface(shape: PrimitiveShape, pose: Pose, side: Side) -> PrimitiveSurface {
     PrimitiveSurface::new(

@@ -3,7 +3,8 @@
 //! rows the `dynimp crosscheck` table prints.
 
 use dynimp::crosscheck::{self, CheckRow, CrosscheckParams};
-use dynimp::model::Arm;
+
+use crate::support::arm as model;
 
 fn assert_rows(rows: Result<Vec<CheckRow>, crosscheck::CrosscheckError>) {
     let rows = rows.unwrap();
@@ -16,10 +17,6 @@ fn assert_rows(rows: Result<Vec<CheckRow>, crosscheck::CrosscheckError>) {
             r.check, r.measured, r.expected, r.tolerance
         );
     }
-}
-
-fn model() -> Arm {
-    Arm::from_urdf_file("assets/rpy6.urdf").unwrap()
 }
 
 #[test]

@@ -11,16 +11,14 @@ use dynimp::physics::{
     ContactParams, PhysicsError, PhysicsParams, SignedDistance, Surface, Wall, WallParams, World,
 };
 
+use crate::support::arm as model;
+
 /// Residual joint acceleration when holding gravity, relative to the free-fall one.
 const HOLD_REL_TOL: f64 = 1e-9;
 /// Agreement of two one-step accelerations reached by different force paths (relative).
 const SAME_STEP_REL_TOL: f64 = 1e-10;
 
 const G: f64 = 9.81;
-
-fn model() -> Arm {
-    Arm::from_urdf_file("assets/rpy6.urdf").unwrap()
-}
 
 /// Holding torque by virtual work: tau_i = sum_{j >= i} m_j g (a_i x (c_j - p_i)).z.
 fn hand_gravity_torque(model: &Arm, q: &JointVec<6>) -> JointVec<6> {

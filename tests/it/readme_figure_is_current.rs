@@ -3,15 +3,14 @@
 //! force figure, regenerated here into a temporary folder and compared byte
 //! for byte (the figures are deterministic).
 
-use std::path::Path;
-use std::process::Command;
+use crate::support;
 
 #[test]
 fn the_committed_readme_figure_is_current() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = support::repo();
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("reproduce");
-    let status = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    let status = support::dynimp()
         .current_dir(dir.path())
         .args(["reproduce", "--quiet", "--out"])
         .arg(&out)

@@ -12,6 +12,8 @@ use dynimp::report::{self, Provenance, RunDirError, RunFiles, RunWritten};
 use dynimp::scenario::Scenario;
 use dynimp::sim::{Recorder, RunOptions, StepView};
 
+use crate::support::entries;
+
 /// The nominal scenario cut to 0.02 s (200 steps at dt = 1e-4 s).
 fn short() -> Scenario {
     let text = builtins::scenario_text("wipe_dynamic")
@@ -42,15 +44,6 @@ impl Recorder for Counter {
         }
         std::fs::write(dir.join("count.txt"), self.steps.to_string())
     }
-}
-
-fn entries(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
 }
 
 #[test]

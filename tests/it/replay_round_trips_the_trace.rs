@@ -5,11 +5,12 @@
 //! nothing from the network.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use dynimp::kinematics::forward_kinematics;
-use dynimp::model::{Arm, JointVec};
+use dynimp::model::JointVec;
 use dynimp::report::replay::{self, ReplayData, pose_from7};
+
+use crate::support;
 
 /// Agreement (m) of every embedded link and tool position with the FK of
 /// the trace's q1..q6 at the same step. The trace's angles are exact (Rust
@@ -24,17 +25,12 @@ const FK_TOLERANCE_M: f64 = 1e-9;
 const FK_ROTATION_TOLERANCE: f64 = 1e-9;
 
 fn dynimp(args: &[&str], out: &Path) {
-    let status = Command::new(env!("CARGO_BIN_EXE_dynimp"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .arg(out)
-        .status()
-        .unwrap();
+    let status = support::dynimp().args(args).arg(out).status().unwrap();
     assert!(status.success(), "dynimp {args:?} {} failed", out.display());
 }
 
 fn temp(name: &str) -> PathBuf {
-    std::env::temp_dir().join(format!("dynimp-replay-{name}-{}", std::process::id()))
+    support::temp_path(&format!("replay-{name}"))
 }
 
 /// The trace's rows as numbers, with the column names.
@@ -69,8 +65,7 @@ fn embedded_poses_equal_the_fk_of_the_trace() {
         &run,
     );
     let (page, data) = read_page(&run.join("replay.html"));
-    let arm = Arm::from_urdf_file(Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/rpy6.urdf"))
-        .unwrap();
+    let arm = support::arm();
     let (header, rows) = read_trace(&run.join("trace.csv"));
     let col = |name: &str| header.iter().position(|c| c == name).unwrap();
     let (t_col, q_col, fy_col, n_col) = (col("t"), col("q1"), col("Fy"), col("n_contact"));
@@ -165,8 +160,7 @@ fn embedded_poses_equal_the_fk_of_the_trace() {
 
     // `dynimp replay RUN_DIR` re-runs the resolved scenario: the same data.
     let again = base.join("again.html");
-    let status = Command::new(env!("CARGO_BIN_EXE_dynimp"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+    let status = support::dynimp()
         .args(["replay", "--quiet"])
         .arg(&run)
         .arg("--out")
@@ -205,7 +199,7 @@ fn embedded_poses_equal_the_fk_of_the_trace() {
 fn a_failed_run_gets_a_replay_up_to_its_failure() {
     let base = temp("failed");
     let run = base.join("run");
-    let o = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    let o = support::dynimp()
         .args(["run", "wipe_dynamic", "--quiet", "--no-plots"])
         .args(["--set", "contact.max_penetration_m=1.05e-4", "--out"])
         .arg(&run)
@@ -235,7 +229,7 @@ fn a_failed_run_gets_a_replay_up_to_its_failure() {
     assert!(last_t < data.scene.duration_s);
     // `dynimp replay` of the failed folder: the same frames, exit 0.
     let page = base.join("again.html");
-    let o = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    let o = support::dynimp()
         .arg("replay")
         .arg(&run)
         .arg("--out")
@@ -255,7 +249,7 @@ fn a_failed_run_gets_a_replay_up_to_its_failure() {
 fn markup_in_names_and_descriptions_stays_data() {
     let base = temp("markup");
     let out = base.join("run");
-    let o = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    let o = support::dynimp()
         .args(["run", "wipe_dynamic", "--quiet", "--no-plots"])
         .args(["--set", "description=\"<!--<script></script>\"", "--out"])
         .arg(&out)

@@ -6,12 +6,14 @@
 //! from the two numbers beside it, each claim from its two numbers, and a
 //! failing run is reported as such without stopping the others.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use dynimp::report::reproduce::{
     self, BEATS_RATIO, Case, Config, MODES, N_PAPER_ROWS, PAPER_CASES, Report, ReproduceOptions,
 };
 use dynimp::scenario::Scenario;
+
+use crate::support;
 
 /// Long enough to pass the transient window and the force spikes, short
 /// enough for the suite.
@@ -41,7 +43,7 @@ const EXPECTED: [(usize, &[&str], &[&str]); N_PAPER_ROWS] = [
 ];
 
 fn cases() -> Vec<Case> {
-    reproduce::load_cases(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios")).unwrap()
+    reproduce::load_cases(&support::repo().join("scenarios")).unwrap()
 }
 
 fn options() -> ReproduceOptions<'static> {
@@ -109,8 +111,7 @@ fn check_verdicts(report: &Report) {
 
 #[test]
 fn the_report_holds_every_row_and_parses_back() {
-    let dir: PathBuf =
-        std::env::temp_dir().join(format!("dynimp-reproduce-{}", std::process::id()));
+    let dir: PathBuf = support::temp_path("reproduce");
     let cases = cases();
     let result = reproduce::reproduce(&cases, &options()).unwrap();
     reproduce::write_reproduction(&dir, &result).unwrap();

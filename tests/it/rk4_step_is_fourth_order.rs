@@ -9,6 +9,8 @@ use dynimp::dynamics::{JointState, rk4_step};
 use dynimp::math::Vec3;
 use dynimp::model::{Arm, JointVec};
 
+use crate::support;
+
 /// Simulated time (s).
 const DURATION_S: f64 = 0.2;
 /// Coarsest step (s); the others are halvings of it.
@@ -42,8 +44,7 @@ fn orders(errors: &[f64]) -> Vec<f64> {
 
 #[test]
 fn rk4_error_falls_with_the_fourth_power_of_the_step() {
-    let arm =
-        Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap();
+    let arm = support::arm();
     let reference = integrate(&arm, REFERENCE_DT_S);
     let runs: Vec<JointState<6>> = [COARSE_DT_S, COARSE_DT_S / 2.0, COARSE_DT_S / 4.0]
         .iter()

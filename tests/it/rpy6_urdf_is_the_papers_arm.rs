@@ -4,7 +4,8 @@
 //! link 6 with tool +y along link 6's +z.
 
 use dynimp::math::{Vec3, rot_x};
-use dynimp::model::Arm;
+
+use crate::support::arm;
 
 /// Link lengths L_i (m), Table 3.
 const LENGTHS_M: [f64; 6] = [0.175, 0.2, 0.18, 0.105, 0.07, 0.174];
@@ -14,10 +15,6 @@ const MASSES_KG: [f64; 6] = [2.717, 1.231, 1.498, 0.821, 0.807, 0.900];
 const TOTAL_MASS_KG: f64 = 7.974;
 /// Agreement of values read from the file (exact decimals, so round-off only).
 const READ_TOL: f64 = 1e-12;
-
-fn arm() -> Arm {
-    Arm::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/rpy6.urdf")).unwrap()
-}
 
 #[test]
 fn six_revolute_joints_with_the_papers_axes() {

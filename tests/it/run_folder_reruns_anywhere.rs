@@ -5,7 +5,8 @@
 //! a one-line error naming it (exit 2).
 
 use std::path::Path;
-use std::process::Command;
+
+use crate::support;
 
 const SHORT: [&str; 4] = [
     "--set",
@@ -15,7 +16,7 @@ const SHORT: [&str; 4] = [
 ];
 
 fn dynimp(cwd: &Path, args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    support::dynimp()
         .current_dir(cwd)
         .args(args)
         .output()
@@ -73,8 +74,7 @@ fn a_run_folder_reruns_bit_identically_from_elsewhere() {
         std::fs::read(a.join("trace.csv")).unwrap() == std::fs::read(b.join("trace.csv")).unwrap(),
         "the re-run's trace differs"
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(b.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value = support::summary(&b);
     assert_eq!(summary["scenario"], "wipe_dynamic");
     assert_eq!(
         std::fs::read_to_string(b.join("scenario.resolved.toml")).unwrap(),

@@ -2,11 +2,12 @@
 //! axis labels and legend are `<text>` elements (rendered by the viewer, so
 //! no font is needed on the machine), and `--no-plots` skips them.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
 use quick_xml::Reader;
 use quick_xml::events::Event;
+
+use crate::support::{self, temp_path as temp};
 
 const FIGURES: [&str; 5] = ["position", "posture", "force", "moment", "impedance"];
 
@@ -80,18 +81,13 @@ fn parse_svg(path: &Path) -> (String, String, Vec<String>) {
 }
 
 fn run(out: &Path, extra: &[&str]) {
-    let status = Command::new(env!("CARGO_BIN_EXE_dynimp"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+    let status = support::dynimp()
         .args(["run", "scenarios/wipe_dynamic.toml", "--quiet", "--out"])
         .arg(out)
         .args(extra)
         .status()
         .unwrap();
     assert!(status.success());
-}
-
-fn temp(name: &str) -> PathBuf {
-    std::env::temp_dir().join(format!("dynimp-{name}-{}", std::process::id()))
 }
 
 #[test]

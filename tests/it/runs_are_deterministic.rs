@@ -1,16 +1,15 @@
 //! The same scenario gives the same trace, bit for bit, in two separate
 //! processes.
 
-use std::process::Command;
+use crate::support;
 
 #[test]
 fn two_processes_write_identical_traces() {
-    let base = std::env::temp_dir().join(format!("dynimp-determinism-{}", std::process::id()));
+    let base = support::temp_path("determinism");
     let mut traces = Vec::new();
     for k in 0..2 {
         let out = base.join(format!("run{k}"));
-        let status = Command::new(env!("CARGO_BIN_EXE_dynimp"))
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
+        let status = support::dynimp()
             .args(["run", "scenarios/wipe_dynamic.toml", "--quiet", "--out"])
             .arg(&out)
             .status()

@@ -2,14 +2,12 @@
 //! what `dynimp keys --markdown` prints (regenerate it with
 //! `dynimp keys --markdown > docs/scenario-keys.md`).
 
-use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
+
+use crate::support;
 
 fn dynimp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dynimp"))
-        .args(args)
-        .output()
-        .unwrap()
+    support::dynimp().args(args).output().unwrap()
 }
 
 fn stdout(o: &Output) -> String {
@@ -20,7 +18,7 @@ fn stdout(o: &Output) -> String {
 #[test]
 fn the_committed_key_reference_is_what_the_binary_prints() {
     let printed = stdout(&dynimp(&["keys", "--markdown"]));
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/scenario-keys.md");
+    let path = support::repo().join("docs/scenario-keys.md");
     let committed = std::fs::read_to_string(&path).unwrap();
     assert!(
         committed == printed,

@@ -6,23 +6,17 @@
 
 use dynimp::math::{Pose, SplitMix64, Vec3, rpy_to_rot};
 use dynimp::physics::{
-    ContactMaterial, FrictionParams, MeshData, MeshSurface, Placement, PrimitiveShape,
-    PrimitiveSurface, QueryHint, Side, Surface, WallMotion,
+    MeshData, MeshSurface, Placement, PrimitiveShape, PrimitiveSurface, QueryHint, Side, Surface,
+    WallMotion,
 };
+
+use crate::support::material;
 
 /// The shipped panel's front, y = x^2 / (2 RX) + z^2 / (2 RZ) in its frame
 /// (tools/make_meshes.py): RX (m).
 const PANEL_RX_M: f64 = 0.6;
 /// RZ (m).
 const PANEL_RZ_M: f64 = 1.0;
-
-fn material() -> ContactMaterial {
-    ContactMaterial {
-        stiffness_n_per_m: 1e5,
-        damping_n_s_per_m: 300.0,
-        friction: FrictionParams::default(),
-    }
-}
 
 fn placed(x_ws: Pose) -> Placement {
     Placement::new(x_ws, Side::Outside, WallMotion::default(), [0.0; 3]).unwrap()

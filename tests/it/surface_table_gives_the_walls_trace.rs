@@ -4,7 +4,8 @@
 //! normal to world -y exactly (quarter turns are exact).
 
 use std::path::Path;
-use std::process::Command;
+
+use crate::support;
 
 /// A short run: 0.1 s of the wipe.
 const SHORT: [&str; 4] = [
@@ -24,7 +25,7 @@ fn trace_of(dir: &Path, scenario: &Path) -> Vec<u8> {
         "--no-plots".into(),
     ];
     args.extend(SHORT.iter().map(|s| s.to_string()));
-    let out = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    let out = support::dynimp()
         .current_dir(dir)
         .args(&args)
         .output()

@@ -4,8 +4,10 @@
 //! edited base never reuses a stale run.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Output, Stdio};
 use std::time::{Duration, SystemTime};
+
+use crate::support::dynimp;
 
 /// A small sweep: 2 stiffnesses x 2 tilts x 2 random frequencies = 8 runs
 /// of a 30 ms wipe at the shipped speed (0.3 m/s over 9 mm).
@@ -23,19 +25,6 @@ uniform = { "wall.motion.frequency_hz" = [0.5, 2.0] }
 log_uniform = { "wall.motion.amplitude_m" = [1e-4, 1e-3] }
 "#;
 const RUNS: usize = 8;
-
-fn dynimp() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_dynimp"));
-    // A Slurm job running this test must not shard the sweeps.
-    for v in [
-        "SLURM_ARRAY_TASK_ID",
-        "SLURM_ARRAY_TASK_MIN",
-        "SLURM_ARRAY_TASK_COUNT",
-    ] {
-        c.env_remove(v);
-    }
-    c
-}
 
 fn sweep(file: &Path, out: &Path, extra: &[&str]) -> Output {
     let o = dynimp()

@@ -3,10 +3,10 @@
 //! x-tilted wall the far edge lands softly with it and hard without it, and
 //! on a flush contact it changes nothing, bit for bit.
 
-use std::path::Path;
-
 use dynimp::scenario::{Override, Scenario};
 use dynimp::sim::{RunOptions, RunOutput, run};
+
+use crate::support;
 
 /// The paper's start spike on the 30 degree wall, about 11 N against the
 /// 10 N reference (paper Figure 20): the bound a landing must stay under (N).
@@ -14,10 +14,7 @@ const PAPER_TILTED_SPIKE_N: f64 = 1.0;
 
 /// Runs `scenarios/<folder>/<file>` with the overrides `sets`.
 fn run_file(folder: &str, file: &str, sets: &[&str]) -> RunOutput {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios")
-        .join(folder)
-        .join(file);
+    let path = support::repo().join("scenarios").join(folder).join(file);
     let overrides: Vec<Override> = sets.iter().map(|s| s.parse().unwrap()).collect();
     let scenario = Scenario::load(&path)
         .unwrap_or_else(|e| panic!("{e}"))

@@ -1,14 +1,14 @@
 //! The trace's columns are described once: the CSV header, the rows and the
 //! table in docs/outputs.md all come from the same column table.
 
-use std::path::Path;
-
 use dynimp::columns::markdown_table;
 use dynimp::scenario::{Scenario, ScenarioFile};
 use dynimp::sim::{self, RunOptions, trace};
 
+use crate::support;
+
 fn nominal(duration_s: f64) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wipe_dynamic.toml");
+    let path = support::repo().join("scenarios/wipe_dynamic.toml");
     let text = std::fs::read_to_string(&path).unwrap();
     let mut file: ScenarioFile = toml::from_str(&text).unwrap();
     file.task.duration_s = duration_s;
@@ -23,7 +23,7 @@ fn the_outputs_doc_lists_exactly_the_trace_columns() {
     let scenario = nominal(0.8);
     let sim = sim::build(&scenario).unwrap();
     let table = markdown_table(&trace::column_groups(sim.controller()));
-    let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(OUTPUTS_DOC))
+    let doc = std::fs::read_to_string(support::repo().join(OUTPUTS_DOC))
         .unwrap_or_else(|e| panic!("{OUTPUTS_DOC}: {e}"));
     assert!(
         doc.contains(&table),

@@ -3,14 +3,14 @@
 //! minus friction, `*_meas` is the sensor's reading, and
 //! trace.columns.json describes every column.
 
-use std::path::Path;
-
 use dynimp::report::trace_csv::{columns_json, number_text, write_trace};
 use dynimp::scenario::{Scenario, ScenarioFile};
 use dynimp::sim::{self, RunOptions, Trace};
 
+use crate::support;
+
 fn short(edit: impl FnOnce(&mut ScenarioFile)) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wipe_dynamic.toml");
+    let path = support::repo().join("scenarios/wipe_dynamic.toml");
     let mut file: ScenarioFile = toml::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     // The first 20 ms of the wipe, at the wipe's speed.
     let s = 0.02 / file.task.duration_s;

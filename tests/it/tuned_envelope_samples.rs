@@ -16,10 +16,10 @@
 //! envelope ends today, reported there, not hidden by shrinking it. Every
 //! point must at least run to its end.
 
-use std::path::Path;
-
 use dynimp::scenario::{Override, Scenario};
 use dynimp::sim::{RunOptions, run};
+
+use crate::support;
 
 /// The requirement on the Fy error (% of the reference).
 const FY_BOUND_PCT: f64 = 1.0;
@@ -90,7 +90,7 @@ const HELD: &[&str] = &[
 
 #[test]
 fn tuned_configuration_holds_the_sampled_envelope() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/tuned/wipe_dynamic.toml");
+    let path = support::repo().join("scenarios/tuned/wipe_dynamic.toml");
     let base = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
     let mut failures = Vec::new();
     let mut worst = (0.0_f64, "");

@@ -3,13 +3,14 @@
 //! `run --strict` exits 3 on an unhealthy run with one warning per problem.
 
 use std::path::Path;
-use std::process::Command;
 
 use dynimp::builtins;
 use dynimp::health_limits::HealthParams;
 use dynimp::scenario::{Scenario, ScenarioFile};
 use dynimp::sim::health::{Health, HealthInputs, ProblemKind};
 use dynimp::sim::{self, RunOptions};
+
+use crate::support;
 
 /// The exit code of `run --strict` on an unhealthy run.
 const EXIT_UNHEALTHY: i32 = 3;
@@ -120,7 +121,7 @@ fn a_non_finite_command_is_a_problem_and_kinds_serialise_snake_case() {
 }
 
 fn run_cli(scenario: &Path, out: &Path, strict: bool) -> std::process::Output {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_dynimp"));
+    let mut cmd = support::dynimp();
     cmd.arg("run")
         .arg(scenario)
         .arg("--out")
@@ -156,8 +157,7 @@ fn strict_exits_3_and_every_summary_carries_health() {
         "{stderr}"
     );
     assert!(lines.last().unwrap().contains("UNHEALTHY"), "{stderr}");
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value = support::summary(&out);
     assert_eq!(summary["health"]["ok"], false);
     assert_eq!(summary["health"]["problems"][0]["kind"], "torque_saturated");
     assert!(summary["steps"].is_u64() && summary["controller"]["ik_failures"].is_u64());

@@ -7,6 +7,8 @@ use dynimp::math::Vec3;
 use dynimp::physics::WallMotion;
 use dynimp::physics::{Surface, Wall, WallParams};
 
+use crate::support;
+
 /// Geometric agreement (m, or unit vectors).
 const GEOM_TOL: f64 = 1e-12;
 /// Central-difference step (s) for d/dt of the surface point.
@@ -122,7 +124,7 @@ fn zero_amplitude_is_static() {
 #[test]
 fn default_wall_is_a_firm_eraser_on_a_rigid_wall() {
     use dynimp::physics::wall::PAD_LINK_MASS_KG;
-    let model = dynimp::model::Arm::from_urdf_file("assets/rpy6.urdf").unwrap();
+    let model = support::arm();
     assert_eq!(PAD_LINK_MASS_KG, model.joints[5].body.mass);
     let p = WallParams::default();
     // At least 1e5 N/m in total: 10 N presses it in by at most 0.1 mm.

@@ -4,11 +4,11 @@
 //! output left), and the per-step buffers do not reserve memory for a huge
 //! request.
 
-use std::process::Command;
-
 use dynimp::builtins;
 use dynimp::metrics::MetricsParams;
 use dynimp::sim::{self, MetricsRecorder, TraceRecorder};
+
+use crate::support;
 
 /// What a bounded check may take (s): it happens before any stepping.
 const UP_FRONT_S: f64 = 10.0;
@@ -22,7 +22,7 @@ fn dynimp(args: &[&str], files: &[(&str, String)]) -> (i32, String, f64, bool) {
         std::fs::write(dir.path().join(name), text).unwrap();
     }
     let started = std::time::Instant::now();
-    let out = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+    let out = support::dynimp()
         .current_dir(dir.path())
         .args(args)
         .output()

@@ -6,9 +6,11 @@
 //! a table's staging file never outlives its writer.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 use dynimp::report::host_name;
+
+use crate::support::{self, stderr};
 
 /// A PID above Linux's largest `pid_max` (2^22): never a live process.
 const DEAD_PID: u32 = 4_194_305;
@@ -22,20 +24,8 @@ const SHORT: [&str; 4] = [
 ];
 
 fn dynimp(cwd: &Path, args: &[&str]) -> Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_dynimp"));
-    for v in [
-        "SLURM_ARRAY_TASK_ID",
-        "SLURM_ARRAY_TASK_MIN",
-        "SLURM_ARRAY_TASK_COUNT",
-        "SLURM_ARRAY_TASK_STEP",
-    ] {
-        c.env_remove(v);
-    }
+    let mut c = support::dynimp();
     c.current_dir(cwd).args(args).output().unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// Runs `args` with the short wipe's `--set`s and no figures.
