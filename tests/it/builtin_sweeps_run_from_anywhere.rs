@@ -5,17 +5,8 @@
 //! built-ins.
 
 use std::path::Path;
-use std::process::Output;
 
-use crate::support;
-
-fn dynimp(cwd: &Path, args: &[&str]) -> Output {
-    support::dynimp()
-        .current_dir(cwd)
-        .args(args)
-        .output()
-        .unwrap()
-}
+use crate::support::{self, dynimp_in as dynimp};
 
 fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()

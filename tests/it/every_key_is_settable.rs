@@ -8,15 +8,7 @@
 use std::path::Path;
 use std::process::Output;
 
-use crate::support::{self, stderr};
-
-fn dynimp(cwd: &Path, args: &[&str]) -> Output {
-    support::dynimp()
-        .current_dir(cwd)
-        .args(args)
-        .output()
-        .unwrap()
-}
+use crate::support::{dynimp_in as dynimp, stderr};
 
 /// `dynimp run` of `args` into `dir/out`, a 30 ms wipe without figures.
 fn run(dir: &Path, out: &str, args: &[&str]) -> Output {

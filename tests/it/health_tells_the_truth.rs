@@ -29,8 +29,7 @@ const PATH_TOL_M: f64 = 1e-12;
 const ZERO6: &str = "[0,0,0,0,0,0]";
 
 fn dynimp(args: &[&str], cwd: &Path) -> Output {
-    let mut c = support::dynimp();
-    c.args(args).current_dir(cwd).output().unwrap()
+    support::dynimp_in(cwd, args)
 }
 
 /// `dynimp run SCENARIO --out DIR/out [--strict] SETS...` without figures;

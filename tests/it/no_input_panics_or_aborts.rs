@@ -14,21 +14,13 @@ use std::process::{Command, Output, Stdio};
 
 use dynimp::model::xml_depth::MAX_URDF_DEPTH;
 
-use crate::support::{self, stderr};
+use crate::support::{self, dynimp_in as dynimp, stderr};
 
 /// Longest error line (characters) for a huge value: the value in
 /// exponent form keeps it short (200 digits would not).
 const MAX_ERROR_LINE_CHARS: usize = 300;
 
 /// The binary in `dir` with `args`, stdout and stderr captured.
-fn dynimp(dir: &Path, args: &[&str]) -> Output {
-    support::dynimp()
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .unwrap()
-}
-
 /// The write end of a pipe whose reader has already exited: the stdin of
 /// `true`, waited for.
 fn closed_pipe() -> Stdio {

@@ -4,9 +4,7 @@
 //! directory gives a byte-identical trace. A `--set` of an unknown key is
 //! a one-line error naming it (exit 2).
 
-use std::path::Path;
-
-use crate::support;
+use crate::support::{self, dynimp_in as dynimp};
 
 const SHORT: [&str; 4] = [
     "--set",
@@ -14,14 +12,6 @@ const SHORT: [&str; 4] = [
     "--set",
     "task.end_m=[0.07, 0.37, 0.6]",
 ];
-
-fn dynimp(cwd: &Path, args: &[&str]) -> std::process::Output {
-    support::dynimp()
-        .current_dir(cwd)
-        .args(args)
-        .output()
-        .expect("dynimp runs")
-}
 
 #[test]
 fn a_run_folder_reruns_bit_identically_from_elsewhere() {

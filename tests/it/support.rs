@@ -41,6 +41,11 @@ pub fn dynimp() -> Command {
     command
 }
 
+/// The output of `dynimp ARGS` run in `cwd`.
+pub fn dynimp_in(cwd: &Path, args: &[&str]) -> Output {
+    dynimp().current_dir(cwd).args(args).output().unwrap()
+}
+
 /// A command's standard output, as text.
 pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()

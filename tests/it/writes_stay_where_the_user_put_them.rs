@@ -10,7 +10,7 @@ use std::process::Output;
 
 use dynimp::report::host_name;
 
-use crate::support::{self, stderr};
+use crate::support::{dynimp_in as dynimp, stderr};
 
 /// A PID above Linux's largest `pid_max` (2^22): never a live process.
 const DEAD_PID: u32 = 4_194_305;
@@ -22,11 +22,6 @@ const SHORT: [&str; 4] = [
     "--set",
     "task.end_m=[0.091,0.37,0.6]",
 ];
-
-fn dynimp(cwd: &Path, args: &[&str]) -> Output {
-    let mut c = support::dynimp();
-    c.current_dir(cwd).args(args).output().unwrap()
-}
 
 /// Runs `args` with the short wipe's `--set`s and no figures.
 fn run_short(cwd: &Path, args: &[&str]) -> Output {
