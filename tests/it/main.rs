@@ -15,6 +15,8 @@
 //! repository's files (`support::repo()`) and temporary paths. Everything
 //! here shares one process: no `std::env::set_var`, no global thread pool
 //! set up, no signal handler, and temporary names unique across modules.
+//! A flat `tests/<name>.rs` is a binary of its own: fold it in here
+//! (`git mv` it into `tests/it/`, add its `mod` line, use `support`).
 //!
 //! One module: `cargo test --release --test it MODULE::`.
 
