@@ -2,7 +2,7 @@
 //! Hosoyama & Huang (2026), "Hybrid Control of a Six-Degree-of-Freedom Robot
 //! Arm Using Dynamic Impedance", Robotics 15(4), 74.
 //!
-//! Layers (dependencies point one way): [`params`], [`names`], [`math`], [`columns`]
+//! Layers (dependencies point one way): [`params`], [`names`], [`math`], [`shape`], [`columns`]
 //! -> [`model`] -> [`kinematics`] -> [`ik`], [`dynamics`] -> [`task`] ->
 //! [`physics`] (the only user of Rapier) and [`control`] (never touches
 //! Rapier) -> [`metrics`], [`health_limits`] -> [`scenario`] (configuration; never imports
@@ -30,6 +30,7 @@ pub mod physics;
 pub mod provenance;
 pub mod report;
 pub mod scenario;
+pub mod shape;
 pub mod sim;
 pub mod sweep;
 pub mod task;

@@ -11,12 +11,13 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use dynimp::builtins;
 use dynimp::kinematics::{ChainPoses, forward_kinematics};
 use dynimp::math::{Mat3, Pose, Vec3, rot_x, rot_y};
-use dynimp::model::{Arm, CollisionGeometry, LinkCollision, ModelError};
+use dynimp::model::{Arm, LinkCollision, ModelError};
 use dynimp::physics::links::RIM_SAMPLES;
 use dynimp::physics::{
     ContactMaterial, FrictionParams, LinkCheck, LinkHit, MeshData, MeshSurface, Placement,
-    PrimitiveShape, PrimitiveSurface, Side, Surface, Wall, WallMotion, WallParams,
+    PrimitiveSurface, Side, Surface, Wall, WallMotion, WallParams,
 };
+use dynimp::shape::{NoMesh, Shape};
 use dynimp::sim::health::ProblemKind;
 use dynimp::sim::{self, Recorder, RunOptions, StepView};
 
@@ -42,7 +43,10 @@ fn cylinder(origin: Pose, radius_m: f64, length_m: f64) -> LinkCheck {
         link: "probe".into(),
         body: None,
         origin,
-        geometry: CollisionGeometry::Cylinder { radius_m, length_m },
+        geometry: Shape::Cylinder {
+            radius_m,
+            half_height_m: length_m / 2.0,
+        },
     }])
 }
 
@@ -61,7 +65,7 @@ fn material() -> ContactMaterial {
     }
 }
 
-fn primitive(shape: PrimitiveShape, at: Vec3, side: Side, motion: WallMotion) -> Box<dyn Surface> {
+fn primitive(shape: Shape<NoMesh>, at: Vec3, side: Side, motion: WallMotion) -> Box<dyn Surface> {
     Box::new(
         PrimitiveSurface::new(
             "s",
@@ -93,13 +97,17 @@ fn the_urdf_gives_every_link_its_cylinder_and_link6_stops_short_of_the_pad() {
         ]
     );
     let last = arm.collisions.last().unwrap();
-    let CollisionGeometry::Cylinder { radius_m, length_m } = last.geometry else {
+    let Shape::Cylinder {
+        radius_m,
+        half_height_m,
+    } = last.geometry
+    else {
         panic!("{last:?}")
     };
     assert!(radius_m <= 0.02, "{radius_m}");
     // Link 6's cylinder runs along its z up to 5 mm short of the pad face
     // (the tool frame's origin, on link 6's z axis).
-    let top = last.origin.translation.z + length_m / 2.0;
+    let top = last.origin.translation.z + half_height_m;
     assert!(
         (arm.tool.translation.z - top - 0.005).abs() < 1e-12,
         "{top}"
@@ -149,7 +157,7 @@ fn a_tilted_cylinder_in_a_plane_is_as_deep_as_its_deepest_point() {
 fn a_cylinder_under_a_box_and_a_moving_box_give_the_overlap() {
     // Box |x|, |y| <= 0.1, z in [0.9, 1.1]; a cylinder along x under it,
     // its top 5 mm above the box's bottom face.
-    let shape = PrimitiveShape::Box {
+    let shape = Shape::Box {
         half_extents_m: [0.1, 0.1, 0.1],
     };
     let (r, zc) = (0.02, 0.885);
@@ -189,7 +197,7 @@ fn a_link_inside_a_pipe_is_fine_and_one_through_its_wall_is_in_the_solid() {
     let (big_r, r) = (0.5, 0.05);
     let pipe = || {
         primitive(
-            PrimitiveShape::Cylinder {
+            Shape::Cylinder {
                 radius_m: big_r,
                 half_height_m: 0.5,
             },

@@ -4,8 +4,9 @@
 
 use dynimp::math::{Mat3, Pose, Vec3, rot_x, rot_z};
 use dynimp::physics::{
-    ContactMaterial, FrictionParams, PrimitiveShape, PrimitiveSurface, Side, Surface, WallMotion,
+    ContactMaterial, FrictionParams, PrimitiveSurface, Side, Surface, WallMotion,
 };
+use dynimp::shape::{NoMesh, Shape};
 
 /// Agreement with the hand formulas (m, and unit-vector components): parry
 /// projects primitives in closed form, so only rounding remains.
@@ -23,7 +24,7 @@ fn material() -> ContactMaterial {
     }
 }
 
-fn surface(shape: PrimitiveShape, pose: Pose, side: Side) -> PrimitiveSurface {
+fn surface(shape: Shape<NoMesh>, pose: Pose, side: Side) -> PrimitiveSurface {
     PrimitiveSurface::new(
         "s",
         shape,
@@ -44,7 +45,7 @@ fn close(a: &Vec3, b: &Vec3) -> bool {
 fn sphere_distance_is_the_radial_gap() {
     let c = Vec3::new(0.1, 0.37, 0.6);
     let s = surface(
-        PrimitiveShape::Sphere { radius_m: R },
+        Shape::Sphere { radius_m: R },
         Pose::new(Mat3::identity(), c),
         Side::Outside,
     );
@@ -68,7 +69,7 @@ fn sphere_distance_is_the_radial_gap() {
 fn inside_a_bowl_the_solid_is_outside_the_sphere() {
     let c = Vec3::zeros();
     let bowl = surface(
-        PrimitiveShape::Sphere { radius_m: R },
+        Shape::Sphere { radius_m: R },
         Pose::new(Mat3::identity(), c),
         Side::Inside,
     );
@@ -90,7 +91,7 @@ fn box_distance_to_faces_edges_and_corners() {
     let rotation = rot_z(0.4) * rot_x(-0.3);
     let center = Vec3::new(0.5, -0.1, 0.2);
     let s = surface(
-        PrimitiveShape::Box {
+        Shape::Box {
             half_extents_m: half.into(),
         },
         Pose::new(rotation, center),
@@ -134,7 +135,7 @@ fn cylinder_and_capsule_run_along_their_frame_z() {
     let rotation = rot_x(0.7);
     let base = Vec3::new(0.0, 0.4, 0.6);
     let cylinder = surface(
-        PrimitiveShape::Cylinder {
+        Shape::Cylinder {
             radius_m: R,
             half_height_m: H,
         },
@@ -142,7 +143,7 @@ fn cylinder_and_capsule_run_along_their_frame_z() {
         Side::Outside,
     );
     let capsule = surface(
-        PrimitiveShape::Capsule {
+        Shape::Capsule {
             radius_m: R,
             half_height_m: H,
         },
@@ -168,7 +169,7 @@ fn cylinder_and_capsule_run_along_their_frame_z() {
     assert!((d_cap.distance_m - ((q - top).norm() - R)).abs() < GEOMETRY_TOL);
     // Inside a pipe: the solid is beyond the radius.
     let pipe = surface(
-        PrimitiveShape::Cylinder {
+        Shape::Cylinder {
             radius_m: R,
             half_height_m: H,
         },
@@ -191,7 +192,7 @@ fn a_moving_sphere_carries_its_surface_velocity() {
     let c0 = Vec3::new(0.0, 0.5, 0.5);
     let s = PrimitiveSurface::new(
         "ball",
-        PrimitiveShape::Sphere { radius_m: R },
+        Shape::Sphere { radius_m: R },
         Pose::new(Mat3::identity(), c0),
         Side::Outside,
         motion,
@@ -216,7 +217,7 @@ fn a_moving_sphere_carries_its_surface_velocity() {
 fn bad_sizes_are_refused_with_their_key() {
     let e = PrimitiveSurface::new(
         "s",
-        PrimitiveShape::Cylinder {
+        Shape::Cylinder {
             radius_m: 0.1,
             half_height_m: -1.0,
         },
@@ -230,7 +231,7 @@ fn bad_sizes_are_refused_with_their_key() {
     assert_eq!(e.key, "half_height_m");
     let e = PrimitiveSurface::new(
         "s",
-        PrimitiveShape::Sphere { radius_m: 0.1 },
+        Shape::Sphere { radius_m: 0.1 },
         Pose::identity(),
         Side::Outside,
         WallMotion {

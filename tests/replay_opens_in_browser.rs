@@ -269,16 +269,16 @@ fn replays_open_in_headless_chromium() {
             "{scenario}: the {kind} has {vertices} vertices, no more than a square's"
         );
         if kind == "mesh" {
-            let Some(dynimp::report::replay::ReplayShape::Mesh { triangles, .. }) = data
+            let Some(dynimp::shape::Shape::Mesh(mesh)) = data
                 .scene
                 .surfaces
                 .iter()
-                .map(|s| &s.shape)
-                .find(|s| matches!(s, dynimp::report::replay::ReplayShape::Mesh { .. }))
+                .filter_map(|s| s.shape.as_ref())
+                .find(|s| matches!(s, dynimp::shape::Shape::Mesh(_)))
             else {
                 panic!("{scenario}: no mesh in the data");
             };
-            assert!(vertices > 0 && !triangles.is_empty());
+            assert!(vertices > 0 && !mesh.triangles.is_empty());
         }
         let colour = colour_fraction(&shot);
         assert!(

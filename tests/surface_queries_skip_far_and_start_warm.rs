@@ -5,9 +5,9 @@
 //! inside it.
 
 use dynimp::math::{Pose, SplitMix64, Vec3, rpy_to_rot};
+use dynimp::shape::Shape;
 use dynimp::physics::{
-    ContactMaterial, FrictionParams, MeshData, MeshSurface, Placement, PrimitiveShape,
-    PrimitiveSurface, QueryHint, Side, Surface, WallMotion,
+    ContactMaterial, FrictionParams, MeshData, MeshSurface, Placement, PrimitiveSurface, QueryHint, Side, Surface, WallMotion,
 };
 
 /// The shipped panel's front, y = x^2 / (2 RX) + z^2 / (2 RZ) in its frame
@@ -127,15 +127,15 @@ fn a_ball_a_surface_cannot_touch_has_no_point_inside_it() {
         )
     };
     let shapes = [
-        PrimitiveShape::Sphere { radius_m: 0.1 },
-        PrimitiveShape::Box {
+        Shape::Sphere { radius_m: 0.1 },
+        Shape::Box {
             half_extents_m: [0.05, 0.1, 0.15],
         },
-        PrimitiveShape::Cylinder {
+        Shape::Cylinder {
             radius_m: 0.08,
             half_height_m: 0.12,
         },
-        PrimitiveShape::Capsule {
+        Shape::Capsule {
             radius_m: 0.05,
             half_height_m: 0.1,
         },

@@ -7,9 +7,10 @@ use dynimp::math::{Mat3, Pose, Vec3};
 use dynimp::model::{Arm, JointVec};
 use dynimp::physics::{
     ContactMaterial, ContactParams, FrictionParams, MeshData, MeshSurface, PhysicsParams,
-    Placement, PrimitiveShape, PrimitiveSurface, Side, Surface, Wall, WallMotion, WallParams,
+    Placement, PrimitiveSurface, Side, Surface, Wall, WallMotion, WallParams,
     World,
 };
+use dynimp::shape::Shape;
 
 /// Steps per freshly built simulation (0.2 s of pressing; the arm stays pressed).
 pub const STEPS_PER_RUN: u64 = 2000;
@@ -81,17 +82,17 @@ pub fn wall_and_far_obstacles(model: &Arm, q: &JointVec<6>) -> Vec<Box<dyn Surfa
     };
     vec![
         Box::new(wall(model, q)),
-        primitive("ball", PrimitiveShape::Sphere { radius_m: 0.1 }, 0.6),
+        primitive("ball", Shape::Sphere { radius_m: 0.1 }, 0.6),
         primitive(
             "box",
-            PrimitiveShape::Box {
+            Shape::Box {
                 half_extents_m: [0.1; 3],
             },
             0.6,
         ),
         primitive(
             "post",
-            PrimitiveShape::Cylinder {
+            Shape::Cylinder {
                 radius_m: 0.1,
                 half_height_m: 0.2,
             },

@@ -2,41 +2,34 @@
 //!
 //! Each shape is given in the frame of the body that carries it (the root
 //! link's frame for the fixed base, else the child frame of a revolute
-//! joint), fixed links folded in like their inertias. Cylinders and
-//! capsules run along the shape frame's z axis, as URDF defines them. A
-//! `<mesh>` collision is refused (no link check would cover it).
+//! joint), fixed links folded in like their inertias, as a [`Shape`] (half
+//! sizes; cylinders and capsules along the shape frame's z axis, as URDF
+//! defines them). A `<mesh>` collision is refused (no link check would
+//! cover it).
 
 use super::ModelError;
 use crate::math::Pose;
+use crate::shape::{NoMesh, Shape};
 
-/// A link's collision geometry, URDF conventions (sizes in m).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum CollisionGeometry {
-    /// A box with full edge lengths `size_m` along the shape frame's axes.
-    Box {
-        /// Edge lengths (m).
-        size_m: [f64; 3],
-    },
-    /// A solid cylinder of radius `radius_m` and full length `length_m` along z.
-    Cylinder {
-        /// Radius (m).
-        radius_m: f64,
-        /// Full length (m).
-        length_m: f64,
-    },
-    /// A capsule: a cylinder of radius `radius_m` and length `length_m` along z
-    /// with hemispherical caps beyond its ends.
-    Capsule {
-        /// Radius (m).
-        radius_m: f64,
-        /// Length of the cylindrical part (m).
-        length_m: f64,
-    },
-    /// A ball of radius `radius_m`.
-    Sphere {
-        /// Radius (m).
-        radius_m: f64,
-    },
+/// The shape of a URDF `<visual>` or `<collision>` geometry in the one
+/// size convention ([`Shape`]: URDF's full box sizes and cylinder and
+/// capsule lengths halved); `None` for a `<mesh>`, whose file is not read.
+pub fn urdf_shape(geometry: &urdf_rs::Geometry) -> Option<Shape<NoMesh>> {
+    Some(match geometry {
+        urdf_rs::Geometry::Box { size } => Shape::Box {
+            half_extents_m: size.0.map(|s| s / 2.0),
+        },
+        urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder {
+            radius_m: *radius,
+            half_height_m: length / 2.0,
+        },
+        urdf_rs::Geometry::Capsule { radius, length } => Shape::Capsule {
+            radius_m: *radius,
+            half_height_m: length / 2.0,
+        },
+        urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius_m: *radius },
+        urdf_rs::Geometry::Mesh { .. } => return None,
+    })
 }
 
 /// One collision shape of the arm.
@@ -49,8 +42,8 @@ pub struct LinkCollision {
     pub body: Option<usize>,
     /// The shape frame in the body frame (m, rotation).
     pub origin: Pose,
-    /// The shape.
-    pub geometry: CollisionGeometry,
+    /// The shape in the shape frame (never a plane: URDF has none).
+    pub geometry: Shape<NoMesh>,
 }
 
 /// The collision shapes of `link`, whose frame is `x_body_link` in the
@@ -67,30 +60,28 @@ pub(super) fn link_collisions(
                 link: link.name.clone(),
                 message: what,
             };
-            let geometry = match &c.geometry {
-                urdf_rs::Geometry::Box { size } => CollisionGeometry::Box { size_m: size.0 },
-                urdf_rs::Geometry::Cylinder { radius, length } => CollisionGeometry::Cylinder {
-                    radius_m: *radius,
-                    length_m: *length,
-                },
-                urdf_rs::Geometry::Capsule { radius, length } => CollisionGeometry::Capsule {
-                    radius_m: *radius,
-                    length_m: *length,
-                },
-                urdf_rs::Geometry::Sphere { radius } => {
-                    CollisionGeometry::Sphere { radius_m: *radius }
-                }
-                urdf_rs::Geometry::Mesh { filename, .. } => {
-                    return Err(bad(format!(
-                        "<collision> mesh '{filename}' is not supported (use a box, cylinder, capsule or sphere)"
-                    )));
-                }
+            let Some(geometry) = urdf_shape(&c.geometry) else {
+                return Err(bad(format!(
+                    "<collision> mesh '{}' is not supported (use a box, cylinder, capsule or sphere)",
+                    match &c.geometry {
+                        urdf_rs::Geometry::Mesh { filename, .. } => filename.as_str(),
+                        _ => "",
+                    }
+                )));
             };
             let sizes: &[f64] = match &geometry {
-                CollisionGeometry::Box { size_m } => size_m,
-                CollisionGeometry::Cylinder { radius_m, length_m }
-                | CollisionGeometry::Capsule { radius_m, length_m } => &[*radius_m, *length_m],
-                CollisionGeometry::Sphere { radius_m } => std::slice::from_ref(radius_m),
+                Shape::Box { half_extents_m } => half_extents_m,
+                Shape::Cylinder {
+                    radius_m,
+                    half_height_m,
+                }
+                | Shape::Capsule {
+                    radius_m,
+                    half_height_m,
+                } => &[*radius_m, *half_height_m],
+                Shape::Sphere { radius_m } => std::slice::from_ref(radius_m),
+                Shape::Plane {} => &[],
+                Shape::Mesh(never) => match *never {},
             };
             if !sizes.iter().all(|v| v.is_finite() && *v > 0.0) {
                 return Err(bad(format!(

@@ -15,7 +15,7 @@
 mod collision;
 pub mod xml_depth;
 
-pub use collision::{CollisionGeometry, LinkCollision};
+pub use collision::{LinkCollision, urdf_shape};
 
 use std::collections::HashMap;
 use std::path::Path;

@@ -48,7 +48,8 @@ use super::surface::{CollisionView, Surface};
 use super::to_glam_pose;
 use crate::kinematics::ChainPoses;
 use crate::math::{Pose, Vec3, rot_x};
-use crate::model::{CollisionGeometry, LinkCollision};
+use crate::model::LinkCollision;
+use crate::shape::{NoMesh, Shape};
 
 /// Points on each rim of a cylinder link in the check against a surface
 /// touched from inside (see the module doc for the error it implies).
@@ -107,10 +108,10 @@ impl LinkCheck {
     pub fn new(collisions: &[LinkCollision]) -> Self {
         let shapes = collisions
             .iter()
-            .map(|c| {
+            .filter_map(|c| {
                 let (shape, turn, extremes, widen_m) = match c.geometry {
-                    CollisionGeometry::Box { size_m } => {
-                        let h = Vec3::from(size_m) / 2.0;
+                    Shape::Box { half_extents_m } => {
+                        let h = Vec3::from(half_extents_m);
                         let corners = (0..8)
                             .map(|k| {
                                 Vec3::from_fn(|i, _| if k >> i & 1 == 1 { h[i] } else { -h[i] })
@@ -118,8 +119,10 @@ impl LinkCheck {
                             .collect();
                         (SharedShape::cuboid(h.x, h.y, h.z), None, corners, 0.0)
                     }
-                    CollisionGeometry::Cylinder { radius_m, length_m } => {
-                        let h = length_m / 2.0;
+                    Shape::Cylinder {
+                        radius_m,
+                        half_height_m: h,
+                    } => {
                         // Parry's cylinder runs along its y: a quarter turn about x puts it on z.
                         let rims = (0..2 * RIM_SAMPLES)
                             .map(|k| {
@@ -137,27 +140,30 @@ impl LinkCheck {
                             0.0,
                         )
                     }
-                    CollisionGeometry::Capsule { radius_m, length_m } => {
-                        let h = length_m / 2.0;
-                        (
-                            SharedShape::capsule_z(h, radius_m),
-                            None,
-                            vec![Vec3::new(0.0, 0.0, -h), Vec3::new(0.0, 0.0, h)],
-                            radius_m,
-                        )
-                    }
-                    CollisionGeometry::Sphere { radius_m } => (
+                    Shape::Capsule {
+                        radius_m,
+                        half_height_m: h,
+                    } => (
+                        SharedShape::capsule_z(h, radius_m),
+                        None,
+                        vec![Vec3::new(0.0, 0.0, -h), Vec3::new(0.0, 0.0, h)],
+                        radius_m,
+                    ),
+                    Shape::Sphere { radius_m } => (
                         SharedShape::ball(radius_m),
                         None,
                         vec![Vec3::zeros()],
                         radius_m,
                     ),
+                    // A link is a closed solid: a plane (no URDF geometry) is not checked.
+                    Shape::Plane {} => return None,
+                    Shape::Mesh(never) => match never {},
                 };
                 let origin = match turn {
                     Some(r) => c.origin.compose(&Pose::new(r, Vec3::zeros())),
                     None => c.origin,
                 };
-                LinkShape {
+                Some(LinkShape {
                     name: c.link.clone(),
                     body: c.body,
                     origin,
@@ -166,7 +172,7 @@ impl LinkCheck {
                     extremes,
                     widen_m,
                     core: core_balls(&c.geometry),
-                }
+                })
             })
             .collect();
         Self {
@@ -251,16 +257,16 @@ impl LinkCheck {
 
 /// The balls of a shape's inscribed capsule (shape frame: parry's axes, a
 /// cylinder along y, a capsule along z) and their radius (m).
-fn core_balls(geometry: &CollisionGeometry) -> (Vec<Vec3>, f64) {
+fn core_balls(geometry: &Shape<NoMesh>) -> (Vec<Vec3>, f64) {
     // The balls' axis segment inside the shape by their radius r.
     let along = |axis: Vec3, half_m: f64, r: f64| {
         let h = (half_m - r).max(0.0);
         (segment_balls(-axis * h, axis * h, r), r)
     };
     match *geometry {
-        CollisionGeometry::Box { size_m } => {
+        Shape::Box { half_extents_m } => {
             // Along the longest side, the smaller other half-side as radius.
-            let h = Vec3::from(size_m) / 2.0;
+            let h = Vec3::from(half_extents_m);
             let i = h.imax();
             let r = (0..3)
                 .filter(|&j| j != i)
@@ -268,21 +274,28 @@ fn core_balls(geometry: &CollisionGeometry) -> (Vec<Vec3>, f64) {
                 .fold(f64::INFINITY, f64::min);
             along(Vec3::ith(i, 1.0), h[i], r)
         }
-        CollisionGeometry::Cylinder { radius_m, length_m } => {
-            along(Vec3::y(), length_m / 2.0, radius_m.min(length_m / 2.0))
-        }
-        CollisionGeometry::Capsule { radius_m, length_m } => {
+        Shape::Cylinder {
+            radius_m,
+            half_height_m,
+        } => along(Vec3::y(), half_height_m, radius_m.min(half_height_m)),
+        Shape::Capsule {
+            radius_m,
+            half_height_m,
+        } => {
             // A capsule's core is its own segment: its balls fill it exactly.
             (
                 segment_balls(
-                    Vec3::z() * -length_m / 2.0,
-                    Vec3::z() * length_m / 2.0,
+                    Vec3::z() * -half_height_m,
+                    Vec3::z() * half_height_m,
                     radius_m,
                 ),
                 radius_m,
             )
         }
-        CollisionGeometry::Sphere { radius_m } => (vec![Vec3::zeros()], radius_m),
+        Shape::Sphere { radius_m } => (vec![Vec3::zeros()], radius_m),
+        // Never a link's (see [`LinkCheck::new`]).
+        Shape::Plane {} => (Vec::new(), 0.0),
+        Shape::Mesh(never) => match never {},
     }
 }
 

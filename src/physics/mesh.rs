@@ -30,6 +30,7 @@ use super::placement::{Placement, box_distance};
 use super::surface::{CollisionView, QueryHint, SignedDistance, Surface, SurfaceContact};
 use super::{from_glam, to_glam, to_glam_pose};
 use crate::math::{Pose, Vec3};
+pub use crate::shape::MeshData;
 
 /// Most triangles a mesh may have: 1e6 triangles are ~100 MB of parry mesh
 /// and BVH, beyond any obstacle this simulator needs (the shipped panel has
@@ -98,16 +99,6 @@ impl std::fmt::Debug for MeshSurface {
             .field("placement", &self.placement)
             .finish()
     }
-}
-
-/// Triangle mesh data in the mesh's frame S: vertices (m) and triangles
-/// (counter-clockwise seen from outside).
-#[derive(Debug, Clone, PartialEq)]
-pub struct MeshData {
-    /// Vertex positions (m, frame S).
-    pub vertices: Vec<Vec3>,
-    /// Vertex indices of each triangle.
-    pub triangles: Vec<[u32; 3]>,
 }
 
 impl MeshData {
@@ -432,5 +423,9 @@ impl Surface for MeshSurface {
             x_w_shape: to_glam_pose(&self.placement.pose(t)),
             inside: self.placement.side() == super::primitive::Side::Inside,
         })
+    }
+
+    fn shape(&self) -> Option<crate::shape::Shape<MeshData>> {
+        Some(crate::shape::Shape::Mesh(self.mesh_data()))
     }
 }

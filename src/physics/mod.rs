@@ -30,7 +30,7 @@ pub use material::{ContactMaterial, FrictionParams, PointLaw};
 pub use mesh::{MeshData, MeshError, MeshNormals, MeshSurface};
 pub use pad::{N_PAD_POINTS, Pad, pad_points_tool};
 pub use placement::Placement;
-pub use primitive::{PrimitiveShape, PrimitiveSurface, Side};
+pub use primitive::{PrimitiveSurface, Side};
 pub use sensor::SensorParams;
 pub use surface::{CollisionView, QueryHint, SignedDistance, Surface, SurfaceContact};
 pub use wall::{Wall, WallMotion, WallParams};

@@ -1,5 +1,5 @@
 //! Closed primitive surfaces the pad can touch or wipe: sphere, box,
-//! cylinder and capsule, each backed by its parry shape, placed by a pose,
+//! cylinder and capsule ([`crate::shape::Shape`]), each backed by its parry shape, placed by a pose,
 //! optionally moving along a direction like the paper's vibrating wall, and
 //! touched from outside (a ball, a post) or from inside (a bowl, a pipe).
 //!
@@ -20,6 +20,7 @@ use super::wall::WallMotion;
 use super::{from_glam, to_glam, to_glam_pose};
 use crate::math::{Mat3, Pose, Vec3, rot_x};
 use crate::params::ParamError;
+use crate::shape::{MeshData, NoMesh, Shape as SolidShape};
 
 /// Distance (m) below which a point counts as on the surface, where the
 /// projection gives no direction and the normal is taken from the gradient
@@ -27,37 +28,6 @@ use crate::params::ParamError;
 const ON_SURFACE_M: f64 = 1e-12;
 /// Step (m) of the central differences of that gradient.
 const GRADIENT_STEP_M: f64 = 1e-7;
-
-/// A primitive's shape in its own frame S. Cylinders and capsules run along
-/// S's z axis.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "shape", rename_all = "lowercase", deny_unknown_fields)]
-pub enum PrimitiveShape {
-    /// A ball of radius `radius_m` (m) about S's origin.
-    Sphere {
-        /// Radius (m).
-        radius_m: f64,
-    },
-    /// A box with half extents `half_extents_m` (m) along S's axes.
-    Box {
-        /// Half extents (m).
-        half_extents_m: [f64; 3],
-    },
-    /// A solid cylinder of radius `radius_m` and half height `half_height_m` along S's z.
-    Cylinder {
-        /// Radius (m).
-        radius_m: f64,
-        /// Half height (m).
-        half_height_m: f64,
-    },
-    /// A capsule: the segment of half length `half_height_m` along S's z, swept by `radius_m`.
-    Capsule {
-        /// Radius (m).
-        radius_m: f64,
-        /// Half length of the core segment (m).
-        half_height_m: f64,
-    },
-}
 
 /// Which side of a closed surface is the solid the pad touches.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -116,6 +86,56 @@ impl ParryShape {
     }
 }
 
+/// The parry shape of a closed solid and the rotation from parry's axes to
+/// S, sizes checked ([`check_size`]; keys relative to the surface's
+/// table); a plane is refused (it is [`super::Wall`]).
+fn parry_shape(shape: &SolidShape<NoMesh>) -> Result<(ParryShape, Mat3), ParamError> {
+    Ok(match *shape {
+        SolidShape::Sphere { radius_m } => (
+            ParryShape::Ball(Ball::new(check_size("radius_m", radius_m)?)),
+            Mat3::identity(),
+        ),
+        SolidShape::Box { half_extents_m } => {
+            for (i, &h) in half_extents_m.iter().enumerate() {
+                check_size(&format!("half_extents_m[{i}]"), h)?;
+            }
+            (
+                ParryShape::Cuboid(Cuboid::new(to_glam(&Vec3::from(half_extents_m)))),
+                Mat3::identity(),
+            )
+        }
+        SolidShape::Cylinder {
+            radius_m,
+            half_height_m,
+        } => (
+            ParryShape::Cylinder(Cylinder::new(
+                check_size("half_height_m", half_height_m)?,
+                check_size("radius_m", radius_m)?,
+            )),
+            // Parry's cylinder runs along its y: a quarter turn about x puts it on S's z.
+            rot_x(std::f64::consts::FRAC_PI_2),
+        ),
+        SolidShape::Capsule {
+            radius_m,
+            half_height_m,
+        } => (
+            ParryShape::Capsule(Capsule::new_z(
+                check_size("half_height_m", half_height_m)?,
+                check_size("radius_m", radius_m)?,
+            )),
+            Mat3::identity(),
+        ),
+        SolidShape::Plane {} => {
+            return Err(ParamError::new(
+                "shape",
+                "\"plane\"",
+                "a closed solid (box, sphere, cylinder or capsule): a plane is a wall",
+            ));
+        }
+        SolidShape::Mesh(never) => match never {},
+    })
+}
+
 /// Slack (m) added to the ball in [`Surface::may_touch_ball`]: a micrometre,
 /// far above the rounding of the pose transform (~1e-16 m at 1 m) and far
 /// below any distance that matters to a contact.
@@ -142,49 +162,14 @@ impl PrimitiveSurface {
     /// to the surface's table.
     pub fn new(
         name: &str,
-        shape: PrimitiveShape,
+        shape: SolidShape<NoMesh>,
         pose0: Pose,
         side: Side,
         motion: WallMotion,
         direction_w: [f64; 3],
         material: ContactMaterial,
     ) -> Result<Self, ParamError> {
-        let (shape, r_s_parry) = match shape {
-            PrimitiveShape::Sphere { radius_m } => (
-                ParryShape::Ball(Ball::new(check_size("radius_m", radius_m)?)),
-                Mat3::identity(),
-            ),
-            PrimitiveShape::Box { half_extents_m } => {
-                for (i, &h) in half_extents_m.iter().enumerate() {
-                    check_size(&format!("half_extents_m[{i}]"), h)?;
-                }
-                (
-                    ParryShape::Cuboid(Cuboid::new(to_glam(&Vec3::from(half_extents_m)))),
-                    Mat3::identity(),
-                )
-            }
-            PrimitiveShape::Cylinder {
-                radius_m,
-                half_height_m,
-            } => (
-                ParryShape::Cylinder(Cylinder::new(
-                    check_size("half_height_m", half_height_m)?,
-                    check_size("radius_m", radius_m)?,
-                )),
-                // Parry's cylinder runs along its y: a quarter turn about x puts it on S's z.
-                rot_x(std::f64::consts::FRAC_PI_2),
-            ),
-            PrimitiveShape::Capsule {
-                radius_m,
-                half_height_m,
-            } => (
-                ParryShape::Capsule(Capsule::new_z(
-                    check_size("half_height_m", half_height_m)?,
-                    check_size("radius_m", radius_m)?,
-                )),
-                Mat3::identity(),
-            ),
-        };
+        let (shape, r_s_parry) = parry_shape(&shape)?;
         let placement = Placement::new(pose0, side, motion, direction_w)?;
         Ok(Self {
             name: name.to_string(),
@@ -198,17 +183,17 @@ impl PrimitiveSurface {
 
     /// The solid as the physics queries it, in its frame S (a viewer draws
     /// this): read back from the parry shape, so it is the physics' own.
-    pub fn shape(&self) -> PrimitiveShape {
+    pub fn shape(&self) -> SolidShape<NoMesh> {
         match &self.shape {
-            ParryShape::Ball(b) => PrimitiveShape::Sphere { radius_m: b.radius },
-            ParryShape::Cuboid(c) => PrimitiveShape::Box {
+            ParryShape::Ball(b) => SolidShape::Sphere { radius_m: b.radius },
+            ParryShape::Cuboid(c) => SolidShape::Box {
                 half_extents_m: from_glam(c.half_extents).into(),
             },
-            ParryShape::Cylinder(c) => PrimitiveShape::Cylinder {
+            ParryShape::Cylinder(c) => SolidShape::Cylinder {
                 radius_m: c.radius,
                 half_height_m: c.half_height,
             },
-            ParryShape::Capsule(c) => PrimitiveShape::Capsule {
+            ParryShape::Capsule(c) => SolidShape::Capsule {
                 radius_m: c.radius,
                 half_height_m: c.half_height(),
             },
@@ -273,5 +258,9 @@ impl Surface for PrimitiveSurface {
             x_w_shape: to_glam_pose(&Pose::new(x_ws.rotation * self.r_s_parry, x_ws.translation)),
             inside: self.placement.side() == Side::Inside,
         })
+    }
+
+    fn shape(&self) -> Option<SolidShape<MeshData>> {
+        Some(PrimitiveSurface::shape(self).with_mesh())
     }
 }

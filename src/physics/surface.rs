@@ -16,8 +16,11 @@
 use rapier3d_f64::math::Pose as GPose;
 use rapier3d_f64::parry::shape::Shape;
 
+use std::sync::Arc;
+
 use super::material::ContactMaterial;
 use crate::math::{Pose, Vec3};
+use crate::shape::{MeshData, Shape as SurfaceShape};
 
 /// A surface's parry shape where it is at one time, for the check of the
 /// arm's links against it ([`super::links`]). Only this crate's surfaces
@@ -134,5 +137,58 @@ pub trait Surface: Send + Sync {
     /// against this surface.
     fn collision(&self, _t: f64) -> Option<CollisionView<'_>> {
         None
+    }
+
+    /// The solid in the surface's frame S ([`Surface::pose`]), as the
+    /// physics queries it, for a viewer to draw; `None` (the default): a
+    /// shape the crate has no name for, which viewers leave out.
+    fn shape(&self) -> Option<SurfaceShape<MeshData>> {
+        None
+    }
+}
+
+/// A shared surface is the surface: a scenario builds each surface once
+/// and every run queries the same one.
+impl<S: Surface + ?Sized> Surface for Arc<S> {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+
+    fn signed_distance(&self, p_w: &Vec3, t: f64) -> SignedDistance {
+        (**self).signed_distance(p_w, t)
+    }
+
+    fn query(&self, p_w: &Vec3, t: f64) -> Option<SurfaceContact> {
+        (**self).query(p_w, t)
+    }
+
+    fn query_many(
+        &self,
+        points_w: &[Vec3],
+        t: f64,
+        hints: &mut [QueryHint],
+        out: &mut [Option<SurfaceContact>],
+    ) {
+        (**self).query_many(points_w, t, hints, out)
+    }
+
+    fn may_touch_ball(&self, center_w: &Vec3, radius_m: f64, t: f64) -> bool {
+        (**self).may_touch_ball(center_w, radius_m, t)
+    }
+
+    fn pose(&self, t: f64) -> Pose {
+        (**self).pose(t)
+    }
+
+    fn material(&self) -> &ContactMaterial {
+        (**self).material()
+    }
+
+    fn collision(&self, t: f64) -> Option<CollisionView<'_>> {
+        (**self).collision(t)
+    }
+
+    fn shape(&self) -> Option<SurfaceShape<MeshData>> {
+        (**self).shape()
     }
 }

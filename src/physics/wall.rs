@@ -273,4 +273,8 @@ impl Surface for Wall {
             inside: false,
         })
     }
+
+    fn shape(&self) -> Option<crate::shape::Shape<crate::shape::MeshData>> {
+        Some(crate::shape::Shape::Plane {})
+    }
 }

@@ -9,6 +9,7 @@ use crate::control::impedance::ImpedanceParams;
 use crate::control::posture::AxisMask;
 use crate::health_limits::HealthParams;
 use crate::metrics::MetricsParams;
+use crate::shape::Shape;
 use crate::physics::{
     ContactParams, FrictionParams, MeshNormals, PhysicsParams, Side, WallMotion, WallParams,
 };
@@ -160,34 +161,17 @@ impl Default for WallFile {
     }
 }
 
-/// The shape of a `[[surface]]` entry.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum SurfaceShapeKind {
-    /// A half-space whose outward normal is the surface frame's +z, through its origin.
-    Plane,
-    /// A box with `half_extents_m` along the frame's axes.
-    Box,
-    /// A ball of `radius_m`.
-    Sphere,
-    /// A cylinder of `radius_m` and `half_height_m` along the frame's z.
-    Cylinder,
-    /// A capsule: the segment of half length `half_height_m` along z, swept by `radius_m`.
-    Capsule,
-    /// A triangle mesh read from `file` (STL or OBJ), vertices in the frame.
-    Mesh,
-}
-
-impl SurfaceShapeKind {
-    /// Every shape, in the order plane, box, sphere, cylinder, capsule, mesh.
-    pub const ALL: [SurfaceShapeKind; 6] = [
-        SurfaceShapeKind::Plane,
-        SurfaceShapeKind::Box,
-        SurfaceShapeKind::Sphere,
-        SurfaceShapeKind::Cylinder,
-        SurfaceShapeKind::Capsule,
-        SurfaceShapeKind::Mesh,
-    ];
+/// A `[[surface]]` entry's mesh as written: `shape = "mesh"` with these keys.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeshSource {
+    /// The mesh file (STL or OBJ), relative to the scenario file's folder.
+    pub file: String,
+    /// The normal a mesh reports (`facets`, default: the mesh is the
+    /// surface; `smooth`: interpolated vertex normals for a mesh standing
+    /// for a smooth surface).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normals: Option<MeshNormals>,
 }
 
 /// Motion of a `[[surface]]`: the wall's law
@@ -219,32 +203,20 @@ impl SurfaceMotionFile {
 }
 
 /// One `[[surface]]` entry: a named surface the pad can touch. Errors name
-/// its keys as `surface[I].KEY`, I counted from 0 in file order.
+/// its keys as `surface[I].KEY`, I counted from 0 in file order. Unknown
+/// keys are refused by [`Shape`]'s serde form, which receives every key
+/// this struct does not name (serde cannot deny unknown keys on a struct
+/// with a flattened field).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct SurfaceFile {
     /// Its name (messages, `task.surface`, the link check); unique.
     pub name: String,
-    /// Its shape.
-    pub shape: SurfaceShapeKind,
-    /// Box half extents (m); only for `box`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub half_extents_m: Option<[f64; 3]>,
-    /// Radius (m); only for `sphere`, `cylinder`, `capsule`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub radius_m: Option<f64>,
-    /// Half height (m) along the frame's z; only for `cylinder`, `capsule`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub half_height_m: Option<f64>,
-    /// The mesh file (STL or OBJ), relative to the scenario file's folder;
-    /// only for `mesh`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub file: Option<String>,
-    /// The normal a mesh reports (`facets`, default: the mesh is the
-    /// surface; `smooth`: interpolated vertex normals for a mesh standing
-    /// for a smooth surface); only for `mesh`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub normals: Option<MeshNormals>,
+    /// Its shape and sizes in its frame S: the key `shape` and the size
+    /// keys of that shape ([`Shape`]'s fields: `half_extents_m` for a box,
+    /// `radius_m`, `half_height_m`; `file` and `normals` for a mesh). A key
+    /// of another shape is refused by name.
+    #[serde(flatten)]
+    pub shape: Shape<MeshSource>,
     /// Origin of the surface frame S (m, world; default 0).
     #[serde(default)]
     pub position_m: [f64; 3],
@@ -268,6 +240,24 @@ pub struct SurfaceFile {
     /// Friction curve.
     #[serde(default)]
     pub friction: FrictionParams,
+}
+
+impl SurfaceFile {
+    /// The mesh file of a `mesh` entry (`file`), as written.
+    pub fn mesh_file(&self) -> Option<&str> {
+        match &self.shape {
+            Shape::Mesh(m) => Some(&m.file),
+            _ => None,
+        }
+    }
+
+    /// [`Self::mesh_file`], to rewrite (a run folder names its own copy).
+    pub fn mesh_file_mut(&mut self) -> Option<&mut String> {
+        match &mut self.shape {
+            Shape::Mesh(m) => Some(&mut m.file),
+            _ => None,
+        }
+    }
 }
 
 fn default_stiffness() -> f64 {
@@ -352,6 +342,67 @@ pub fn impedance_key_error(text: &str) -> Option<(String, String, String)> {
                 crate::params::clip_text(&e.message().replace('\n', " "), MAX_MESSAGE_CHARS),
             ));
         }
+    }
+    None
+}
+
+/// The `[[surface]]` key that does not deserialize, as (`surface[I].KEY`,
+/// value text, message), if one does not: serde reads an entry's flattened
+/// [`Shape`] from a buffer, so the TOML parser's own error names only the
+/// entry. The key named is the one whose removal leaves the entry whole
+/// (a key its shape does not take) or short of that key alone (a bad
+/// value); else the key serde reports missing. None when the TOML does not
+/// parse or every entry deserializes.
+pub fn shape_key_error(text: &str) -> Option<(String, String, String)> {
+    let doc: toml::Table = toml::from_str(text).ok()?;
+    let entries = doc.get("surface")?.as_array()?;
+    let read = |t: toml::Table| SurfaceFile::deserialize(toml::Value::Table(t));
+    // The keys some shape takes (to say a key belongs to another shape).
+    let shape_keys: Vec<String> = Shape::every(MeshSource {
+        file: String::new(),
+        normals: Some(MeshNormals::default()),
+    })
+    .iter()
+    .filter_map(|s| toml::Table::try_from(s).ok())
+    .flat_map(|t| t.keys().cloned().collect::<Vec<_>>())
+    .collect();
+    for (i, entry) in entries.iter().enumerate() {
+        let table = entry.as_table()?;
+        let Err(error) = read(table.clone()) else {
+            continue;
+        };
+        let shape = table.get("shape").and_then(|v| v.as_str()).unwrap_or("?");
+        let keys = std::iter::once("shape")
+            .chain(table.keys().map(String::as_str).filter(|k| *k != "shape"))
+            .filter(|k| table.contains_key(*k));
+        for key in keys {
+            let mut without = table.clone();
+            let value = without.remove(key)?;
+            let message = match read(without) {
+                Ok(_) if shape_keys.iter().any(|k| k == key) => {
+                    format!("omitted for shape {shape}")
+                }
+                Ok(_) => error.message().to_string(),
+                Err(e) if e.message() == format!("missing field `{key}`") => {
+                    error.message().to_string()
+                }
+                Err(_) => continue,
+            };
+            return Some((
+                format!("surface[{i}].{key}"),
+                crate::params::clip_value(&value.to_string()),
+                crate::params::clip_text(&message.replace('\n', " "), MAX_MESSAGE_CHARS),
+            ));
+        }
+        let missing = error
+            .message()
+            .strip_prefix("missing field `")
+            .and_then(|m| m.strip_suffix('`'))?;
+        return Some((
+            format!("surface[{i}].{missing}"),
+            "(missing)".into(),
+            format!("given for shape {shape}"),
+        ));
     }
     None
 }

@@ -39,7 +39,7 @@ use crate::params::{ParamError, check_all_finite, check_nonneg, check_positive, 
 use crate::physics::{Surface, Wall, WallParams, bounds, pad_points_tool};
 use crate::task::{Projection, ScenarioReference, StraightPath, SurfacePath};
 
-pub use file::{ScenarioFile, StartMode, SurfaceFile, SurfaceShapeKind, TaskParams, WallFile};
+pub use file::{MeshSource, ScenarioFile, StartMode, SurfaceFile, TaskParams, WallFile};
 pub use overrides::{Override, OverrideError};
 pub use surfaces::{BuiltSurface, MeshFile};
 
@@ -284,7 +284,9 @@ impl Scenario {
         file.urdf = Some(RUN_URDF.to_string());
         for m in &self.meshes {
             let s = &mut file.surface[m.surface];
-            s.file = s.file.as_deref().map(|f| m.run_folder_name(f));
+            if let Some(f) = s.mesh_file_mut() {
+                *f = m.run_folder_name(f);
+            }
         }
         toml::to_string_pretty(&file).unwrap_or_else(|e| format!("# cannot serialise: {e}\n"))
     }
@@ -295,7 +297,7 @@ impl Scenario {
     pub fn write_run_folder_files(&self, dir: &Path) -> std::io::Result<()> {
         std::fs::write(dir.join(RUN_URDF), self.urdf_text.as_bytes())?;
         for m in &self.meshes {
-            if let Some(f) = &self.file.surface[m.surface].file {
+            if let Some(f) = self.file.surface[m.surface].mesh_file() {
                 std::fs::write(dir.join(m.run_folder_name(f)), m.bytes.as_slice())?;
             }
         }

@@ -358,7 +358,10 @@ mod tests {
             .unwrap();
         let set = |s: &str| -> Override { s.parse().unwrap() };
         let file = file_with_overrides(t.clone(), &[set("surface[0].radius_m=0.4")]).unwrap();
-        assert_eq!(file.surface[0].radius_m, Some(0.4));
+        assert_eq!(
+            file.surface[0].shape,
+            crate::shape::Shape::Sphere { radius_m: 0.4 }
+        );
         let e = apply(&mut t, &[set("surface[1].radius_m=0.4")]).unwrap_err();
         assert_eq!(e.key, "surface[1].radius_m");
         assert!(e.message.contains("1 [[surface]] entry"), "{e}");

@@ -21,6 +21,16 @@ pub(crate) fn parse(text: &str) -> Result<ScenarioFile, (String, String, String)
                     if let Some(named) = file::impedance_key_error(text) {
                         return named;
                     }
+                    // Nor one in a `[[surface]]` entry's flattened shape.
+                    if let Some((key, value, message)) = file::shape_key_error(text) {
+                        let at = (1..=text.lines().count())
+                            .find(|&l| key_on_line(text, l).as_deref() == Some(key.as_str()));
+                        let key = match at {
+                            Some(l) => format!("{key} (line {l})"),
+                            None => key,
+                        };
+                        return (key, value, message);
+                    }
                     format!("(line {l})")
                 }
             },

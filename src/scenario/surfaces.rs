@@ -10,42 +10,41 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use super::file::{ScenarioFile, SurfaceFile, SurfaceShapeKind};
+use super::file::{ScenarioFile, SurfaceFile};
 use crate::math::{Pose, rpy_deg_to_rot};
 use crate::params::{ParamError, check_nonneg, check_positive, check_vector};
 use crate::physics::{
-    ContactMaterial, MeshData, MeshSurface, Placement, PrimitiveShape, PrimitiveSurface, Side,
-    Surface, Wall, WallParams,
+    ContactMaterial, MeshData, MeshSurface, Placement, PrimitiveSurface, Side, Surface, Wall,
+    WallParams,
 };
+use crate::shape::Shape;
 
-/// A built surface, cheap to clone (a mesh shares its BVH).
-#[derive(Debug, Clone)]
-pub enum BuiltSurface {
-    /// A plane (`[wall]` or `shape = "plane"`).
-    Plane(Wall),
-    /// A sphere, box, cylinder or capsule.
-    Primitive(PrimitiveSurface),
-    /// A triangle mesh.
-    Mesh(MeshSurface),
-}
+/// A built surface: any [`Surface`] as a shared trait object, cheap to
+/// clone (every run of the scenario queries the same one; a mesh shares
+/// its BVH). A surface made outside the crate is one too.
+#[derive(Clone)]
+pub struct BuiltSurface(pub Arc<dyn Surface>);
 
 impl BuiltSurface {
-    /// The surface.
-    pub fn surface(&self) -> &dyn Surface {
-        match self {
-            BuiltSurface::Plane(s) => s,
-            BuiltSurface::Primitive(s) => s,
-            BuiltSurface::Mesh(s) => s,
-        }
+    /// `surface`, shared.
+    pub fn new(surface: impl Surface + 'static) -> Self {
+        Self(Arc::new(surface))
     }
 
-    /// The surface as the physics queries it (a clone).
+    /// The surface.
+    pub fn surface(&self) -> &dyn Surface {
+        self.0.as_ref()
+    }
+
+    /// The surface as the physics world takes it (the shared surface, boxed).
     pub fn boxed(&self) -> Box<dyn Surface> {
-        match self {
-            BuiltSurface::Plane(s) => Box::new(s.clone()),
-            BuiltSurface::Primitive(s) => Box::new(s.clone()),
-            BuiltSurface::Mesh(s) => Box::new(s.clone()),
-        }
+        Box::new(Arc::clone(&self.0))
+    }
+}
+
+impl std::fmt::Debug for BuiltSurface {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_tuple("BuiltSurface").field(&self.0.name()).finish()
     }
 }
 
@@ -86,7 +85,7 @@ pub fn build(
     let mut built = Vec::new();
     let mut names: Vec<&str> = Vec::new();
     if let Some(w) = wall {
-        built.push(BuiltSurface::Plane(Wall::new(w)?));
+        built.push(BuiltSurface::new(Wall::new(w)?));
         names.push("wall");
     }
     let mut meshes = Vec::new();
@@ -106,48 +105,12 @@ pub fn build(
     Ok((built, meshes))
 }
 
-/// Fails with `surface[i].KEY` when a size key is given that `shape` does not take.
-pub(super) fn only_for(i: usize, s: &SurfaceFile) -> Result<(), ParamError> {
-    use SurfaceShapeKind as K;
-    let given: [(&str, bool, &[K]); 5] = [
-        ("half_extents_m", s.half_extents_m.is_some(), &[K::Box]),
-        (
-            "radius_m",
-            s.radius_m.is_some(),
-            &[K::Sphere, K::Cylinder, K::Capsule],
-        ),
-        (
-            "half_height_m",
-            s.half_height_m.is_some(),
-            &[K::Cylinder, K::Capsule],
-        ),
-        ("file", s.file.is_some(), &[K::Mesh]),
-        ("normals", s.normals.is_some(), &[K::Mesh]),
-    ];
-    for (name, present, shapes) in given {
-        if present && !shapes.contains(&s.shape) {
-            return Err(ParamError::new(
-                key(i, name),
-                "(given)",
-                format!("omitted for shape {:?}", s.shape).to_lowercase(),
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// `value` of required key `name` of surface `i`.
-fn required<T: Copy>(i: usize, name: &str, value: Option<T>) -> Result<T, ParamError> {
-    value.ok_or_else(|| ParamError::new(key(i, name), "(missing)", "given for this shape"))
-}
-
 fn build_one(
     i: usize,
     s: &SurfaceFile,
     scenario_path: &Path,
 ) -> Result<(BuiltSurface, Option<MeshFile>), ParamError> {
     let under = |e: ParamError| e.under(&format!("surface[{i}]"));
-    only_for(i, s)?;
     let position = check_vector(&key(i, "position_m"), s.position_m, false)?;
     let rpy = check_vector(&key(i, "rpy_deg"), s.rpy_deg, false)?;
     let rotation = rpy_deg_to_rot(&rpy);
@@ -167,8 +130,8 @@ fn build_one(
     let motion = s.motion.law();
     let pose0 = Pose::new(rotation, position);
     let placement = Placement::new(pose0, s.side, motion, direction).map_err(under)?;
-    let shape = match s.shape {
-        SurfaceShapeKind::Plane => {
+    let mesh = match s.shape.clone().solid() {
+        Ok(Shape::Plane {}) => {
             if s.side != Side::Outside {
                 return Err(ParamError::new(
                     key(i, "side"),
@@ -187,49 +150,30 @@ fn build_one(
                 friction: material.friction,
                 ..WallParams::default()
             };
-            return Ok((
-                BuiltSurface::Plane(Wall::named(&s.name, &wall).map_err(under)?),
-                None,
-            ));
+            return Ok((BuiltSurface::new(Wall::named(&s.name, &wall).map_err(under)?), None));
         }
-        SurfaceShapeKind::Mesh => {
-            let file = s.file.as_deref().ok_or_else(|| {
-                ParamError::new(key(i, "file"), "(missing)", "given for shape mesh")
-            })?;
-            let (shown, bytes) = read_mesh(file, scenario_path)
-                .map_err(|e| ParamError::new(key(i, "file"), file, e))?;
-            let data = MeshData::from_bytes(&bytes, file)
-                .and_then(|d| MeshSurface::new(&s.name, &d, placement, material))
-                .map(|m| m.with_normals(s.normals.unwrap_or_default()))
-                .map_err(|e| {
-                    ParamError::new(key(i, "file"), &shown, format!("a valid mesh: {e}"))
-                })?;
-            return Ok((
-                BuiltSurface::Mesh(data),
-                Some(MeshFile {
-                    surface: i,
-                    bytes: Arc::new(bytes),
-                }),
-            ));
+        Ok(solid) => {
+            let surface =
+                PrimitiveSurface::new(&s.name, solid, pose0, s.side, motion, direction, material)
+                    .map_err(under)?;
+            return Ok((BuiltSurface::new(surface), None));
         }
-        SurfaceShapeKind::Sphere => PrimitiveShape::Sphere {
-            radius_m: required(i, "radius_m", s.radius_m)?,
-        },
-        SurfaceShapeKind::Box => PrimitiveShape::Box {
-            half_extents_m: required(i, "half_extents_m", s.half_extents_m)?,
-        },
-        SurfaceShapeKind::Cylinder => PrimitiveShape::Cylinder {
-            radius_m: required(i, "radius_m", s.radius_m)?,
-            half_height_m: required(i, "half_height_m", s.half_height_m)?,
-        },
-        SurfaceShapeKind::Capsule => PrimitiveShape::Capsule {
-            radius_m: required(i, "radius_m", s.radius_m)?,
-            half_height_m: required(i, "half_height_m", s.half_height_m)?,
-        },
+        Err(mesh) => mesh,
     };
-    let surface = PrimitiveSurface::new(&s.name, shape, pose0, s.side, motion, direction, material)
-        .map_err(under)?;
-    Ok((BuiltSurface::Primitive(surface), None))
+    let file = mesh.file.as_str();
+    let (shown, bytes) =
+        read_mesh(file, scenario_path).map_err(|e| ParamError::new(key(i, "file"), file, e))?;
+    let data = MeshData::from_bytes(&bytes, file)
+        .and_then(|d| MeshSurface::new(&s.name, &d, placement, material))
+        .map(|m| m.with_normals(mesh.normals.unwrap_or_default()))
+        .map_err(|e| ParamError::new(key(i, "file"), &shown, format!("a valid mesh: {e}")))?;
+    Ok((
+        BuiltSurface::new(data),
+        Some(MeshFile {
+            surface: i,
+            bytes: Arc::new(bytes),
+        }),
+    ))
 }
 
 /// The mesh file `file` of a scenario at `scenario_path`: (the path it was

@@ -27,10 +27,11 @@ use crate::builtins::ARM_URDF;
 use crate::math::{Pose, Vec3, rpy_to_rot};
 use crate::params::ParamError;
 use crate::physics::pad::{PAD_LENGTH_M, PAD_WIDTH_M};
-use crate::physics::{N_PAD_POINTS, PrimitiveShape, pad_points_tool};
+use crate::physics::{N_PAD_POINTS, Surface, pad_points_tool};
+use crate::shape::{NoMesh, Shape};
 use crate::sim::{Recorder, StepView};
 
-use crate::scenario::{BuiltSurface, Scenario};
+use crate::scenario::Scenario;
 
 pub use page::{check_page_replaceable, html, read_html_data, write_html};
 
@@ -112,51 +113,20 @@ pub enum ReplayError {
     )]
     NotOurs(String),
 }
-/// A shape, in its own local frame.
-///
-/// Conventions: cylinders and capsules have their axis along local z (as
-/// URDF); a plane is the half-space below local z = 0 (its outward normal is
-/// local +z), drawn as a `size_m` rectangle centred on the origin.
+/// A mesh as the page draws it: flat arrays (the physics' own triangles).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum ReplayShape {
-    /// A half-space, outward normal local +z, drawn `size_m` (m) along local x and y.
-    Plane {
-        /// Drawn extent (m) along local x and y.
-        size_m: [f64; 2],
-    },
-    /// A box centred on the origin.
-    Box {
-        /// Half the side lengths (m) along local x, y, z.
-        half_extents_m: [f64; 3],
-    },
-    /// A sphere centred on the origin.
-    Sphere {
-        /// Radius (m).
-        radius_m: f64,
-    },
-    /// A cylinder centred on the origin, axis local z.
-    Cylinder {
-        /// Radius (m).
-        radius_m: f64,
-        /// Length along the axis (m).
-        length_m: f64,
-    },
-    /// A capsule centred on the origin, axis local z.
-    Capsule {
-        /// Radius (m).
-        radius_m: f64,
-        /// Distance between the two cap centres (m).
-        length_m: f64,
-    },
-    /// A triangle mesh.
-    Mesh {
-        /// Vertices, flat `[x0, y0, z0, x1, ...]` (m, local frame).
-        vertices_m: Vec<f64>,
-        /// Triangles, flat vertex indices `[a0, b0, c0, a1, ...]`, counter-clockwise seen from outside.
-        triangles: Vec<u32>,
-    },
+pub struct ReplayMesh {
+    /// Vertices, flat `[x0, y0, z0, x1, ...]` (m, the shape's frame).
+    pub vertices_m: Vec<f64>,
+    /// Triangles, flat vertex indices `[a0, b0, c0, a1, ...]`, counter-clockwise seen from outside.
+    pub triangles: Vec<u32>,
 }
+
+/// A shape as the page draws it, in its own frame: [`Shape`]'s sizes (half
+/// sizes, cylinders and capsules along local z; a plane, the half-space
+/// below local z = 0, is drawn as a [`ReplayScene::plane_display_size_m`]
+/// square centred on the origin).
+pub type ReplayShape = Shape<ReplayMesh>;
 
 /// One visual of the arm: a URDF `<visual>` attached to a moving body or to the base.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -167,7 +137,7 @@ pub struct ReplayLink {
     /// joint i's child body), or `None` for the fixed base (world frame).
     pub body: Option<usize>,
     /// The geometry.
-    pub shape: ReplayShape,
+    pub shape: Shape<NoMesh>,
     /// The shape's frame in the body frame (or world for the base),
     /// `[x, y, z, qx, qy, qz, qw]` (m, unit quaternion).
     pub pose_in_body: [f64; 7],
@@ -178,8 +148,11 @@ pub struct ReplayLink {
 pub struct ReplaySurface {
     /// A name for the layer list (`wall`, ...).
     pub name: String,
-    /// The geometry, in the surface's frame (posed per frame in [`ReplayFrame::surfaces`]).
-    pub shape: ReplayShape,
+    /// The geometry, in the surface's frame (posed per frame in
+    /// [`ReplayFrame::surfaces`]); `None` for a surface without a
+    /// [`Shape`] ([`crate::physics::Surface::shape`]), which is not drawn.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shape: Option<ReplayShape>,
 }
 
 /// The eraser pad.
@@ -207,6 +180,8 @@ pub struct ReplayScene {
     pub physics_dt_s: f64,
     /// Frames per simulated second (Hz), [`DISPLAY_RATE_HZ`].
     pub display_rate_hz: f64,
+    /// Side (m) of the square a plane is drawn as, [`PLANE_DISPLAY_SIZE_M`].
+    pub plane_display_size_m: f64,
     /// Force reference `[Fx, Fy, Fz]` (N, tool axes) once ramped in.
     pub force_ref_n: [f64; 3],
     /// Names of the moving bodies, in the order of [`ReplayFrame::links`].
@@ -336,20 +311,8 @@ pub fn links_from_urdf(
     let mut links = Vec::new();
     for link in &robot.links {
         for visual in &link.visual {
-            let shape = match &visual.geometry {
-                urdf_rs::Geometry::Box { size } => ReplayShape::Box {
-                    half_extents_m: [size.0[0] / 2.0, size.0[1] / 2.0, size.0[2] / 2.0],
-                },
-                urdf_rs::Geometry::Cylinder { radius, length } => ReplayShape::Cylinder {
-                    radius_m: *radius,
-                    length_m: *length,
-                },
-                urdf_rs::Geometry::Capsule { radius, length } => ReplayShape::Capsule {
-                    radius_m: *radius,
-                    length_m: *length,
-                },
-                urdf_rs::Geometry::Sphere { radius } => ReplayShape::Sphere { radius_m: *radius },
-                urdf_rs::Geometry::Mesh { .. } => continue,
+            let Some(shape) = crate::model::urdf_shape(&visual.geometry) else {
+                continue;
             };
             let (body, x_body_link) = attach(&link.name)?;
             links.push(ReplayLink {
@@ -364,39 +327,19 @@ pub fn links_from_urdf(
 }
 
 /// The shape a viewer draws for a surface, in the surface's frame S (which
-/// [`crate::physics::Surface::pose`] places): the physics' own solid, read
-/// back from it; a plane (an infinite half-space) as a
-/// [`PLANE_DISPLAY_SIZE_M`] square.
-pub fn surface_shape(surface: &BuiltSurface) -> ReplayShape {
-    match surface {
-        BuiltSurface::Plane(_) => ReplayShape::Plane {
-            size_m: [PLANE_DISPLAY_SIZE_M, PLANE_DISPLAY_SIZE_M],
-        },
-        BuiltSurface::Primitive(p) => match p.shape() {
-            PrimitiveShape::Sphere { radius_m } => ReplayShape::Sphere { radius_m },
-            PrimitiveShape::Box { half_extents_m } => ReplayShape::Box { half_extents_m },
-            PrimitiveShape::Cylinder {
-                radius_m,
-                half_height_m,
-            } => ReplayShape::Cylinder {
-                radius_m,
-                length_m: 2.0 * half_height_m,
-            },
-            PrimitiveShape::Capsule {
-                radius_m,
-                half_height_m,
-            } => ReplayShape::Capsule {
-                radius_m,
-                length_m: 2.0 * half_height_m,
-            },
-        },
-        BuiltSurface::Mesh(m) => {
-            let data = m.mesh_data();
-            ReplayShape::Mesh {
-                vertices_m: data.vertices.iter().flat_map(|v| [v.x, v.y, v.z]).collect(),
-                triangles: data.triangles.into_iter().flatten().collect(),
-            }
-        }
+/// [`Surface::pose`] places): the physics' own solid ([`Surface::shape`]),
+/// its mesh as flat arrays; `None` for a surface without one.
+pub fn surface_shape(surface: &dyn Surface) -> Option<ReplayShape> {
+    let shape = surface.shape()?;
+    let drawn = shape.map_mesh::<_, NoMesh>(|data| {
+        Ok(ReplayMesh {
+            vertices_m: data.vertices.iter().flat_map(|v| [v.x, v.y, v.z]).collect(),
+            triangles: data.triangles.into_iter().flatten().collect(),
+        })
+    });
+    match drawn {
+        Ok(s) => Some(s),
+        Err(never) => match never {},
     }
 }
 
@@ -449,7 +392,7 @@ impl ReplayRecorder {
             .iter()
             .map(|s| ReplaySurface {
                 name: s.surface().name().to_string(),
-                shape: surface_shape(s),
+                shape: surface_shape(s.surface()),
             })
             .collect();
         let display_rate_hz = budgeted_rate_hz(display_rate_hz, scenario.file.task.duration_s);
@@ -461,6 +404,7 @@ impl ReplayRecorder {
             duration_s: file.task.duration_s,
             physics_dt_s: file.physics.dt,
             display_rate_hz,
+            plane_display_size_m: PLANE_DISPLAY_SIZE_M,
             force_ref_n: file.task.force_n,
             bodies: body_links,
             links,
@@ -631,60 +575,78 @@ mod tests {
     use super::*;
 
     /// The replay's shape of surface `k` of the built-in `name`.
-    fn shape_of(name: &str, k: usize) -> ReplayShape {
+    fn shape_of(name: &str, k: usize) -> Option<ReplayShape> {
         let s = crate::builtins::load_builtin(name).unwrap();
-        surface_shape(&s.built_surfaces[k])
+        surface_shape(s.built_surfaces[k].surface())
     }
 
     #[test]
     fn every_surface_is_drawn_as_the_solid_its_file_gives() {
-        // The numbers are the scenario files' own (scenarios/surfaces/).
+        // The numbers are the scenario files' own (scenarios/surfaces/): the
+        // page draws a cylinder 2 half_height_m long, a box 2 half_extents_m.
         assert_eq!(
             shape_of("surfaces/sphere", 0),
-            ReplayShape::Sphere { radius_m: 0.3 }
+            Some(Shape::Sphere { radius_m: 0.3 })
         );
         assert_eq!(
             shape_of("surfaces/cylinder_concave", 0),
-            ReplayShape::Cylinder {
+            Some(Shape::Cylinder {
                 radius_m: 0.5,
-                length_m: 1.4
-            }
+                half_height_m: 0.7
+            })
         );
         let obstacle = crate::builtins::load_builtin("surfaces/obstacle_in_the_way").unwrap();
         let boxes: Vec<ReplayShape> = obstacle
             .built_surfaces
             .iter()
-            .map(surface_shape)
-            .filter(|s| matches!(s, ReplayShape::Box { .. }))
+            .filter_map(|s| surface_shape(s.surface()))
+            .filter(|s| matches!(s, Shape::Box { .. }))
             .collect();
         assert_eq!(
             boxes,
-            [ReplayShape::Box {
+            [Shape::Box {
                 half_extents_m: [0.03, 0.05, 0.05]
             }]
         );
         let mesh = crate::builtins::load_builtin("surfaces/mesh_panel").unwrap();
-        let ReplayShape::Mesh {
-            vertices_m,
-            triangles,
-        } = surface_shape(&mesh.built_surfaces[0])
-        else {
+        let Some(Shape::Mesh(drawn)) = shape_of("surfaces/mesh_panel", 0) else {
             panic!("the mesh panel is not drawn as a mesh");
         };
-        let BuiltSurface::Mesh(m) = &mesh.built_surfaces[0] else {
+        let Some(Shape::Mesh(queried)) = mesh.built_surfaces[0].surface().shape() else {
             panic!("the mesh panel is not a mesh surface");
         };
-        assert_eq!(triangles.len(), 3 * m.num_triangles());
-        assert_eq!(vertices_m.len() % 3, 0);
+        assert_eq!(drawn.triangles.len(), 3 * queried.triangles.len());
+        assert_eq!(drawn.vertices_m.len(), 3 * queried.vertices.len());
         assert!(
-            triangles
+            drawn
+                .triangles
                 .iter()
-                .all(|&i| (i as usize) < vertices_m.len() / 3)
+                .all(|&i| (i as usize) < drawn.vertices_m.len() / 3)
         );
-        assert!(matches!(
-            shape_of("wipe_dynamic", 0),
-            ReplayShape::Plane { .. }
-        ));
+        assert_eq!(shape_of("wipe_dynamic", 0), Some(Shape::Plane {}));
+    }
+
+    #[test]
+    fn a_link_is_drawn_with_half_its_urdf_lengths() {
+        // A URDF cylinder of length 0.3 and a box of size 0.1 0.2 0.4 (m).
+        let urdf = r#"<robot name="r"><link name="base">
+            <visual><geometry><cylinder radius="0.05" length="0.3"/></geometry></visual>
+            <visual><geometry><box size="0.1 0.2 0.4"/></geometry></visual>
+            </link></robot>"#;
+        let links = links_from_urdf("test", urdf, &[]).unwrap();
+        let shapes: Vec<Shape<NoMesh>> = links.iter().map(|l| l.shape).collect();
+        assert_eq!(
+            shapes,
+            [
+                Shape::Cylinder {
+                    radius_m: 0.05,
+                    half_height_m: 0.15
+                },
+                Shape::Box {
+                    half_extents_m: [0.05, 0.1, 0.2]
+                }
+            ]
+        );
     }
 
     /// Frames a recorder keeps over a run of `duration_s` at `dt` (s).

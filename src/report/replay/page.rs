@@ -186,7 +186,7 @@ mod tests {
     fn no_text_in_the_data_can_end_or_comment_out_the_script_element() {
         let scene: ReplayScene = serde_json::from_value(serde_json::json!({
             "scenario": "<!--<script>", "description": "</script><b>&amp;", "duration_s": 1.0,
-            "physics_dt_s": 1e-4, "display_rate_hz": 100.0, "force_ref_n": [0.0, 10.0, 0.0],
+            "physics_dt_s": 1e-4, "display_rate_hz": 100.0, "plane_display_size_m": 0.6, "force_ref_n": [0.0, 10.0, 0.0],
             "bodies": [], "links": [], "surfaces": [],
             "pad": {"width_m": 0.04, "length_m": 0.12, "points_tool_m": []}
         }))

@@ -6,10 +6,9 @@
 //! serde file types by serialising their defaults ([`ScenarioFile`] with the
 //! default `[wall]`, [`ImpedanceParams::defaults_of`] for each mode, a
 //! `[[surface]]` entry of each shape) and walking the tables. A key given
-//! only when set (`name`, `urdf`, `task.surface`, `surface[I].radius_m`)
+//! only when set (`name`, `urdf`, `task.surface`, `surface[I].normals`)
 //! is found by serialising a file with every optional field filled; the
-//! shapes a surface key belongs to are those whose entry the surface
-//! builder accepts with it. The unit, range and meaning of each key are
+//! shapes a surface key belongs to are those whose [`Shape`] arm names it. The unit, range and meaning of each key are
 //! the hand-written [`registry`], one entry per key; a unit test fails when
 //! the two differ.
 
@@ -18,9 +17,10 @@ mod registry;
 use serde::Deserialize;
 use toml::{Table, Value};
 
-use super::file::{ScenarioFile, SurfaceFile, SurfaceMotionFile, SurfaceShapeKind, TaskParams};
+use super::file::{MeshSource, ScenarioFile, SurfaceFile, SurfaceMotionFile, TaskParams};
 use crate::control::impedance::{ImpedanceMode, ImpedanceParams};
 use crate::physics::{FrictionParams, MeshNormals, Side};
+use crate::shape::Shape;
 
 /// One scenario key as `dynimp keys` lists it.
 #[derive(Debug, Clone, PartialEq)]
@@ -192,16 +192,19 @@ fn impedance_keys() -> Vec<Found> {
     found
 }
 
-/// A `[[surface]]` entry with every optional key given (placeholders).
-fn filled_surface() -> SurfaceFile {
+/// The mesh of a `[[surface]]` entry with every optional key given (placeholders).
+fn filled_mesh() -> MeshSource {
+    MeshSource {
+        file: String::new(),
+        normals: Some(MeshNormals::default()),
+    }
+}
+
+/// A `[[surface]]` entry of `shape` with every optional key given (placeholders).
+fn filled_surface(shape: Shape<MeshSource>) -> SurfaceFile {
     SurfaceFile {
         name: String::new(),
-        shape: SurfaceShapeKind::Plane,
-        half_extents_m: Some([0.0; 3]),
-        radius_m: Some(0.0),
-        half_height_m: Some(0.0),
-        file: Some(String::new()),
-        normals: Some(MeshNormals::default()),
+        shape,
         position_m: [0.0; 3],
         rpy_deg: [0.0; 3],
         side: Side::default(),
@@ -215,58 +218,33 @@ fn filled_surface() -> SurfaceFile {
     }
 }
 
-/// The entry a file gives with only `name` and `shape` (the required
-/// keys), as a table.
-fn seed_surface(shape: &Value) -> Table {
-    let mut seed = Table::new();
-    seed.insert("name".into(), Value::String(String::new()));
-    seed.insert("shape".into(), shape.clone());
-    seed
-}
-
-/// `table` with the leaf `dotted` set to `value`, creating tables.
-fn with_leaf(mut table: Table, dotted: &str, value: &Value) -> Table {
-    let parts: Vec<&str> = dotted.split('.').collect();
-    let (last, parents) = parts.split_last().expect("a non-empty key");
-    let mut at = &mut table;
-    for p in parents {
-        at = at
-            .entry(p.to_string())
-            .or_insert_with(|| Value::Table(Table::new()))
-            .as_table_mut()
-            .expect("a table of the surface entry");
-    }
-    at.insert(last.to_string(), value.clone());
-    table
-}
-
-/// The keys of a `[[surface]]` entry over every shape: the keys an entry
-/// of that shape resolves to (defaults), and each optional key whose entry
-/// the builder accepts for that shape. `name` and `shape` are required.
+/// The keys of a `[[surface]]` entry over every shape: for each shape, the
+/// keys an entry giving only `name` and the shape's own keys resolves to
+/// (their defaults), then every further optional key. `name` and the
+/// shape's own keys (`shape` and its sizes) have no default.
 fn surface_keys() -> Vec<Found> {
-    let mut optional = Vec::new();
-    leaves("", &table_of(&filled_surface()), &mut optional);
     let mut found = Vec::new();
-    for kind in SurfaceShapeKind::ALL {
-        let shape = Value::try_from(kind).expect("a shape serialises");
-        let seed = seed_surface(&shape);
-        let entry = |t: Table| SurfaceFile::deserialize(Value::Table(t)).ok();
-        let resolved = entry(seed.clone()).expect("a seed entry deserialises");
+    let every = Shape::every(filled_mesh());
+    for shape in every.iter().cloned() {
+        let mut seed = table_of(&shape);
+        let name = shape_name(&seed["shape"]);
+        seed.insert("name".into(), Value::String(String::new()));
+        let resolved = SurfaceFile::deserialize(Value::Table(seed.clone()))
+            .expect("a seed entry deserialises");
         let mut defaults = Vec::new();
         leaves("", &table_of(&resolved), &mut defaults);
+        let mut all = Vec::new();
+        leaves("", &table_of(&filled_surface(shape)), &mut all);
         let mut keys: Vec<(String, Option<Value>, String)> = defaults
             .into_iter()
-            .map(|(name, v)| {
-                let default = (!seed.contains_key(&name)).then_some(v);
-                (name, default, shape_name(&shape))
+            .map(|(key, v)| {
+                let default = (!seed.contains_key(&key)).then_some(v);
+                (key, default, name.clone())
             })
             .collect();
-        for (name, value) in &optional {
-            let taken = keys.iter().any(|(n, _, _)| n == name);
-            let accepted = entry(with_leaf(seed.clone(), name, value))
-                .is_some_and(|s| super::surfaces::only_for(0, &s).is_ok());
-            if !taken && accepted {
-                keys.push((name.clone(), None, shape_name(&shape)));
+        for (key, _) in all {
+            if !keys.iter().any(|(n, _, _)| *n == key) {
+                keys.push((key, None, name.clone()));
             }
         }
         merge(
@@ -275,7 +253,7 @@ fn surface_keys() -> Vec<Found> {
                 .map(|(n, d, s)| (format!("surface[I].{n}"), d, s)),
         );
     }
-    drop_common(&mut found, SurfaceShapeKind::ALL.len());
+    drop_common(&mut found, every.len());
     found
 }
 
@@ -295,7 +273,7 @@ fn section(name: &str) -> &str {
 /// level first).
 fn section_order() -> Vec<String> {
     let file = ScenarioFile {
-        surface: vec![filled_surface()],
+        surface: vec![filled_surface(Shape::Plane {})],
         ..filled_file()
     };
     let text = toml::to_string_pretty(&file).expect("the scenario file serialises");

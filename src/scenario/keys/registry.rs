@@ -12,7 +12,7 @@ use crate::names::NAME_RULE;
 use crate::physics::MAX_SOLVER_ITERATIONS;
 use crate::physics::bounds::{MAX_AMPLITUDE_M, MAX_FREQUENCY_HZ, MAX_POSITION_M, MAX_SIZE_M};
 use crate::scenario::{
-    MAX_DT_S, MAX_STEPS, MAX_TILT_DEG, MIN_CONTROL_PERIODS, MIN_DT_S, SurfaceShapeKind,
+    MAX_DT_S, MAX_STEPS, MAX_TILT_DEG, MIN_CONTROL_PERIODS, MIN_DT_S,
 };
 
 /// The documentation of one key.
@@ -160,16 +160,7 @@ fn one_of(values: &[&str]) -> String {
 /// Every key's documentation.
 pub(super) fn registry() -> Vec<KeyDoc> {
     let modes = ImpedanceMode::ALL.map(ImpedanceMode::as_str);
-    let shapes: Vec<String> = SurfaceShapeKind::ALL
-        .iter()
-        .map(|k| {
-            toml::Value::try_from(k)
-                .ok()
-                .and_then(|v| v.as_str().map(str::to_string))
-                .unwrap_or_default()
-        })
-        .collect();
-    let shapes: Vec<&str> = shapes.iter().map(String::as_str).collect();
+    let shapes = crate::shape::Shape::every(()).map(|s| s.name());
     let mut docs = vec![
         // Top level.
         doc("name", "-", NAME_RULE,

@@ -82,7 +82,7 @@ fn every_key_a_built_in_resolves_to_is_listed_with_its_mode_and_shape() {
             }
         }
         for (i, s) in scenario.file.surface.iter().enumerate() {
-            let shape = Value::try_from(s.shape).unwrap();
+            let shape = Value::String(s.shape.name().into());
             let entry = table["surface"][i].as_table().unwrap();
             let mut keys = Vec::new();
             leaves("surface[I]", entry, &mut keys);
