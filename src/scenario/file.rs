@@ -357,52 +357,67 @@ pub fn shape_key_error(text: &str) -> Option<(String, String, String)> {
     let doc: toml::Table = toml::from_str(text).ok()?;
     let entries = doc.get("surface")?.as_array()?;
     let read = |t: toml::Table| SurfaceFile::deserialize(toml::Value::Table(t));
-    // The keys some shape takes (to say a key belongs to another shape).
-    let shape_keys: Vec<String> = Shape::every(MeshSource {
+    let every = Shape::every(MeshSource {
         file: String::new(),
         normals: Some(MeshNormals::default()),
-    })
-    .iter()
-    .filter_map(|s| toml::Table::try_from(s).ok())
-    .flat_map(|t| t.keys().cloned().collect::<Vec<_>>())
-    .collect();
+    });
+    // The keys some shape takes (to say a key belongs to another shape).
+    let shape_keys: Vec<String> = every
+        .iter()
+        .filter_map(|s| toml::Table::try_from(s).ok())
+        .flat_map(|t| t.keys().cloned().collect::<Vec<_>>())
+        .collect();
     for (i, entry) in entries.iter().enumerate() {
         let table = entry.as_table()?;
         let Err(error) = read(table.clone()) else {
             continue;
         };
-        let shape = table.get("shape").and_then(|v| v.as_str()).unwrap_or("?");
-        let keys = std::iter::once("shape")
-            .chain(table.keys().map(String::as_str).filter(|k| *k != "shape"))
-            .filter(|k| table.contains_key(*k));
-        for key in keys {
-            let mut without = table.clone();
-            let value = without.remove(key)?;
-            let message = match read(without) {
-                Ok(_) if shape_keys.iter().any(|k| k == key) => {
-                    format!("omitted for shape {shape}")
-                }
-                Ok(_) => error.message().to_string(),
-                Err(e) if e.message() == format!("missing field `{key}`") => {
-                    error.message().to_string()
-                }
-                Err(_) => continue,
-            };
-            return Some((
+        let named = |key: &str, value: String, message: String| {
+            Some((
                 format!("surface[{i}].{key}"),
-                crate::params::clip_value(&value.to_string()),
+                crate::params::clip_value(&value),
                 crate::params::clip_text(&message.replace('\n', " "), MAX_MESSAGE_CHARS),
-            ));
+            ))
+        };
+        let given = table.get("shape");
+        let shape = given.and_then(|v| v.as_str()).unwrap_or_default();
+        if !every.iter().any(|s| s.name() == shape) {
+            let value = given.map_or_else(|| "(missing)".into(), |v| v.to_string());
+            return named("shape", value, error.message().to_string());
+        }
+        let without = |key: &str| {
+            let mut t = table.clone();
+            t.remove(key);
+            read(t)
+        };
+        let others = || table.iter().filter(|(k, _)| *k != "shape");
+        // A key whose removal leaves the entry whole: not the shape's.
+        if let Some((key, value)) = others().find(|(k, _)| without(k).is_ok()) {
+            let message = if shape_keys.contains(key) {
+                format!("omitted for shape {shape}")
+            } else {
+                error.message().to_string()
+            };
+            return named(key, value.to_string(), message);
+        }
+        // A key of the shape whose removal leaves the entry short of it
+        // alone: a bad value (the entry's own keys are located by the parser).
+        let alone = |k: &String| {
+            shape_keys.contains(k)
+                && without(k).is_err_and(|e| e.message() == format!("missing field `{k}`"))
+        };
+        if let Some((key, value)) = others().find(|(k, _)| alone(k)) {
+            return named(key, value.to_string(), error.message().to_string());
         }
         let missing = error
             .message()
             .strip_prefix("missing field `")
             .and_then(|m| m.strip_suffix('`'))?;
-        return Some((
-            format!("surface[{i}].{missing}"),
+        return named(
+            missing,
             "(missing)".into(),
             format!("given for shape {shape}"),
-        ));
+        );
     }
     None
 }

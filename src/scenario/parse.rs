@@ -11,6 +11,17 @@ use super::{ScenarioFile, file};
 /// drops the rest, so that is checked against the parsed file.
 pub(crate) fn parse(text: &str) -> Result<ScenarioFile, (String, String, String)> {
     let file: ScenarioFile = toml::from_str(text).map_err(|e: toml::de::Error| {
+        // An error in a `[[surface]]` entry's flattened shape is located on
+        // the entry as a whole: its key is found by trying the entry alone.
+        if let Some((key, value, message)) = file::shape_key_error(text) {
+            let at = (1..=text.lines().count())
+                .find(|&l| key_on_line(text, l).as_deref() == Some(key.as_str()));
+            let key = match at {
+                Some(l) => format!("{key} (line {l})"),
+                None => key,
+            };
+            return (key, value, message);
+        }
         let start = e.span().map(|s| s.start.min(text.len()));
         let line = start.map(|s| text[..s].matches('\n').count() + 1);
         let key = match line {
@@ -21,16 +32,7 @@ pub(crate) fn parse(text: &str) -> Result<ScenarioFile, (String, String, String)
                     if let Some(named) = file::impedance_key_error(text) {
                         return named;
                     }
-                    // Nor one in a `[[surface]]` entry's flattened shape.
-                    if let Some((key, value, message)) = file::shape_key_error(text) {
-                        let at = (1..=text.lines().count())
-                            .find(|&l| key_on_line(text, l).as_deref() == Some(key.as_str()));
-                        let key = match at {
-                            Some(l) => format!("{key} (line {l})"),
-                            None => key,
-                        };
-                        return (key, value, message);
-                    }
+
                     format!("(line {l})")
                 }
             },
