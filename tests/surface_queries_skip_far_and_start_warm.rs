@@ -5,10 +5,11 @@
 //! inside it.
 
 use dynimp::math::{Pose, SplitMix64, Vec3, rpy_to_rot};
-use dynimp::shape::Shape;
 use dynimp::physics::{
-    ContactMaterial, FrictionParams, MeshData, MeshSurface, Placement, PrimitiveSurface, QueryHint, Side, Surface, WallMotion,
+    ContactMaterial, FrictionParams, MeshData, MeshSurface, Placement, PrimitiveSurface, QueryHint,
+    Side, Surface, WallMotion,
 };
+use dynimp::shape::Shape;
 
 /// The shipped panel's front, y = x^2 / (2 RX) + z^2 / (2 RZ) in its frame
 /// (tools/make_meshes.py): RX (m).

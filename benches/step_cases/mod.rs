@@ -7,8 +7,7 @@ use dynimp::math::{Mat3, Pose, Vec3};
 use dynimp::model::{Arm, JointVec};
 use dynimp::physics::{
     ContactMaterial, ContactParams, FrictionParams, MeshData, MeshSurface, PhysicsParams,
-    Placement, PrimitiveSurface, Side, Surface, Wall, WallMotion, WallParams,
-    World,
+    Placement, PrimitiveSurface, Side, Surface, Wall, WallMotion, WallParams, World,
 };
 use dynimp::shape::Shape;
 

@@ -264,3 +264,85 @@ impl Surface for PrimitiveSurface {
         Some(PrimitiveSurface::shape(self).with_mesh())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// Agreement of parry's volumes and boxes with the hand formulas
+    /// (relative / m): closed forms in both, so only rounding remains.
+    const TOL: f64 = 1e-12;
+
+    #[test]
+    fn the_half_sizes_make_the_parry_solid_of_the_hand_formulas() {
+        let (r, h) = (0.3, 0.7);
+        let a = [0.1, 0.2, 0.4];
+        // (shape, volume by hand (m^3), half extent along S's z by hand (m)).
+        let cases = [
+            (
+                SolidShape::Sphere { radius_m: r },
+                4.0 / 3.0 * PI * r.powi(3),
+                r,
+            ),
+            (
+                SolidShape::Box { half_extents_m: a },
+                8.0 * a[0] * a[1] * a[2],
+                a[2],
+            ),
+            (
+                SolidShape::Cylinder {
+                    radius_m: r,
+                    half_height_m: h,
+                },
+                PI * r * r * 2.0 * h,
+                h,
+            ),
+            (
+                SolidShape::Capsule {
+                    radius_m: r,
+                    half_height_m: h,
+                },
+                PI * r * r * 2.0 * h + 4.0 / 3.0 * PI * r.powi(3),
+                h + r,
+            ),
+        ];
+        for (shape, volume, top) in cases {
+            let (parry, r_s_parry) = parry_shape(&shape).unwrap();
+            let v = parry.as_shape().mass_properties(1.0).mass();
+            assert!((v - volume).abs() < TOL * volume, "{shape:?}: {v} m^3");
+            // The axis turn puts cylinders and capsules on S's z.
+            let (lo, hi) = parry.aabb_rotated(&r_s_parry);
+            assert!(
+                (hi.z - top).abs() < TOL && (lo.z + top).abs() < TOL,
+                "{shape:?}"
+            );
+        }
+        assert!(parry_shape(&SolidShape::Plane {}).is_err());
+    }
+
+    #[test]
+    fn a_primitive_reports_the_shape_it_was_built_from() {
+        let shape = SolidShape::Cylinder {
+            radius_m: 0.5,
+            half_height_m: 0.7,
+        };
+        let material = ContactMaterial {
+            stiffness_n_per_m: 1e5,
+            damping_n_s_per_m: 0.0,
+            friction: Default::default(),
+        };
+        let s = PrimitiveSurface::new(
+            "post",
+            shape,
+            Pose::identity(),
+            Side::Outside,
+            WallMotion::default(),
+            [0.0, 0.0, 1.0],
+            material,
+        )
+        .unwrap();
+        assert_eq!(s.shape(), shape);
+        assert_eq!(Surface::shape(&s), Some(shape.with_mesh()));
+    }
+}

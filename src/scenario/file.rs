@@ -9,10 +9,10 @@ use crate::control::impedance::ImpedanceParams;
 use crate::control::posture::AxisMask;
 use crate::health_limits::HealthParams;
 use crate::metrics::MetricsParams;
-use crate::shape::Shape;
 use crate::physics::{
     ContactParams, FrictionParams, MeshNormals, PhysicsParams, Side, WallMotion, WallParams,
 };
+use crate::shape::Shape;
 
 /// The task: `[task]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -349,10 +349,11 @@ pub fn impedance_key_error(text: &str) -> Option<(String, String, String)> {
 /// The `[[surface]]` key that does not deserialize, as (`surface[I].KEY`,
 /// value text, message), if one does not: serde reads an entry's flattened
 /// [`Shape`] from a buffer, so the TOML parser's own error names only the
-/// entry. The key named is the one whose removal leaves the entry whole
-/// (a key its shape does not take) or short of that key alone (a bad
-/// value); else the key serde reports missing. None when the TOML does not
-/// parse or every entry deserializes.
+/// entry. The key named is `shape` when it names no shape, else the key
+/// serde reports unknown (a key of another shape: omitted for this one) or
+/// missing, else the one whose removal leaves the entry short of that key
+/// alone (a bad value). None when the TOML does not parse or every entry
+/// deserializes.
 pub fn shape_key_error(text: &str) -> Option<(String, String, String)> {
     let doc: toml::Table = toml::from_str(text).ok()?;
     let entries = doc.get("surface")?.as_array()?;
@@ -385,39 +386,35 @@ pub fn shape_key_error(text: &str) -> Option<(String, String, String)> {
             let value = given.map_or_else(|| "(missing)".into(), |v| v.to_string());
             return named("shape", value, error.message().to_string());
         }
-        let without = |key: &str| {
-            let mut t = table.clone();
-            t.remove(key);
-            read(t)
+        // serde names an unknown key and a missing one itself.
+        let quoted = |prefix: &str| {
+            let rest = error.message().strip_prefix(prefix)?;
+            Some(rest.split('`').next()?.to_string())
         };
-        let others = || table.iter().filter(|(k, _)| *k != "shape");
-        // A key whose removal leaves the entry whole: not the shape's.
-        if let Some((key, value)) = others().find(|(k, _)| without(k).is_ok()) {
-            let message = if shape_keys.contains(key) {
+        if let Some(key) = quoted("unknown field `") {
+            let value = table.get(&key).map_or_else(String::new, |v| v.to_string());
+            let message = if shape_keys.contains(&key) {
                 format!("omitted for shape {shape}")
             } else {
                 error.message().to_string()
             };
-            return named(key, value.to_string(), message);
+            return named(&key, value, message);
         }
-        // A key of the shape whose removal leaves the entry short of it
-        // alone: a bad value (the entry's own keys are located by the parser).
+        if let Some(key) = quoted("missing field `") {
+            return named(&key, "(missing)".into(), format!("given for shape {shape}"));
+        }
+        // A bad value: the key of the shape whose removal leaves the entry
+        // short of that key alone (the entry's own keys are located by the
+        // parser).
         let alone = |k: &String| {
+            let mut t = table.clone();
+            t.remove(k);
             shape_keys.contains(k)
-                && without(k).is_err_and(|e| e.message() == format!("missing field `{k}`"))
+                && read(t).is_err_and(|e| e.message() == format!("missing field `{k}`"))
         };
-        if let Some((key, value)) = others().find(|(k, _)| alone(k)) {
+        if let Some((key, value)) = table.iter().find(|(k, _)| alone(k)) {
             return named(key, value.to_string(), error.message().to_string());
         }
-        let missing = error
-            .message()
-            .strip_prefix("missing field `")
-            .and_then(|m| m.strip_suffix('`'))?;
-        return named(
-            missing,
-            "(missing)".into(),
-            format!("given for shape {shape}"),
-        );
     }
     None
 }

@@ -150,7 +150,10 @@ fn build_one(
                 friction: material.friction,
                 ..WallParams::default()
             };
-            return Ok((BuiltSurface::new(Wall::named(&s.name, &wall).map_err(under)?), None));
+            return Ok((
+                BuiltSurface::new(Wall::named(&s.name, &wall).map_err(under)?),
+                None,
+            ));
         }
         Ok(solid) => {
             let surface =

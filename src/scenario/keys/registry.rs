@@ -11,9 +11,7 @@ use crate::control::impedance::ImpedanceMode;
 use crate::names::NAME_RULE;
 use crate::physics::MAX_SOLVER_ITERATIONS;
 use crate::physics::bounds::{MAX_AMPLITUDE_M, MAX_FREQUENCY_HZ, MAX_POSITION_M, MAX_SIZE_M};
-use crate::scenario::{
-    MAX_DT_S, MAX_STEPS, MAX_TILT_DEG, MIN_CONTROL_PERIODS, MIN_DT_S,
-};
+use crate::scenario::{MAX_DT_S, MAX_STEPS, MAX_TILT_DEG, MIN_CONTROL_PERIODS, MIN_DT_S};
 
 /// The documentation of one key.
 #[derive(Debug, Clone, PartialEq)]
