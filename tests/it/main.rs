@@ -52,6 +52,7 @@ mod matched_impedance_uses_its_twins_mean;
 mod mesh_surfaces_match_analytic_shapes;
 mod mutated_scenarios_validate_or_are_refused_in_one_line;
 mod new_surface_and_controller_plug_in;
+mod new_surface_through_trait;
 mod no_input_panics_or_aborts;
 mod pad_grid_spans_the_eraser_face;
 mod pad_held_against_wall_converges;

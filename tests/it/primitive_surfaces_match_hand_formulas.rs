@@ -3,7 +3,9 @@
 //! both sides, posed and moving.
 
 use dynimp::math::{Mat3, Pose, Vec3, rot_x, rot_z};
-use dynimp::physics::{PrimitiveShape, PrimitiveSurface, Side, Surface, WallMotion};
+use dynimp::physics::{PrimitiveSurface, Side, Surface, WallMotion};
+
+use dynimp::shape::{NoMesh, Shape};
 
 use crate::support::material;
 
@@ -15,7 +17,7 @@ const R: f64 = 0.25;
 /// Half height (m) of the cylinder and capsule.
 const H: f64 = 0.3;
 
-fn surface(shape: PrimitiveShape, pose: Pose, side: Side) -> PrimitiveSurface {
+fn surface(shape: Shape<NoMesh>, pose: Pose, side: Side) -> PrimitiveSurface {
     PrimitiveSurface::new(
         "s",
         shape,
@@ -36,7 +38,7 @@ fn close(a: &Vec3, b: &Vec3) -> bool {
 fn sphere_distance_is_the_radial_gap() {
     let c = Vec3::new(0.1, 0.37, 0.6);
     let s = surface(
-        PrimitiveShape::Sphere { radius_m: R },
+        Shape::Sphere { radius_m: R },
         Pose::new(Mat3::identity(), c),
         Side::Outside,
     );
@@ -60,7 +62,7 @@ fn sphere_distance_is_the_radial_gap() {
 fn inside_a_bowl_the_solid_is_outside_the_sphere() {
     let c = Vec3::zeros();
     let bowl = surface(
-        PrimitiveShape::Sphere { radius_m: R },
+        Shape::Sphere { radius_m: R },
         Pose::new(Mat3::identity(), c),
         Side::Inside,
     );
@@ -82,7 +84,7 @@ fn box_distance_to_faces_edges_and_corners() {
     let rotation = rot_z(0.4) * rot_x(-0.3);
     let center = Vec3::new(0.5, -0.1, 0.2);
     let s = surface(
-        PrimitiveShape::Box {
+        Shape::Box {
             half_extents_m: half.into(),
         },
         Pose::new(rotation, center),
@@ -126,7 +128,7 @@ fn cylinder_and_capsule_run_along_their_frame_z() {
     let rotation = rot_x(0.7);
     let base = Vec3::new(0.0, 0.4, 0.6);
     let cylinder = surface(
-        PrimitiveShape::Cylinder {
+        Shape::Cylinder {
             radius_m: R,
             half_height_m: H,
         },
@@ -134,7 +136,7 @@ fn cylinder_and_capsule_run_along_their_frame_z() {
         Side::Outside,
     );
     let capsule = surface(
-        PrimitiveShape::Capsule {
+        Shape::Capsule {
             radius_m: R,
             half_height_m: H,
         },
@@ -160,7 +162,7 @@ fn cylinder_and_capsule_run_along_their_frame_z() {
     assert!((d_cap.distance_m - ((q - top).norm() - R)).abs() < GEOMETRY_TOL);
     // Inside a pipe: the solid is beyond the radius.
     let pipe = surface(
-        PrimitiveShape::Cylinder {
+        Shape::Cylinder {
             radius_m: R,
             half_height_m: H,
         },
@@ -183,7 +185,7 @@ fn a_moving_sphere_carries_its_surface_velocity() {
     let c0 = Vec3::new(0.0, 0.5, 0.5);
     let s = PrimitiveSurface::new(
         "ball",
-        PrimitiveShape::Sphere { radius_m: R },
+        Shape::Sphere { radius_m: R },
         Pose::new(Mat3::identity(), c0),
         Side::Outside,
         motion,
@@ -208,7 +210,7 @@ fn a_moving_sphere_carries_its_surface_velocity() {
 fn bad_sizes_are_refused_with_their_key() {
     let e = PrimitiveSurface::new(
         "s",
-        PrimitiveShape::Cylinder {
+        Shape::Cylinder {
             radius_m: 0.1,
             half_height_m: -1.0,
         },
@@ -222,7 +224,7 @@ fn bad_sizes_are_refused_with_their_key() {
     assert_eq!(e.key, "half_height_m");
     let e = PrimitiveSurface::new(
         "s",
-        PrimitiveShape::Sphere { radius_m: 0.1 },
+        Shape::Sphere { radius_m: 0.1 },
         Pose::identity(),
         Side::Outside,
         WallMotion {
