@@ -2,54 +2,116 @@
 //! quantities, one inverse-kinematics solve, and the physics against the
 //! analytic dynamics, printed as JSON or a table.
 
-use crate::*;
+use clap::Args;
+use serde_json::{Value, json};
 
-/// Parses `n` comma-separated finite numbers given to `--name`.
-pub(crate) fn parse_list(name: &str, text: &str, n: usize) -> Result<Vec<f64>, Failure> {
+use dynimp::crosscheck::{self, CrosscheckParams};
+use dynimp::dynamics::{bias, gravity_torque, mass_matrix, rnea};
+use dynimp::ik::{self, IkMethod, IkOptions};
+use dynimp::kinematics::{forward_kinematics, tool_jacobian_from};
+use dynimp::math::{Pose, SplitMix64, Vec3, rpy_to_rot};
+use dynimp::model::{Arm, JointVec};
+
+use super::error::{CliError, FlagError};
+use super::flags::Urdf;
+
+/// `dynimp crosscheck`.
+#[derive(Args)]
+pub(crate) struct CrosscheckArgs {
+    #[command(flatten)]
+    urdf: Urdf,
+    /// Physics step (s).
+    #[arg(long, default_value_t = 1e-4)]
+    dt: f64,
+    /// Duration of the trajectory and energy checks (s).
+    #[arg(long, default_value_t = 0.5)]
+    duration: f64,
+}
+
+/// `dynimp dynamics`.
+#[derive(Args)]
+pub(crate) struct DynamicsArgs {
+    #[command(flatten)]
+    urdf: Urdf,
+    /// Joint angles q1..q6 (rad), comma-separated.
+    #[arg(long, allow_hyphen_values = true)]
+    q: Option<String>,
+    /// Joint rates (rad/s); default zero.
+    #[arg(long, allow_hyphen_values = true)]
+    v: Option<String>,
+    /// Joint accelerations (rad/s^2); default zero.
+    #[arg(long, allow_hyphen_values = true)]
+    a: Option<String>,
+    /// Gravity magnitude (m/s^2), acting along -z.
+    #[arg(long, default_value_t = 9.81, allow_hyphen_values = true)]
+    gravity: f64,
+    /// Print N random states instead (one JSON object per line; N at most 1,000,000).
+    #[arg(long)]
+    random: Option<usize>,
+    /// Seed of the random states.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+}
+
+/// `dynimp ik`.
+#[derive(Args)]
+pub(crate) struct IkArgs {
+    #[command(flatten)]
+    urdf: Urdf,
+    /// Tool position x,y,z (m, world).
+    #[arg(long, allow_hyphen_values = true)]
+    position: String,
+    /// Tool roll,pitch,yaw (rad, URDF convention R = Rz Ry Rx).
+    #[arg(long, allow_hyphen_values = true)]
+    rpy: String,
+    /// Seed joints q1..q6 (rad); default the zero pose.
+    #[arg(long, allow_hyphen_values = true)]
+    seed: Option<String>,
+    /// Method: `search` (the paper's) or `dls`.
+    #[arg(long, default_value = "search")]
+    method: IkMethod,
+}
+
+/// Parses `n` comma-separated finite numbers given to `--flag`.
+fn parse_list(flag: &'static str, text: &str, n: usize) -> Result<Vec<f64>, FlagError> {
     let values: Vec<f64> = text
         .split(',')
         .map(|s| {
             let s = s.trim();
-            let v: f64 = s
-                .parse()
-                .map_err(|_| anyhow!("--{name}: '{s}' is not a number"))?;
+            let v: f64 = s.parse().map_err(|_| FlagError::NotANumber {
+                flag,
+                text: s.to_string(),
+            })?;
             if v.is_finite() {
                 Ok(v)
             } else {
-                Err(anyhow!("--{name}: {s} is not finite"))
+                Err(FlagError::NotFinite {
+                    flag,
+                    text: s.to_string(),
+                })
             }
         })
-        .collect::<Result<_, _>>()
-        .map_err(Failure::input)?;
+        .collect::<Result<_, _>>()?;
     if values.len() != n {
-        return Err(Failure::input(anyhow!(
-            "--{name}: expected {n} comma-separated numbers, got {} ('{text}')",
-            values.len()
-        )));
+        return Err(FlagError::Count {
+            flag,
+            expected: n,
+            got: values.len(),
+            text: text.to_string(),
+        });
     }
     Ok(values)
 }
 
-pub(crate) fn parse_joints(name: &str, text: Option<&str>) -> Result<JointVec<6>, Failure> {
+/// The six joint values of `--flag`, or zeros when it is not given.
+fn parse_joints(flag: &'static str, text: Option<&str>) -> Result<JointVec<6>, FlagError> {
     match text {
         None => Ok(JointVec::zeros()),
-        Some(t) => Ok(JointVec::from_column_slice(&parse_list(name, t, 6)?)),
+        Some(t) => Ok(JointVec::from_column_slice(&parse_list(flag, t, 6)?)),
     }
 }
 
-/// The arm of `--urdf`, or the built-in arm.
-pub(crate) fn load_arm(path: Option<&Path>) -> Result<Arm, Failure> {
-    match path {
-        Some(path) => Arm::from_urdf_file(path)
-            .with_context(|| format!("--urdf {}", path.display()))
-            .map_err(Failure::input),
-        None => builtins::arm()
-            .context("the built-in arm")
-            .map_err(Failure::run),
-    }
-}
-
-pub(crate) fn rows<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>) -> Value {
+fn rows<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>) -> Value {
     json!(
         (0..R)
             .map(|i| (0..C).map(|j| m[(i, j)]).collect::<Vec<_>>())
@@ -57,12 +119,12 @@ pub(crate) fn rows<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R,
     )
 }
 
-pub(crate) fn vec_json(v: &[f64]) -> Value {
+fn vec_json(v: &[f64]) -> Value {
     json!(v)
 }
 
 /// The `dynamics` JSON object of one state.
-pub(crate) fn dynamics_json(
+fn dynamics_json(
     arm: &Arm,
     q: &JointVec<6>,
     v: &JointVec<6>,
@@ -94,7 +156,7 @@ const DYNAMICS_MAX_RANDOM: usize = 1_000_000;
 
 /// The first quantity of a `dynamics` object that is not finite (JSON
 /// writes a non-finite number as `null`), e.g. `bias` at `--v 1e200,...`.
-pub(crate) fn non_finite_quantity(object: &Value) -> Option<&str> {
+fn non_finite_quantity(object: &Value) -> Option<&str> {
     fn has_null(v: &Value) -> bool {
         v.is_null() || v.as_array().is_some_and(|a| a.iter().any(has_null))
     }
@@ -104,38 +166,36 @@ pub(crate) fn non_finite_quantity(object: &Value) -> Option<&str> {
         .map(|(k, _)| k.as_str())
 }
 
-/// [`dynamics_json`], or exit 1 naming the first quantity that is not finite.
-pub(crate) fn finite_dynamics(object: Value) -> Result<Value, Failure> {
+/// [`dynamics_json`], or [`CliError::NonFinite`] naming the first quantity
+/// that is not finite.
+fn finite_dynamics(object: Value) -> Result<Value, CliError> {
     match non_finite_quantity(&object) {
-        Some(name) => Err(Failure::run(anyhow!(
-            "dynamics: {name} is not finite at this state (its magnitudes overflow f64)"
-        ))),
+        Some(name) => Err(CliError::NonFinite(name.to_string())),
         None => Ok(object),
     }
 }
 
-pub(crate) fn cmd_dynamics(
-    urdf: Option<&Path>,
-    q: Option<&str>,
-    v: Option<&str>,
-    a: Option<&str>,
-    gravity: f64,
-    random: Option<usize>,
-    seed: u64,
-) -> Result<(), Failure> {
+/// `dynimp dynamics`: one state's quantities as a JSON object, or
+/// `--random N` states, one per line.
+pub(crate) fn dynamics(args: DynamicsArgs) -> Result<(), CliError> {
+    let gravity = args.gravity;
     if !gravity.is_finite() {
-        return Err(Failure::input(anyhow!(
-            "--gravity: {gravity} is not finite"
-        )));
+        return Err(FlagError::NotFinite {
+            flag: "gravity",
+            text: gravity.to_string(),
+        }
+        .into());
     }
-    if let Some(n) = random.filter(|&n| n > DYNAMICS_MAX_RANDOM) {
-        return Err(Failure::input(anyhow!(
-            "--random {n}: at most {DYNAMICS_MAX_RANDOM} states (use several --seed values)"
-        )));
+    if let Some(n) = args.random.filter(|&n| n > DYNAMICS_MAX_RANDOM) {
+        return Err(FlagError::TooManyStates {
+            n,
+            max: DYNAMICS_MAX_RANDOM,
+        }
+        .into());
     }
-    let arm = load_arm(urdf)?;
-    if let Some(n) = random {
-        let mut rng = SplitMix64::new(seed);
+    let arm = args.urdf.arm()?;
+    if let Some(n) = args.random {
+        let mut rng = SplitMix64::new(args.seed);
         for _ in 0..n {
             let mut sample = |lo: f64, hi: f64| JointVec::<6>::from_fn(|_, _| rng.range(lo, hi));
             let pi = std::f64::consts::PI;
@@ -144,20 +204,18 @@ pub(crate) fn cmd_dynamics(
                 "{}",
                 finite_dynamics(dynamics_json(&arm, &q, &v, &a, gravity))?
             );
-            if console::stdout_closed() {
+            if dynimp::console::stdout_closed() {
                 break;
             }
         }
         return Ok(());
     }
-    let Some(q) = q else {
-        return Err(Failure::input(anyhow!(
-            "--q: required unless --random is given"
-        )));
+    let Some(q) = args.q.as_deref() else {
+        return Err(FlagError::NoState.into());
     };
     let q = parse_joints("q", Some(q))?;
-    let v = parse_joints("v", v)?;
-    let a = parse_joints("a", a)?;
+    let v = parse_joints("v", args.v.as_deref())?;
+    let a = parse_joints("a", args.a.as_deref())?;
     outln!(
         "{}",
         serde_json::to_string_pretty(&finite_dynamics(dynamics_json(&arm, &q, &v, &a, gravity))?)
@@ -166,26 +224,18 @@ pub(crate) fn cmd_dynamics(
     Ok(())
 }
 
-pub(crate) fn cmd_ik(
-    urdf: Option<&Path>,
-    position: &str,
-    rpy: &str,
-    seed: Option<&str>,
-    method: &str,
-) -> Result<(), Failure> {
-    let arm = load_arm(urdf)?;
-    let p = parse_list("position", position, 3)?;
-    let r = parse_list("rpy", rpy, 3)?;
-    let seed = parse_joints("seed", seed)?;
-    let method: IkMethod = method
-        .parse()
-        .map_err(|_| Failure::input(anyhow!("--method: '{method}' is not one of search, dls")))?;
+/// `dynimp ik`: one solve as a JSON object.
+pub(crate) fn ik(args: IkArgs) -> Result<(), CliError> {
+    let arm = args.urdf.arm()?;
+    let p = parse_list("position", &args.position, 3)?;
+    let r = parse_list("rpy", &args.rpy, 3)?;
+    let seed = parse_joints("seed", args.seed.as_deref())?;
     let target = Pose::new(
         rpy_to_rot(&Vec3::new(r[0], r[1], r[2])),
         Vec3::new(p[0], p[1], p[2]),
     );
-    let sol = ik::solve(&arm, &target, &seed, method, &IkOptions::default())
-        .map_err(|e| Failure::input(anyhow!("--position/--rpy: {e}")))?;
+    let sol = ik::solve(&arm, &target, &seed, args.method, &IkOptions::default())
+        .map_err(CliError::Unreachable)?;
     let out = json!({
         "q": vec_json(sol.q.as_slice()),
         "iterations": sol.iterations,
@@ -208,37 +258,39 @@ const CROSSCHECK_DT_S: [f64; 2] = [1e-6, 1e-3];
 /// at dt and finer, so their work grows with the duration.
 const CROSSCHECK_DURATION_S: [f64; 2] = [1e-3, 10.0];
 
-pub(crate) fn cmd_crosscheck(urdf: Option<&Path>, dt: f64, duration: f64) -> Result<(), Failure> {
-    for (name, v, [lo, hi]) in [
+/// `dynimp crosscheck`: the table of checks, a failure when any fails.
+pub(crate) fn crosscheck(args: CrosscheckArgs) -> Result<(), CliError> {
+    let CrosscheckArgs { urdf, dt, duration } = args;
+    for (flag, value, [lo, hi]) in [
         ("dt", dt, CROSSCHECK_DT_S),
         ("duration", duration, CROSSCHECK_DURATION_S),
     ] {
-        if !(lo..=hi).contains(&v) {
-            return Err(Failure::input(anyhow!(
-                "--{name}: {v} must be between {lo:e} and {hi:e} s"
-            )));
+        if !(lo..=hi).contains(&value) {
+            return Err(FlagError::OutOfRange {
+                flag,
+                value,
+                lo,
+                hi,
+            }
+            .into());
         }
     }
     if duration < dt {
-        return Err(Failure::input(anyhow!(
-            "--duration: {duration} must be at least --dt {dt}"
-        )));
+        return Err(FlagError::DurationBelowDt { duration, dt }.into());
     }
-    let arm = load_arm(urdf)?;
+    let arm = urdf.arm()?;
     let params = CrosscheckParams {
         dt,
         duration_s: duration,
         ..CrosscheckParams::default()
     };
-    let rows = crosscheck::run(&arm, &params).map_err(|e| Failure::run(e.into()))?;
+    let rows = crosscheck::run(&arm, &params)?;
     outln!("{}", crosscheck::format_table(&rows));
-    let failed = rows.iter().filter(|r| !r.pass).count();
-    if failed == 0 {
-        Ok(())
-    } else {
-        Err(Failure::run(anyhow!(
-            "{failed} of {} checks failed",
-            rows.len()
-        )))
+    match rows.iter().filter(|r| !r.pass).count() {
+        0 => Ok(()),
+        failed => Err(CliError::ChecksFailed {
+            failed,
+            total: rows.len(),
+        }),
     }
 }

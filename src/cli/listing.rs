@@ -1,81 +1,161 @@
-//! `dynimp scenarios`, `dynimp sweeps`, `dynimp init` and
-//! `dynimp completions`: what is built in, a file to start from, shell
-//! completions and the man page.
+//! `dynimp scenarios`, `dynimp sweeps`, `dynimp keys`, `dynimp init` and
+//! `dynimp completions`: what is built in, every key, a file to start
+//! from, shell completions and the man page.
 
-use crate::*;
+use std::path::PathBuf;
 
-pub(crate) fn cmd_scenarios(action: Option<ScenariosAction>) -> Result<(), Failure> {
-    match action {
+use clap::{Args, CommandFactory, Subcommand, ValueEnum};
+use dynimp::builtins;
+use dynimp::names;
+use dynimp::scenario::Scenario;
+use dynimp::sweep;
+
+use super::error::{CliError, InitError};
+
+/// What `dynimp scenarios` and `dynimp sweeps` do besides listing.
+#[derive(Subcommand)]
+pub(crate) enum ShowAction {
+    /// Print a built-in's TOML.
+    Show {
+        /// The built-in's name, e.g. `wipe_dynamic`, `robustness_envelope`.
+        name: String,
+    },
+}
+
+/// `dynimp scenarios` and `dynimp sweeps`.
+#[derive(Args)]
+pub(crate) struct ListArgs {
+    #[command(subcommand)]
+    action: Option<ShowAction>,
+}
+
+/// `dynimp keys`.
+#[derive(Args)]
+pub(crate) struct KeysArgs {
+    /// As Markdown (`dynimp keys --markdown > docs/scenario-keys.md`).
+    #[arg(long)]
+    markdown: bool,
+}
+
+/// `dynimp init`.
+#[derive(Args)]
+pub(crate) struct InitArgs {
+    /// The file to write, e.g. `my.toml`.
+    file: PathBuf,
+    /// The built-in scenario to start from.
+    #[arg(long, default_value = "wipe_dynamic")]
+    from: String,
+}
+
+/// `dynimp completions`.
+#[derive(Args)]
+pub(crate) struct CompletionsArgs {
+    /// bash, zsh, fish, elvish, powershell, or man (a roff man page).
+    shell: CompletionTarget,
+}
+
+/// What `dynimp completions` prints.
+#[derive(Clone, Copy, ValueEnum)]
+enum CompletionTarget {
+    /// Bash completions.
+    Bash,
+    /// Zsh completions.
+    Zsh,
+    /// Fish completions.
+    Fish,
+    /// Elvish completions.
+    Elvish,
+    /// PowerShell completions.
+    Powershell,
+    /// The man page (roff), e.g. `dynimp completions man > dynimp.1`.
+    Man,
+}
+
+/// `dynimp scenarios [show NAME]`.
+pub(crate) fn scenarios(args: ListArgs) -> Result<(), CliError> {
+    match args.action {
         None => {
             let width = builtins::names().map(str::len).max().unwrap_or(0);
             for (name, text) in builtins::SCENARIOS {
                 outln!("{name:width$}  {}", builtins::description(text));
             }
         }
-        Some(ScenariosAction::Show { name }) => {
-            let text = builtins::scenario_text(&name).ok_or_else(|| {
-                Failure::input(anyhow!(
-                    "no built-in scenario named '{name}' (built-ins: {})",
-                    builtins::names().collect::<Vec<_>>().join(", ")
-                ))
-            })?;
+        Some(ShowAction::Show { name }) => {
+            let Some(text) = builtins::scenario_text(&name) else {
+                return Err(CliError::UnknownScenario {
+                    name,
+                    names: builtins::names().collect::<Vec<_>>().join(", "),
+                });
+            };
             out!("{text}");
         }
     }
     Ok(())
 }
 
-pub(crate) fn cmd_sweeps(action: Option<ScenariosAction>) -> Result<(), Failure> {
-    let text = match action {
+/// `dynimp sweeps [show NAME]`.
+pub(crate) fn sweeps(args: ListArgs) -> Result<(), CliError> {
+    let text = match args.action {
         None => sweep::builtin::listing(),
-        Some(ScenariosAction::Show { name }) => sweep::builtin::show(&name)
-            .map_err(|e| Failure::input(anyhow!(e)))?
-            .to_string(),
+        Some(ShowAction::Show { name }) => sweep::builtin::show(&name)?.to_string(),
     };
     out!("{text}");
     Ok(())
 }
 
-pub(crate) fn cmd_init(file: &Path, from: &str) -> Result<(), Failure> {
+/// `dynimp keys [--markdown]`.
+pub(crate) fn keys(args: KeysArgs) -> Result<(), CliError> {
+    out!("{}", dynimp::scenario::keys::listing(args.markdown));
+    Ok(())
+}
+
+/// `dynimp init FILE [--from NAME]`: the built-in's commented text in a
+/// new file, checked to load back under the file's name.
+pub(crate) fn init(args: InitArgs) -> Result<(), CliError> {
     use std::io::Write;
+    let InitArgs { file, from } = args;
     let shown = file.display().to_string();
     // Line breaks shown as `\n`: an error stays one line.
     let one_line = dynimp::params::clip_text(&shown, 200);
     // The file's stem becomes the scenario's name, and its name is written
     // into the file's first comment: both must survive being read back.
     let stem = file.file_stem().unwrap_or_default().to_string_lossy();
-    names::check_name("name", &stem).map_err(|e| {
-        Failure::input(anyhow!(
-            "{one_line}: not a scenario file name: its stem is the scenario's name, and {e}"
-        ))
+    names::check_name("name", &stem).map_err(|error| InitError::Name {
+        file: one_line.clone(),
+        error,
     })?;
     if shown.chars().any(char::is_control) {
-        return Err(Failure::input(anyhow!(
-            "{one_line}: a file name with a control character (a line break) would not parse"
-        )));
+        return Err(InitError::ControlCharacter { file: one_line }.into());
     }
-    let text = builtins::init_text(&shown, from)
-        .map_err(|e| Failure::input(anyhow!("--from {from}: {e}")))?;
-    Scenario::from_text(&text, stem.into_owned(), file).map_err(|e| {
-        Failure::input(anyhow!(
-            "{shown}: the file `init` would write does not parse: {e}"
-        ))
+    let text = builtins::init_text(&shown, &from).map_err(|error| InitError::From {
+        from: from.clone(),
+        error,
+    })?;
+    Scenario::from_text(&text, stem.into_owned(), &file).map_err(|error| {
+        InitError::DoesNotParse {
+            file: shown.clone(),
+            error,
+        }
     })?;
     let mut f = std::fs::OpenOptions::new()
         .write(true)
         .create_new(true)
-        .open(file)
-        .map_err(|e| {
-            let why = if e.kind() == std::io::ErrorKind::AlreadyExists {
-                "exists; refusing to overwrite it".to_string()
+        .open(&file)
+        .map_err(|error| {
+            if error.kind() == std::io::ErrorKind::AlreadyExists {
+                InitError::Exists { file: file.clone() }
             } else {
-                e.to_string()
-            };
-            Failure::input(anyhow!("{}: {why}", file.display()))
+                InitError::Create {
+                    file: file.clone(),
+                    error,
+                }
+            }
         })?;
     f.write_all(text.as_bytes())
-        .with_context(|| format!("writing {}", file.display()))
-        .map_err(Failure::run)?;
+        .map_err(|error| CliError::Write {
+            path: file.clone(),
+            error,
+        })?;
     outln!(
         "{}: from the built-in '{from}'; run it with `dynimp run {}`",
         file.display(),
@@ -84,12 +164,14 @@ pub(crate) fn cmd_init(file: &Path, from: &str) -> Result<(), Failure> {
     Ok(())
 }
 
-pub(crate) fn cmd_completions(target: CompletionTarget) -> Result<(), Failure> {
+/// `dynimp completions SHELL`: the script (or the man page) of the
+/// command line as clap describes it.
+pub(crate) fn completions(args: CompletionsArgs) -> Result<(), CliError> {
     use clap_complete::Shell;
-    let mut command = Cli::command();
+    let mut command = crate::Cli::command();
     // Written into memory first: the generators panic on a failed write.
     let mut out = Vec::new();
-    let shell = match target {
+    let shell = match args.shell {
         CompletionTarget::Bash => Shell::Bash,
         CompletionTarget::Zsh => Shell::Zsh,
         CompletionTarget::Fish => Shell::Fish,
@@ -98,8 +180,7 @@ pub(crate) fn cmd_completions(target: CompletionTarget) -> Result<(), Failure> {
         CompletionTarget::Man => {
             clap_mangen::Man::new(command)
                 .render(&mut out)
-                .context("writing the man page")
-                .map_err(Failure::run)?;
+                .map_err(CliError::Man)?;
             out!("{}", String::from_utf8_lossy(&out));
             return Ok(());
         }

@@ -1,15 +1,65 @@
 //! `dynimp reproduce` and `dynimp sweep`: the many-run commands.
 
-use crate::*;
+use std::path::PathBuf;
 
-pub(crate) fn cmd_reproduce(
-    scenarios: Option<PathBuf>,
-    set: &[Override],
+use clap::Args;
+use dynimp::builtins::ScenarioSource;
+use dynimp::report::reproduce::{self, Case, Config, PAPER_CASES, ReproduceOptions, RunStatus};
+use dynimp::report::{self, OutputKind};
+use dynimp::scenario::ScenarioError;
+use dynimp::sweep::{self, Shard};
+
+use super::error::CliError;
+use super::flags::{Jobs, Overrides, Quiet, set_help};
+use super::{default_dir, interrupt_flag, progress_bar, progress_bar_with, progress_update};
+
+/// `dynimp reproduce`.
+#[derive(Args)]
+#[command(mut_arg("set", |a| a.help(set_help!("a key of every case's scenario"))))]
+pub(crate) struct ReproduceArgs {
+    /// Output folder; default `runs/reproduce/`.
+    #[arg(long)]
     out: Option<PathBuf>,
-    quiet: bool,
-) -> Result<(), Failure> {
+    #[command(flatten)]
+    quiet: Quiet,
+    /// Folder of the paper's scenario files (`<case>.toml`); default the built-ins.
+    #[arg(long)]
+    scenarios: Option<PathBuf>,
+    #[command(flatten)]
+    overrides: Overrides,
+}
+
+/// `dynimp sweep`.
+#[derive(Args)]
+#[command(mut_arg("quiet", |a| a.help("Print nothing but errors (no progress bar)")))]
+pub(crate) struct SweepArgs {
+    /// The sweep file (TOML: `base` or `bases`, `[grid]`, `[random]`), or a built-in
+    /// sweep's name (`dynimp sweeps`); a file of that name wins.
+    file: PathBuf,
+    /// Output folder; default `runs/<sweep file stem or name>/`.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    jobs: Jobs,
+    /// Run only shard I of N (`I/N`: the runs k with k mod N = I - 1); default from Slurm's
+    /// array variables when set: I = (ID - MIN) / STEP + 1, N = COUNT (SLURM_ARRAY_TASK_*).
+    #[arg(long)]
+    shard: Option<Shard>,
+    #[command(flatten)]
+    quiet: Quiet,
+    /// Write each run's figures (.svg and .png) too (a run's replay: `dynimp replay DIR/runs/ID`).
+    #[arg(long)]
+    figures: bool,
+}
+
+/// `dynimp reproduce`: every paper case in every configuration, the
+/// report, and a line of what it found.
+pub(crate) fn reproduce(args: ReproduceArgs) -> Result<(), CliError> {
     let started = std::time::Instant::now();
-    let source = scenarios.map_or(ScenarioSource::BuiltIn, ScenarioSource::Dir);
+    let quiet = args.quiet.quiet;
+    let source = args
+        .scenarios
+        .map_or(ScenarioSource::BuiltIn, ScenarioSource::Dir);
     let cases = Config::ALL
         .iter()
         .flat_map(|&config| PAPER_CASES.iter().map(move |spec| (config, spec)))
@@ -17,14 +67,16 @@ pub(crate) fn cmd_reproduce(
             Ok(Case {
                 spec: *spec,
                 config,
-                scenario: source.load(&config.key(spec.stem))?.with_overrides(set)?,
+                scenario: source
+                    .load(&config.key(spec.stem))?
+                    .with_overrides(&args.overrides.set)?,
             })
         })
-        .collect::<Result<Vec<_>, dynimp::scenario::ScenarioError>>()
-        .map_err(|e| Failure::input(e.into()))?;
-    let dir = out.unwrap_or_else(|| PathBuf::from("runs").join("reproduce"));
-    report::check_output_dir(&dir, OutputKind::Reproduce)
-        .map_err(|m| Failure::input(anyhow!(m)))?;
+        .collect::<Result<Vec<_>, ScenarioError>>()?;
+    let dir = args
+        .out
+        .unwrap_or_else(|| PathBuf::from("runs").join("reproduce"));
+    report::check_output_dir(&dir, OutputKind::Reproduce)?;
     let bar = progress_bar(quiet, "reproduce");
     let update = bar.as_ref().map(progress_update);
     let options = ReproduceOptions {
@@ -32,117 +84,96 @@ pub(crate) fn cmd_reproduce(
         stop: Some(interrupt_flag()),
         ..ReproduceOptions::default()
     };
-    let result = reproduce::reproduce(&cases, &options).map_err(|e| match e {
-        ReproduceError::Interrupted => Failure::interrupted(anyhow!("reproduce: {e}")),
-        ReproduceError::Scenario(_) => Failure::input(e.into()),
-    })?;
+    let result = reproduce::reproduce(&cases, &options)?;
     if let Some(bar) = &bar {
         bar.finish();
     }
-    reproduce::write_reproduction(&dir, &result)
-        .with_context(|| format!("writing {}", dir.display()))
-        .map_err(Failure::run)?;
+    reproduce::write_reproduction(&dir, &result).map_err(|error| CliError::Write {
+        path: dir.clone(),
+        error,
+    })?;
+    let r = &result.report;
+    let failed = r
+        .runs
+        .iter()
+        .filter(|run| run.status != RunStatus::Ok)
+        .count();
+    let report = dir.join("report.md");
     if !quiet {
-        let r = &result.report;
         out!("{}", r.rows_markdown());
         let met = r.rows.iter().filter(|row| row.verdict.reaches()).count();
-        let failed = r.runs.iter().filter(|run| run.status != "ok").count();
         outln!(
             "{} runs ({failed} failed) in {:.2} s, {:.2} s in all; {met} of {} paper figures reproduced or better -> {}",
             r.runs.len(),
             r.wall_time_s,
             started.elapsed().as_secs_f64(),
             r.rows.len(),
-            dir.join("report.md").display()
+            report.display()
         );
     }
-    let failed = result
-        .report
-        .runs
-        .iter()
-        .filter(|run| run.status != "ok")
-        .count();
     if failed > 0 {
-        return Err(Failure::run(anyhow!(
-            "{failed} of {} runs failed (see {})",
-            result.report.runs.len(),
-            dir.join("report.md").display()
-        )));
+        return Err(CliError::RunsFailed {
+            failed,
+            total: r.runs.len(),
+            report,
+        });
     }
     Ok(())
 }
 
-pub(crate) fn cmd_sweep(
-    file: &Path,
-    out: Option<PathBuf>,
-    jobs: Option<usize>,
-    shard: Option<&str>,
-    quiet: bool,
-    figures: bool,
-) -> Result<(), Failure> {
-    let input = |m: String| Failure::input(anyhow!(m));
-    let shard = match shard {
-        Some(s) => Some(
-            s.parse::<Shard>()
-                .map_err(|m| input(format!("--shard {m}")))?,
-        ),
-        None => Shard::from_slurm(|name| std::env::var(name).ok()).map_err(input)?,
+/// `dynimp sweep`: the runs of this shard not yet finished, then the
+/// table once every shard's runs are.
+pub(crate) fn sweep(args: SweepArgs) -> Result<(), CliError> {
+    let quiet = args.quiet.quiet;
+    let file = args.file.as_path();
+    let shard = match args.shard {
+        Some(shard) => Some(shard),
+        None => Shard::from_slurm(|name| std::env::var(name).ok()).map_err(CliError::Slurm)?,
     };
-    let jobs = match jobs {
-        Some(n) if !(1..=sweep::MAX_JOBS).contains(&n) => {
-            return Err(input(format!(
-                "--jobs {n}: must be between 1 and {}",
-                sweep::MAX_JOBS
-            )));
-        }
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
+    let jobs = args.jobs.count()?;
     let stem = file.file_stem().unwrap_or_default().to_string_lossy();
-    let dir = match out {
+    let dir = match args.out {
         Some(dir) => dir,
         None => default_dir(&stem, "the sweep file's stem")?,
     };
     // The folder is checked before the (possibly long) planning.
-    report::check_output_dir(&dir, OutputKind::Sweep).map_err(input)?;
-    report::check_writable(&dir).map_err(input)?;
+    report::check_output_dir(&dir, OutputKind::Sweep)?;
+    report::check_writable(&dir)?;
     let planning = progress_bar(quiet, &format!("planning {stem}"));
     let planned = planning.as_ref().map(progress_update);
     let plan =
-        sweep::load_with_progress(file, planned.as_ref().map(|u| u as &(dyn Fn(f64) + Sync)))
-            .map_err(|e| Failure::input(e.into()))?;
+        sweep::load_with_progress(file, planned.as_ref().map(|u| u as &(dyn Fn(f64) + Sync)))?;
     if let Some(bar) = &planning {
         bar.finish_and_clear();
     }
     let bar = (!quiet).then(|| {
-        let bar = indicatif::ProgressBar::new(PROGRESS_STEPS);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{prefix} [{bar:40}] {percent:>3}% {elapsed_precise} ETA {eta_precise}",
-            )
-            .expect("a valid progress template")
-            .progress_chars("#>-"),
-        );
-        bar.set_prefix(format!("sweep {stem}"));
-        bar
+        progress_bar_with(
+            "{prefix} [{bar:40}] {percent:>3}% {elapsed_precise} ETA {eta_precise}",
+            &format!("sweep {stem}"),
+        )
     });
     let update = bar.as_ref().map(progress_update);
     let options = sweep::SweepOptions {
         out: &dir,
         jobs,
         shard,
-        figures,
+        figures: args.figures,
         progress: update.as_ref().map(|u| u as &(dyn Fn(f64) + Sync)),
     };
-    let outcome = sweep::run_sweep(&plan, &options)
-        .with_context(|| format!("writing {}", dir.display()))
-        .map_err(Failure::run)?;
+    let outcome = sweep::run_sweep(&plan, &options).map_err(|error| CliError::Write {
+        path: dir.clone(),
+        error,
+    })?;
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
     for e in &outcome.write_errors {
         errln!("error: {e}");
     }
+    let not_written = || match outcome.write_errors.len() {
+        0 => Ok(()),
+        n => Err(CliError::RunsNotWritten(n)),
+    };
     let shard_text = shard.map_or(String::new(), |s| {
         format!(" (shard {s}: {} runs)", outcome.in_shard)
     });
@@ -163,31 +194,18 @@ pub(crate) fn cmd_sweep(
                 dir.display()
             );
         }
-        return if outcome.write_errors.is_empty() {
-            Ok(())
-        } else {
-            Err(Failure::run(anyhow!(
-                "{} runs could not be written",
-                outcome.write_errors.len()
-            )))
-        };
+        return not_written();
     };
-    let failed = rows.iter().filter(|r| r.status != "ok").count();
-    let unhealthy = rows
-        .iter()
-        .filter(|r| r.status == "ok" && !r.is_good())
-        .count();
     if !quiet {
+        let failed = rows.iter().filter(|r| r.status != "ok").count();
+        let unhealthy = rows
+            .iter()
+            .filter(|r| r.status == "ok" && !r.is_good())
+            .count();
         outln!(
             "{failed} stopped at a run-time error, {unhealthy} unhealthy (both recorded as results) -> {}",
             dir.join("results.csv").display()
         );
     }
-    if !outcome.write_errors.is_empty() {
-        return Err(Failure::run(anyhow!(
-            "{} runs could not be written",
-            outcome.write_errors.len()
-        )));
-    }
-    Ok(())
+    not_written()
 }

@@ -127,6 +127,9 @@ pub enum IkMethod {
 }
 
 impl IkMethod {
+    /// Every method, in the order `dynimp ik --method` lists them.
+    pub const ALL: [IkMethod; 2] = [IkMethod::Search, IkMethod::Dls];
+
     /// The method's name as written in files and on the command line.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -142,20 +145,29 @@ impl fmt::Display for IkMethod {
     }
 }
 
-/// An IK method name that is neither `search` nor `dls`.
+/// A name that is none of [`IkMethod::ALL`]'s; the message lists them.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown IK method '{0}' (expected 'search' or 'dls')")]
-pub struct ParseIkMethodError(pub String);
+#[error(
+    "'{}' is not one of {}",
+    .name,
+    IkMethod::ALL.map(IkMethod::as_str).join(", ")
+)]
+pub struct ParseIkMethodError {
+    /// The name given.
+    pub name: String,
+}
 
 impl FromStr for IkMethod {
     type Err = ParseIkMethodError;
 
+    /// The method [`IkMethod::as_str`] names.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "search" => Ok(IkMethod::Search),
-            "dls" => Ok(IkMethod::Dls),
-            other => Err(ParseIkMethodError(other.to_string())),
-        }
+        IkMethod::ALL
+            .into_iter()
+            .find(|m| m.as_str() == s)
+            .ok_or_else(|| ParseIkMethodError {
+                name: s.to_string(),
+            })
     }
 }
 

@@ -94,27 +94,84 @@ pub fn written_by(dir: &Path) -> Option<OutputKind> {
     Some(OutputKind::of_marker(&text, dir))
 }
 
+/// Why an output folder may not be written; each message names `--out`
+/// and the folder.
+#[derive(Debug, thiserror::Error)]
+pub enum OutDirError {
+    /// The path exists and is a file (or something else that is no folder).
+    #[error("--out {}: exists and is not a folder", .dir.display())]
+    NotAFolder {
+        /// The output folder given.
+        dir: PathBuf,
+    },
+    /// The folder is the working directory or one of its parents.
+    #[error("--out {}: is the working directory or one of its parents", .dir.display())]
+    HoldsTheWorkingDirectory {
+        /// The output folder given.
+        dir: PathBuf,
+    },
+    /// The folder holds another command's output.
+    #[error(
+        "--out {}: holds the output of `dynimp {}`; `dynimp {}` replaces only its own output: choose another --out or remove it",
+        .dir.display(),
+        .found.command(),
+        .kind.command()
+    )]
+    AnotherCommands {
+        /// The output folder given.
+        dir: PathBuf,
+        /// The command whose output it holds.
+        found: OutputKind,
+        /// The command that would write it.
+        kind: OutputKind,
+    },
+    /// The folder is not empty and holds no [`OUTPUT_MARKER`].
+    #[error(
+        "--out {}: exists and was not written by dynimp (no {OUTPUT_MARKER} in it); refusing to replace it",
+        .dir.display()
+    )]
+    NotOurs {
+        /// The output folder given.
+        dir: PathBuf,
+    },
+    /// The nearest existing ancestor of the folder is not a folder.
+    #[error("--out {}: {} is not a folder", .dir.display(), .base.display())]
+    AncestorNotAFolder {
+        /// The output folder given.
+        dir: PathBuf,
+        /// Its nearest existing ancestor.
+        base: PathBuf,
+    },
+    /// The nearest existing ancestor of the folder takes no file.
+    #[error("--out {}: cannot write in {}: {error}", .dir.display(), .base.display())]
+    NotWritable {
+        /// The output folder given.
+        dir: PathBuf,
+        /// Its nearest existing ancestor, where the probe file failed.
+        base: PathBuf,
+        /// Why the probe file could not be created.
+        error: std::io::Error,
+    },
+}
+
 /// Checks that `dir` may be (re)written by `kind`'s command: it does not
 /// exist, or it is an empty folder, or a folder the same command wrote
 /// before (its [`OUTPUT_MARKER`] names it); and it is neither the working
-/// directory nor one of its parents. Returns a message naming the folder
-/// otherwise.
-pub fn check_output_dir(dir: &Path, kind: OutputKind) -> Result<(), String> {
+/// directory nor one of its parents.
+pub fn check_output_dir(dir: &Path, kind: OutputKind) -> Result<(), OutDirError> {
     if !dir.exists() {
         return Ok(());
     }
-    let shown = dir.display();
+    let dir_buf = || dir.to_path_buf();
     if !dir.is_dir() {
-        return Err(format!("--out {shown}: exists and is not a folder"));
+        return Err(OutDirError::NotAFolder { dir: dir_buf() });
     }
     if let (Ok(d), Ok(cwd)) = (
         dir.canonicalize(),
         std::env::current_dir().and_then(|c| c.canonicalize()),
     ) && cwd.starts_with(&d)
     {
-        return Err(format!(
-            "--out {shown}: is the working directory or one of its parents"
-        ));
+        return Err(OutDirError::HoldsTheWorkingDirectory { dir: dir_buf() });
     }
     let empty = fs::read_dir(dir)
         .map(|mut it| it.next().is_none())
@@ -124,23 +181,19 @@ pub fn check_output_dir(dir: &Path, kind: OutputKind) -> Result<(), String> {
     }
     match written_by(dir) {
         Some(k) if k == kind => Ok(()),
-        Some(k) => Err(format!(
-            "--out {shown}: holds the output of `dynimp {}`; `dynimp {}` replaces only its own output: choose another --out or remove it",
-            k.command(),
-            kind.command()
-        )),
-        None => Err(format!(
-            "--out {shown}: exists and was not written by dynimp (no {OUTPUT_MARKER} in it); refusing to replace it"
-        )),
+        Some(found) => Err(OutDirError::AnotherCommands {
+            dir: dir_buf(),
+            found,
+            kind,
+        }),
+        None => Err(OutDirError::NotOurs { dir: dir_buf() }),
     }
 }
 
 /// Checks before a run that `dir` can be written: its nearest existing
 /// ancestor (the folder the staging folder goes into, or the one it will be
-/// created under) takes a probe file. Returns a message naming `--out`
-/// otherwise. Creates nothing that stays.
-pub fn check_writable(dir: &Path) -> Result<(), String> {
-    let shown = dir.display();
+/// created under) takes a probe file. Creates nothing that stays.
+pub fn check_writable(dir: &Path) -> Result<(), OutDirError> {
     let parent = match dir.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
@@ -156,7 +209,10 @@ pub fn check_writable(dir: &Path) -> Result<(), String> {
         }
     }
     if !base.is_dir() {
-        return Err(format!("--out {shown}: {} is not a folder", base.display()));
+        return Err(OutDirError::AncestorNotAFolder {
+            dir: dir.to_path_buf(),
+            base: base.to_path_buf(),
+        });
     }
     let probe = base.join(format!(
         ".dynimp-write-probe-{}-{}",
@@ -172,10 +228,11 @@ pub fn check_writable(dir: &Path) -> Result<(), String> {
             let _ = fs::remove_file(&probe);
             Ok(())
         }
-        Err(e) => Err(format!(
-            "--out {shown}: cannot write in {}: {e}",
-            base.display()
-        )),
+        Err(error) => Err(OutDirError::NotWritable {
+            dir: dir.to_path_buf(),
+            base: base.to_path_buf(),
+            error,
+        }),
     }
 }
 

@@ -54,15 +54,22 @@ pub fn listing() -> String {
     out
 }
 
-/// The TOML text of the built-in sweep `name` (`dynimp sweeps show NAME`),
-/// or a one-line error listing the built-ins.
-pub fn show(name: &str) -> Result<&'static str, String> {
-    builtins::sweep_text(name).ok_or_else(|| {
-        format!(
-            "no built-in sweep named '{}' (built-ins: {})",
-            crate::params::clip_value(name),
-            builtins::sweep_names().collect::<Vec<_>>().join(", ")
-        )
+/// A name that is no built-in sweep's; the message lists the built-ins.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "no built-in sweep named '{}' (built-ins: {})",
+    crate::params::clip_value(.name),
+    builtins::sweep_names().collect::<Vec<_>>().join(", ")
+)]
+pub struct UnknownSweep {
+    /// The name asked for.
+    pub name: String,
+}
+
+/// The TOML text of the built-in sweep `name` (`dynimp sweeps show NAME`).
+pub fn show(name: &str) -> Result<&'static str, UnknownSweep> {
+    builtins::sweep_text(name).ok_or_else(|| UnknownSweep {
+        name: name.to_string(),
     })
 }
 
@@ -113,7 +120,7 @@ mod tests {
         for want in ["nope", "robustness_envelope", "impedance_ablation"] {
             assert!(e.contains(want), "{e}");
         }
-        let e = show("nope").unwrap_err();
+        let e = show("nope").unwrap_err().to_string();
         assert!(e.contains("robustness_envelope"), "{e}");
     }
 

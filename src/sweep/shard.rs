@@ -19,17 +19,106 @@ pub struct Shard {
     pub count: usize,
 }
 
+/// A shard index outside `1..=count`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("needs 1 <= I <= N, got I = {index}, N = {count}")]
+pub struct OutOfRange {
+    /// The shard asked for (I).
+    pub index: usize,
+    /// Shards in all (N).
+    pub count: usize,
+}
+
+/// A shard that `--shard I/N` or Slurm's array variables do not give; each
+/// message is one line naming the text or the variables and their values.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ShardError {
+    /// `--shard` text that is not two integers `I/N`.
+    #[error("'{0}' is not I/N (two integers, e.g. 2/8)")]
+    NotIOverN(String),
+    /// `--shard I/N` with I outside `1..=N`.
+    #[error("'{text}': {range}")]
+    TextOutOfRange {
+        /// The text given.
+        text: String,
+        /// What is wrong with it.
+        range: OutOfRange,
+    },
+    /// A Slurm variable that is not a non-negative integer.
+    #[error("{name}={text}: not a non-negative integer")]
+    NotAnInteger {
+        /// The variable's name.
+        name: &'static str,
+        /// Its value.
+        text: String,
+    },
+    /// A Slurm variable that must be set beside `SLURM_ARRAY_TASK_ID`.
+    #[error("{0}: not set (SLURM_ARRAY_TASK_ID is)")]
+    Unset(&'static str),
+    /// `SLURM_ARRAY_TASK_STEP=0`.
+    #[error("SLURM_ARRAY_TASK_STEP=0: must be at least 1")]
+    ZeroStep,
+    /// A task id below the array's first.
+    #[error("SLURM_ARRAY_TASK_ID={id}: below SLURM_ARRAY_TASK_MIN={min}")]
+    BelowMin {
+        /// SLURM_ARRAY_TASK_ID.
+        id: usize,
+        /// SLURM_ARRAY_TASK_MIN.
+        min: usize,
+    },
+    /// A task id off the grid MIN + k STEP.
+    #[error(
+        "SLURM_ARRAY_TASK_ID={id} is not on the array's grid SLURM_ARRAY_TASK_MIN={min} + k * SLURM_ARRAY_TASK_STEP={step}"
+    )]
+    OffGrid {
+        /// SLURM_ARRAY_TASK_ID.
+        id: usize,
+        /// SLURM_ARRAY_TASK_MIN.
+        min: usize,
+        /// SLURM_ARRAY_TASK_STEP.
+        step: usize,
+    },
+    /// An array that is a list, not a range: MAX is not MIN + (COUNT - 1) STEP.
+    #[error(
+        "SLURM_ARRAY_TASK_MAX={max} is not SLURM_ARRAY_TASK_MIN={min} + (SLURM_ARRAY_TASK_COUNT={count} - 1) * SLURM_ARRAY_TASK_STEP={step}: the array is a list, not a range MIN-MAX:STEP; pass --shard I/N"
+    )]
+    NotARange {
+        /// SLURM_ARRAY_TASK_MAX.
+        max: usize,
+        /// SLURM_ARRAY_TASK_MIN.
+        min: usize,
+        /// SLURM_ARRAY_TASK_COUNT.
+        count: usize,
+        /// SLURM_ARRAY_TASK_STEP.
+        step: usize,
+    },
+    /// A task id beyond the array's task count.
+    #[error("SLURM_ARRAY_TASK_ID={id} with MIN={min}, STEP={step}, COUNT={count}: {range}")]
+    BeyondCount {
+        /// SLURM_ARRAY_TASK_ID.
+        id: usize,
+        /// SLURM_ARRAY_TASK_MIN.
+        min: usize,
+        /// SLURM_ARRAY_TASK_STEP.
+        step: usize,
+        /// SLURM_ARRAY_TASK_COUNT.
+        count: usize,
+        /// The shard it would be.
+        range: OutOfRange,
+    },
+}
+
 impl Shard {
     /// Whether run `k` (0-based canonical index) is this shard's.
     pub fn has(&self, k: usize) -> bool {
         k % self.count == self.index - 1
     }
 
-    fn new(index: usize, count: usize) -> Result<Shard, String> {
+    fn new(index: usize, count: usize) -> Result<Shard, OutOfRange> {
         if count >= 1 && (1..=count).contains(&index) {
             Ok(Shard { index, count })
         } else {
-            Err(format!("needs 1 <= I <= N, got I = {index}, N = {count}"))
+            Err(OutOfRange { index, count })
         }
     }
 
@@ -39,36 +128,34 @@ impl Shard {
     /// an array whose SLURM_ARRAY_TASK_MAX (when set) is not
     /// MIN + (COUNT - 1) STEP (a list, not a range), are refused; the
     /// error names the variables and their values.
-    pub fn from_slurm(var: impl Fn(&str) -> Option<String>) -> Result<Option<Shard>, String> {
+    pub fn from_slurm(var: impl Fn(&str) -> Option<String>) -> Result<Option<Shard>, ShardError> {
         if var("SLURM_ARRAY_TASK_ID").is_none() {
             return Ok(None);
         }
-        let get = |name: &str| -> Result<Option<usize>, String> {
+        let get = |name: &'static str| -> Result<Option<usize>, ShardError> {
             var(name)
                 .map(|text| {
                     text.trim()
                         .parse()
-                        .map_err(|_| format!("{name}={text}: not a non-negative integer"))
+                        .map_err(|_| ShardError::NotAnInteger { name, text })
                 })
                 .transpose()
         };
-        let need = |name: &str| -> Result<usize, String> {
-            get(name)?.ok_or_else(|| format!("{name}: not set (SLURM_ARRAY_TASK_ID is)"))
+        let need = |name: &'static str| -> Result<usize, ShardError> {
+            get(name)?.ok_or(ShardError::Unset(name))
         };
         let id = need("SLURM_ARRAY_TASK_ID")?;
         let min = need("SLURM_ARRAY_TASK_MIN")?;
         let count = need("SLURM_ARRAY_TASK_COUNT")?;
         let step = get("SLURM_ARRAY_TASK_STEP")?.unwrap_or(1);
         if step == 0 {
-            return Err("SLURM_ARRAY_TASK_STEP=0: must be at least 1".into());
+            return Err(ShardError::ZeroStep);
         }
         let offset = id
             .checked_sub(min)
-            .ok_or_else(|| format!("SLURM_ARRAY_TASK_ID={id}: below SLURM_ARRAY_TASK_MIN={min}"))?;
+            .ok_or(ShardError::BelowMin { id, min })?;
         if offset % step != 0 {
-            return Err(format!(
-                "SLURM_ARRAY_TASK_ID={id} is not on the array's grid SLURM_ARRAY_TASK_MIN={min} + k * SLURM_ARRAY_TASK_STEP={step}"
-            ));
+            return Err(ShardError::OffGrid { id, min, step });
         }
         if let Some(max) = get("SLURM_ARRAY_TASK_MAX")? {
             let last = count
@@ -76,29 +163,41 @@ impl Shard {
                 .and_then(|k| k.checked_mul(step))
                 .and_then(|span| span.checked_add(min));
             if last != Some(max) {
-                return Err(format!(
-                    "SLURM_ARRAY_TASK_MAX={max} is not SLURM_ARRAY_TASK_MIN={min} + (SLURM_ARRAY_TASK_COUNT={count} - 1) * SLURM_ARRAY_TASK_STEP={step}: the array is a list, not a range MIN-MAX:STEP; pass --shard I/N"
-                ));
+                return Err(ShardError::NotARange {
+                    max,
+                    min,
+                    count,
+                    step,
+                });
             }
         }
-        Shard::new(offset / step + 1, count).map(Some).map_err(|m| {
-            format!("SLURM_ARRAY_TASK_ID={id} with MIN={min}, STEP={step}, COUNT={count}: {m}")
-        })
+        Shard::new(offset / step + 1, count)
+            .map(Some)
+            .map_err(|range| ShardError::BeyondCount {
+                id,
+                min,
+                step,
+                count,
+                range,
+            })
     }
 }
 
 impl FromStr for Shard {
-    type Err = String;
+    type Err = ShardError;
 
     /// Parses `I/N`.
-    fn from_str(s: &str) -> Result<Shard, String> {
+    fn from_str(s: &str) -> Result<Shard, ShardError> {
         let parsed = s
             .split_once('/')
             .and_then(|(i, n)| Some((i.trim().parse().ok()?, n.trim().parse().ok()?)));
         let Some((index, count)) = parsed else {
-            return Err(format!("'{s}' is not I/N (two integers, e.g. 2/8)"));
+            return Err(ShardError::NotIOverN(s.to_string()));
         };
-        Shard::new(index, count).map_err(|m| format!("'{s}': {m}"))
+        Shard::new(index, count).map_err(|range| ShardError::TextOutOfRange {
+            text: s.to_string(),
+            range,
+        })
     }
 }
 
@@ -199,7 +298,7 @@ mod tests {
 
     /// Each refusal is one line naming the variables given.
     fn refused(vars: &[(&'static str, Option<usize>)], names: &[&str]) {
-        let e = Shard::from_slurm(env(vars)).unwrap_err();
+        let e = Shard::from_slurm(env(vars)).unwrap_err().to_string();
         assert_eq!(e.lines().count(), 1, "{e}");
         for name in names {
             assert!(e.contains(name), "{name} not in: {e}");
@@ -253,7 +352,8 @@ mod tests {
             "SLURM_ARRAY_TASK_MAX",
         ] {
             let e = Shard::from_slurm(|name| Some(if name == bad { "x" } else { "1" }.to_string()))
-                .unwrap_err();
+                .unwrap_err()
+                .to_string();
             assert!(e.contains(&format!("{bad}=x")), "{e}");
         }
     }
