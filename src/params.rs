@@ -96,6 +96,44 @@ impl fmt::Display for ParamError {
 
 impl std::error::Error for ParamError {}
 
+/// A bad input file (a scenario, a sweep): names the file, the key and the
+/// value, on one line. The scenario layer's `ScenarioError` and the sweep
+/// layer's `SweepError` are this type.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}: {key} = {value}: {message}")]
+pub struct FileKeyError {
+    /// The file (a sweep's run: `FILE: run N (...)`).
+    pub file: String,
+    /// The offending key (dotted path), `(line N)` or `(file)`.
+    pub key: String,
+    /// The offending value, as text.
+    pub value: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl FileKeyError {
+    /// An error of `file` at `key` = `value`.
+    pub fn new(file: &str, key: &str, value: &str, message: String) -> Self {
+        Self {
+            file: file.to_string(),
+            key: key.to_string(),
+            value: value.to_string(),
+            message,
+        }
+    }
+
+    /// A parameter error of the file `file`.
+    pub fn param(file: &std::path::Path, e: ParamError) -> Self {
+        Self {
+            file: file.display().to_string(),
+            key: e.key,
+            value: e.value,
+            message: format!("it must be {}", e.requirement),
+        }
+    }
+}
+
 /// `text` cut to [`MAX_VALUE_CHARS`] characters, with an ellipsis when cut.
 pub fn clip_value(text: &str) -> String {
     clip_text(text, MAX_VALUE_CHARS)

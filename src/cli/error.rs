@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use dynimp::crosscheck::CrosscheckError;
 use dynimp::ik::{IkError, ParseIkMethodError};
 use dynimp::model::ModelError;
-use dynimp::params::ParamError;
+use dynimp::params::{FileKeyError, ParamError};
 use dynimp::report::RunDirError;
 use dynimp::report::compare::CompareError;
 use dynimp::report::out_dir::OutDirError;
@@ -16,7 +16,6 @@ use dynimp::report::replay::ReplayError;
 use dynimp::report::reproduce::ReproduceError;
 use dynimp::scenario::{OverrideError, ScenarioError};
 use dynimp::sim::RunStop;
-use dynimp::sweep::SweepError;
 use dynimp::sweep::builtin::UnknownSweep;
 use dynimp::sweep::shard::ShardError;
 
@@ -175,12 +174,10 @@ pub(crate) enum CliError {
     /// Any other bad flag value.
     #[error(transparent)]
     Flag(#[from] FlagError),
-    /// A scenario that does not load, or refuses its overrides.
+    /// A scenario that does not load or refuses its overrides, or a sweep
+    /// file that does not load or plan.
     #[error(transparent)]
-    Scenario(#[from] ScenarioError),
-    /// A sweep file that does not load or plan.
-    #[error(transparent)]
-    Sweep(#[from] SweepError),
+    File(#[from] FileKeyError),
     /// An `--out` folder the command may not write.
     #[error(transparent)]
     OutDir(#[from] OutDirError),
@@ -357,8 +354,7 @@ impl CliError {
             | Self::ShardFlag(_)
             | Self::IkMethod(_)
             | Self::Flag(_)
-            | Self::Scenario(_)
-            | Self::Sweep(_)
+            | Self::File(_)
             | Self::OutDir(_)
             | Self::DefaultName { .. }
             | Self::Slurm(_)

@@ -61,30 +61,7 @@ fn resolve_urdf(urdf: Option<&str>, scenario_path: &Path) -> Option<String> {
 }
 
 /// A bad scenario: names the file, the key and the value.
-#[derive(Debug, thiserror::Error)]
-#[error("{file}: {key} = {value}: {message}")]
-pub struct ScenarioError {
-    /// The scenario file.
-    pub file: String,
-    /// The offending key (dotted path), `(line N)` or `(file)`.
-    pub key: String,
-    /// The offending value, as text.
-    pub value: String,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl ScenarioError {
-    /// A parameter error of the scenario file `file`.
-    pub fn param(file: &Path, e: ParamError) -> Self {
-        Self {
-            file: file.display().to_string(),
-            key: e.key,
-            value: e.value,
-            message: format!("it must be {}", e.requirement),
-        }
-    }
-}
+pub type ScenarioError = crate::params::FileKeyError;
 
 /// A validated scenario.
 #[derive(Debug, Clone)]

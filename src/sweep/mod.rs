@@ -39,30 +39,7 @@ pub use results::Row;
 pub use shard::Shard;
 
 /// A bad sweep: names the file (or the run), the key and the value.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}: {key} = {value}: {message}")]
-pub struct SweepError {
-    /// The sweep file, or `FILE: run N (...)` for one run.
-    pub file: String,
-    /// The dotted key.
-    pub key: String,
-    /// The value, as text.
-    pub value: String,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl SweepError {
-    /// An error of `file` at `key` = `value`.
-    pub fn new(file: &str, key: &str, value: &str, message: String) -> Self {
-        Self {
-            file: file.to_string(),
-            key: key.to_string(),
-            value: value.to_string(),
-            message,
-        }
-    }
-}
+pub type SweepError = crate::params::FileKeyError;
 
 /// Loads, expands and validates the sweep file at `path`, or the built-in
 /// sweep of that name ([`builtin::resolve`]); every run is checked before
