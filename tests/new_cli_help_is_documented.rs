@@ -1,0 +1,78 @@
+//! docs/cli.md shows every command's `--help` as the binary prints it: each
+//! `## \`dynimp ...\`` heading followed by a ```text block holds exactly
+//! that command's help, and every command has such a block. A changed help
+//! text fails here until the doc's block is replaced by the new output.
+
+use std::path::Path;
+use std::process::Command;
+
+/// The (heading, block) pairs of docs/cli.md: a `## \`dynimp ...\``
+/// heading, a blank line, then a ```text block.
+fn help_blocks(doc: &str) -> Vec<(String, String)> {
+    let mut blocks = Vec::new();
+    let mut lines = doc.lines().peekable();
+    while let Some(line) = lines.next() {
+        let Some(title) = line
+            .strip_prefix("## `")
+            .and_then(|t| t.strip_suffix('`'))
+            .filter(|t| t.starts_with("dynimp"))
+        else {
+            continue;
+        };
+        if lines.next() != Some("") || lines.peek() != Some(&"```text") {
+            continue;
+        }
+        lines.next();
+        let mut body = String::new();
+        for l in lines.by_ref().take_while(|l| *l != "```") {
+            body.push_str(l);
+            body.push('\n');
+        }
+        blocks.push((title.to_string(), body));
+    }
+    blocks
+}
+
+/// What `dynimp ARGS --help` prints.
+fn help(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_dynimp"))
+        .args(args)
+        .arg("--help")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{args:?}");
+    String::from_utf8(out.stdout).unwrap()
+}
+
+#[test]
+fn every_help_block_is_what_the_binary_prints() {
+    let doc =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/cli.md")).unwrap();
+    let blocks = help_blocks(&doc);
+    for (title, body) in &blocks {
+        let args: Vec<&str> = title.split_whitespace().skip(1).collect();
+        assert_eq!(
+            &help(&args),
+            body,
+            "docs/cli.md's block under `{title}` differs from `{title} --help`: replace it by the output"
+        );
+    }
+    // Every command the top-level help lists has its block.
+    let top = help(&[]);
+    let commands: Vec<&str> = top
+        .lines()
+        .skip_while(|l| *l != "Commands:")
+        .skip(1)
+        .take_while(|l| !l.is_empty())
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|c| *c != "help")
+        .collect();
+    assert_eq!(commands.len(), 13, "{top}");
+    for command in commands {
+        let title = format!("dynimp {command}");
+        assert!(
+            blocks.iter().any(|(t, _)| *t == title),
+            "docs/cli.md has no help block for `{title}`"
+        );
+    }
+}
