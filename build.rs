@@ -11,6 +11,9 @@
 //!   without `.toml`. Generated here rather than with a crate such as
 //!   `include_dir` so that no dependency is added and a new file in any
 //!   subfolder is picked up (`rerun-if-changed` on the folder scans it).
+//! - `$OUT_DIR/builtin_bases.rs`: the same for the bases the scenarios
+//!   extend, `scenarios/base/*.toml` (left out of the list above), named
+//!   by their path under `scenarios/base/`.
 //! - `$OUT_DIR/builtin_sweeps.rs`: the same for the shipped sweep files,
 //!   `sweeps/**/*.toml`.
 //! - `$OUT_DIR/builtin_meshes.rs`: one `(path, include_bytes!(..))` per
@@ -28,8 +31,27 @@ fn main() {
     let out_dir = PathBuf::from(std::env::var("OUT_DIR").expect("set by cargo"));
     println!("cargo:rerun-if-changed=build.rs");
     provenance(&manifest_dir, &out_dir);
-    builtin_tomls(&manifest_dir, &out_dir, "scenarios", "builtin_scenarios.rs");
-    builtin_tomls(&manifest_dir, &out_dir, "sweeps", "builtin_sweeps.rs");
+    builtin_tomls(
+        &manifest_dir,
+        &out_dir,
+        "scenarios",
+        "builtin_scenarios.rs",
+        true,
+    );
+    builtin_tomls(
+        &manifest_dir,
+        &out_dir,
+        "scenarios/base",
+        "builtin_bases.rs",
+        false,
+    );
+    builtin_tomls(
+        &manifest_dir,
+        &out_dir,
+        "sweeps",
+        "builtin_sweeps.rs",
+        false,
+    );
     builtin_meshes(&manifest_dir, &out_dir);
 }
 
@@ -140,11 +162,20 @@ fn toml_files(root: &Path, dir: &Path, found: &mut Vec<(String, PathBuf)>) {
 
 /// Writes `out_dir/out_name`: one `(name, include_str!(..))` per
 /// `folder/**/*.toml` of the crate, sorted by name.
-fn builtin_tomls(manifest_dir: &Path, out_dir: &Path, folder: &str, out_name: &str) {
+fn builtin_tomls(
+    manifest_dir: &Path,
+    out_dir: &Path,
+    folder: &str,
+    out_name: &str,
+    skip_bases: bool,
+) {
     let root = manifest_dir.join(folder);
     watch(&root);
     let mut found = Vec::new();
     toml_files(&root, &root, &mut found);
+    // The bases (`scenarios/base/`) are listed apart: they are extended,
+    // never run.
+    found.retain(|(name, _)| !(skip_bases && name.starts_with("base/")));
     found.sort();
     let mut code = String::from("&[\n");
     for (name, path) in &found {

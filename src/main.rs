@@ -19,7 +19,7 @@ use anyhow::{Context, anyhow};
 use clap::{CommandFactory, Parser, Subcommand, ValueEnum};
 use serde_json::{Value, json};
 
-use dynimp::builtins::{self, ScenarioSource};
+use dynimp::builtins;
 use dynimp::console;
 use dynimp::crosscheck::{self, CrosscheckParams};
 use dynimp::dynamics::{bias, gravity_torque, mass_matrix, rnea};
@@ -34,6 +34,7 @@ use dynimp::report::reproduce::{
     self, Case, Config, PAPER_CASES, ReproduceError, ReproduceOptions,
 };
 use dynimp::report::{self, OutputKind, Provenance, RunDirError, RunFiles, RunWritten, compare};
+use dynimp::scenario::ScenarioSource;
 use dynimp::scenario::{Override, OverrideError, Scenario};
 use dynimp::sim::{self, RunOptions};
 use dynimp::sweep::{self, Shard};
@@ -479,7 +480,7 @@ fn default_dir(name: &str, what: &str) -> Result<PathBuf, Failure> {
 
 /// The scenario a command-line argument names, with the `--set` overrides.
 fn load_scenario(arg: &str, set: &[Override]) -> Result<Scenario, Failure> {
-    builtins::resolve(arg)
+    dynimp::scenario::resolve_arg(arg)
         .and_then(|s| s.with_overrides(set))
         .map_err(|e| Failure::input(e.into()))
 }

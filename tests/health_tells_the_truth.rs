@@ -216,7 +216,7 @@ fn every_shipped_scenario_and_unseen_variants_track_within_the_bound() {
         .collect();
     cases.extend(UNSEEN.iter().map(|(n, s)| (n.to_string(), Some(*s))));
     for (name, set) in cases {
-        let mut scenario = builtins::load_builtin(&name).unwrap();
+        let mut scenario = dynimp::scenario::load_builtin(&name).unwrap();
         if let Some(s) = set {
             scenario = scenario.with_overrides(&[s.parse().unwrap()]).unwrap();
         }

@@ -275,7 +275,7 @@ impl Recorder for Watch {
 
 #[test]
 fn the_obstacle_scenario_reports_link6_in_the_box_when_the_path_enters_it() {
-    let scenario = builtins::load_builtin("surfaces/obstacle_in_the_way").unwrap();
+    let scenario = dynimp::scenario::load_builtin("surfaces/obstacle_in_the_way").unwrap();
     let mut watch = Watch::default();
     let out = sim::run_with(&scenario, &RunOptions::default(), &mut [&mut watch]).unwrap();
     let posture = ["roll", "pitch", "yaw"].map(|c| {
@@ -329,7 +329,7 @@ fn the_obstacle_scenario_reports_link6_in_the_box_when_the_path_enters_it() {
 
 #[test]
 fn the_nominal_wipe_reports_no_link() {
-    let scenario = builtins::load_builtin("tuned/wipe_dynamic").unwrap();
+    let scenario = dynimp::scenario::load_builtin("tuned/wipe_dynamic").unwrap();
     let mut watch = Watch::default();
     let out = sim::run_with(&scenario, &RunOptions::default(), &mut [&mut watch]).unwrap();
     assert!(watch.first_hit.is_none(), "{:?}", watch.first_hit);

@@ -4,8 +4,8 @@
 //! its `K_<axis>` columns over the window, computed here from the CSV rows,
 //! and C_i, M_i from the pole formulas.
 
-use dynimp::builtins::load_builtin;
 use dynimp::control::impedance::{ImpedanceParams, MATCHED_WINDOW_S, TASK_AXIS_NAMES};
+use dynimp::scenario::load_builtin;
 use dynimp::sim::{RunOptions, run};
 
 /// The twin's mean against the trace's: both sum the same f64 samples in

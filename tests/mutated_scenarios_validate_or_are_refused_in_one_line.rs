@@ -4,7 +4,6 @@
 //! never panic; every validated one runs 50 physics steps without a panic
 //! (a run-time error is fine).
 
-use dynimp::builtins;
 use dynimp::math::SplitMix64;
 use dynimp::sim;
 use toml::Value;
@@ -109,7 +108,7 @@ fn mutate(rng: &mut SplitMix64, v: &mut Value) {
 
 #[test]
 fn every_mutation_validates_or_is_refused_in_one_line() {
-    let nominal = builtins::load_builtin("wipe_dynamic").unwrap();
+    let nominal = dynimp::scenario::load_builtin("wipe_dynamic").unwrap();
     let base: Value = toml::from_str(&nominal.resolved_toml()).unwrap();
     let mut rng = SplitMix64::new(SEED);
     let (mut valid, mut refused) = (0, 0);
@@ -119,7 +118,7 @@ fn every_mutation_validates_or_is_refused_in_one_line() {
             mutate(&mut rng, &mut v);
         }
         let text = toml::to_string(&v).unwrap();
-        match builtins::scenario_from_text(&text, "mutant", &nominal.path) {
+        match dynimp::scenario::Scenario::from_text(&text, "mutant".into(), &nominal.origin) {
             Err(e) => {
                 let line = e.to_string();
                 assert!(

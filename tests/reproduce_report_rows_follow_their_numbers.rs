@@ -259,7 +259,7 @@ fn a_failing_run_is_reported_and_the_others_carry_on() {
     let s = &cases[k].scenario;
     let mut file = s.file.clone();
     file.contact.max_penetration_m = 1e-4;
-    cases[k].scenario = Scenario::from_file(file, s.name.clone(), &s.path).unwrap();
+    cases[k].scenario = Scenario::from_file(file, s.name.clone(), &s.origin).unwrap();
     let options = ReproduceOptions {
         horizon_s: Some(0.06),
         ..ReproduceOptions::default()

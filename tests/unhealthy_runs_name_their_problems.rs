@@ -5,7 +5,6 @@
 use std::path::Path;
 use std::process::Command;
 
-use dynimp::builtins;
 use dynimp::health_limits::HealthParams;
 use dynimp::scenario::{Scenario, ScenarioFile};
 use dynimp::sim::health::{Health, HealthInputs, ProblemKind};
@@ -15,7 +14,7 @@ use dynimp::sim::{self, RunOptions};
 const EXIT_UNHEALTHY: i32 = 3;
 
 fn nominal() -> Scenario {
-    builtins::load_builtin("tuned/wipe_dynamic").unwrap()
+    dynimp::scenario::load_builtin("tuned/wipe_dynamic").unwrap()
 }
 
 /// The kinds of the run of the nominal wipe edited by `edit`.
@@ -23,7 +22,7 @@ fn kinds_of(edit: impl FnOnce(&mut ScenarioFile)) -> (Vec<ProblemKind>, Health) 
     let base = nominal();
     let mut file = base.file.clone();
     edit(&mut file);
-    let scenario = Scenario::from_file(file, "edited".into(), &base.path).unwrap();
+    let scenario = Scenario::from_file(file, "edited".into(), &base.origin).unwrap();
     let out = sim::run(&scenario, &RunOptions::default()).unwrap();
     let h = out.summary.health;
     (h.problems.iter().map(|p| p.kind).collect(), h)

@@ -131,7 +131,7 @@ fn crosscheck_arguments_are_bounded() {
 fn buffers_do_not_reserve_memory_for_a_huge_request() {
     // Without the cap these reserve ~u64::MAX samples and abort.
     let _metrics = MetricsRecorder::new(u64::MAX, &MetricsParams::default());
-    let scenario = builtins::load_builtin(NOMINAL).unwrap();
+    let scenario = dynimp::scenario::load_builtin(NOMINAL).unwrap();
     let sim = sim::build(&scenario).unwrap();
     let _trace = TraceRecorder::new(sim.controller(), 1, u64::MAX);
 }

@@ -54,7 +54,7 @@ pub(crate) fn cmd_init(file: &Path, from: &str) -> Result<(), Failure> {
             "{one_line}: a file name with a control character (a line break) would not parse"
         )));
     }
-    let text = builtins::init_text(&shown, from)
+    let text = dynimp::scenario::init_text(&shown, from)
         .map_err(|e| Failure::input(anyhow!("--from {from}: {e}")))?;
     Scenario::from_text(&text, stem.into_owned(), file).map_err(|e| {
         Failure::input(anyhow!(

@@ -108,7 +108,7 @@ fn leaves(prefix: &str, table: &toml::Table, out: &mut Vec<(String, String)>) {
 pub fn resolved_differences(a: &Scenario, b: &Scenario) -> Vec<KeyDifference> {
     let flat = |s: &Scenario| {
         let mut out = Vec::new();
-        if let Ok(t) = toml::Table::try_from(&s.file) {
+        if let Ok(t) = toml::Table::try_from(s.file()) {
             leaves("", &t, &mut out);
         }
         out.retain(|(k, _)| k != "description" && k != "name");
@@ -435,7 +435,7 @@ pub fn compare(
     let ((ra, ea), (rb, eb)) = (ra?, rb?);
     let side = |s: &Scenario| CompareSide {
         label: s.name.clone(),
-        file: s.path.display().to_string(),
+        file: s.origin.to_string(),
     };
     let mut comparison = Comparison::new(side(a), &ra.summary, side(b), &rb.summary);
     comparison.differences = resolved_differences(a, b);

@@ -205,7 +205,7 @@ fn transient_window(runs: &[PlotRun]) -> Option<[f64; 2]> {
             r.output
                 .summary
                 .first_contact_s
-                .map(|t0| [t0, t0 + r.scenario.file.metrics.transient_s])
+                .map(|t0| [t0, t0 + r.scenario.metrics().transient_s])
         })
         .collect();
     if windows.is_empty() {
@@ -224,7 +224,7 @@ fn transient_window(runs: &[PlotRun]) -> Option<[f64; 2]> {
 fn transient_label(runs: &[PlotRun]) -> String {
     let lengths: Vec<f64> = runs
         .iter()
-        .map(|r| r.scenario.file.metrics.transient_s)
+        .map(|r| r.scenario.metrics().transient_s)
         .collect();
     match lengths.first() {
         Some(&t) if lengths.iter().all(|&u| u == t) => {
@@ -344,7 +344,7 @@ fn channel_panel(
     let mut lines = Vec::new();
     if measured {
         for run in runs {
-            if !sensor_is_ideal(&run.scenario.file.contact.sensor) {
+            if !sensor_is_ideal(&run.scenario.contact().sensor) {
                 let label = format!("{}, sensor reading", run.label);
                 lines.push(series(
                     run,

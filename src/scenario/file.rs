@@ -282,6 +282,12 @@ fn default_damping() -> f64 {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct ScenarioFile {
+    /// The base this file extends: a path relative to this file's folder,
+    /// or a built-in scenario or base by name (`base/tuned`); its tables
+    /// merge key by key under this file's, arrays and scalars replace
+    /// ([`super::resolve`]). Omitted, none. A resolved scenario has none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub extends: Option<String>,
     /// The scenario's name (run folder `runs/<name>/`, `scenario` in
     /// `summary.json`); default the file stem (the built-in's name).
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -23,7 +23,7 @@ use super::ScenarioFile;
 use crate::control::impedance::{ImpedanceMode, ImpedanceParams};
 
 /// The table with modes, and its mode key.
-const MODE_TABLE: &str = "impedance";
+pub(super) const MODE_TABLE: &str = "impedance";
 const MODE_KEY: &str = "impedance.mode";
 
 /// The `[impedance]` table of `mode` with every key at its default.
@@ -35,6 +35,26 @@ fn mode_defaults(mode: ImpedanceMode) -> Table {
 fn mode_named(value: &Value) -> Option<ImpedanceMode> {
     let name = value.as_str()?;
     ImpedanceMode::ALL.into_iter().find(|m| m.as_str() == name)
+}
+
+/// The mode an `[impedance]` table names (`fixed` when it names none).
+fn mode_of(table: &Table) -> ImpedanceMode {
+    table
+        .get("mode")
+        .and_then(mode_named)
+        .unwrap_or(ImpedanceMode::Fixed)
+}
+
+/// The `[impedance]` table that a later table `over` (an extending file's)
+/// is laid on: `base` itself, or, when `over` names another mode than
+/// `base`'s, that mode's table with every key at its default, as
+/// `--set impedance.mode=MODE` switches it ([`apply`]). An unknown mode
+/// keeps `base` (deserialising then names the bad mode).
+pub(super) fn mode_base(base: &Table, over: &Table) -> Table {
+    match over.get("mode").and_then(mode_named) {
+        Some(mode) if mode != mode_of(base) => mode_defaults(mode),
+        _ => base.clone(),
+    }
 }
 
 /// One `KEY=VALUE` override.
@@ -190,9 +210,8 @@ fn switch_mode(table: &mut Table, o: &Override) -> Result<(), OverrideError> {
 fn check_mode_key(table: &Table, key: &str, o: &Override) -> Result<(), OverrideError> {
     let current = table
         .get(MODE_TABLE)
-        .and_then(|t| t.get("mode"))
-        .and_then(mode_named)
-        .unwrap_or(ImpedanceMode::Fixed);
+        .and_then(Value::as_table)
+        .map_or(ImpedanceMode::Fixed, mode_of);
     let bad = |message: String| OverrideError {
         key: o.key.clone(),
         value: o.value.to_string(),
@@ -283,16 +302,16 @@ pub fn file_with_overrides(
     apply(&mut table, overrides)?;
     match ScenarioFile::deserialize_table(table) {
         Ok(file) => Ok(file),
-        Err(message) => {
+        Err(error) => {
             // Find the override that breaks it, to name its key.
             for o in overrides {
                 let mut one = original.clone();
                 apply(&mut one, std::slice::from_ref(o))?;
-                if let Err(m) = ScenarioFile::deserialize_table(one) {
+                if let Err(e) = ScenarioFile::deserialize_table(one) {
                     return Err(OverrideError {
                         key: o.key.clone(),
                         value: o.value.to_string(),
-                        message: m,
+                        message: e.to_string(),
                     });
                 }
             }
@@ -303,23 +322,48 @@ pub fn file_with_overrides(
                     .collect::<Vec<_>>()
                     .join(","),
                 value: String::new(),
-                message,
+                message: error.to_string(),
             })
         }
     }
 }
 
+/// Why a scenario table does not deserialise
+/// ([`ScenarioFile::deserialize_table`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TableError {
+    /// serde refused it: its one-line message (it names the key).
+    #[error("{0}")]
+    Serde(String),
+    /// An array of the wrong length: the dotted key, the array as given,
+    /// what is wrong.
+    #[error("{key} = {shown}: {message}")]
+    Length {
+        /// The dotted key (`task.force_n`, `task.path_m[1]`).
+        key: String,
+        /// The array given (clipped).
+        shown: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
 impl ScenarioFile {
     /// Deserialises a scenario table, every array checked for its length
-    /// at every depth as in a file; the error is a one-line message.
-    pub fn deserialize_table(table: Table) -> Result<ScenarioFile, String> {
+    /// at every depth as in a file.
+    pub fn deserialize_table(table: Table) -> Result<ScenarioFile, TableError> {
         use serde::Deserialize;
         let given = Value::Table(table);
-        let file =
-            ScenarioFile::deserialize(given.clone()).map_err(|e| e.message().replace('\n', " "))?;
-        let parsed = Value::try_from(&file).map_err(|e| e.to_string())?;
-        super::parse::check_lengths("", &given, &parsed)
-            .map_err(|(key, shown, message)| format!("{key} = {shown}: {message}"))?;
+        let file = ScenarioFile::deserialize(given.clone())
+            .map_err(|e| TableError::Serde(e.message().replace('\n', " ")))?;
+        let parsed = Value::try_from(&file).map_err(|e| TableError::Serde(e.to_string()))?;
+        super::diagnose::check_lengths("", &given, &parsed).map_err(|(key, shown, message)| {
+            TableError::Length {
+                key,
+                shown,
+                message,
+            }
+        })?;
         Ok(file)
     }
 }

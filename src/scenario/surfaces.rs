@@ -10,6 +10,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use super::Origin;
 use super::file::{ScenarioFile, SurfaceFile, SurfaceShapeKind};
 use crate::math::{Pose, rpy_deg_to_rot};
 use crate::params::{ParamError, check_nonneg, check_positive, check_vector};
@@ -77,11 +78,11 @@ fn key(i: usize, key: &str) -> String {
 }
 
 /// Builds the wall (if any) and every `[[surface]]` of `file`, read from
-/// `scenario_path`; returns the surfaces and the mesh files read.
+/// `origin`; returns the surfaces and the mesh files read.
 pub fn build(
     file: &ScenarioFile,
     wall: Option<&WallParams>,
-    scenario_path: &Path,
+    origin: &Origin,
 ) -> Result<(Vec<BuiltSurface>, Vec<MeshFile>), ParamError> {
     let mut built = Vec::new();
     let mut names: Vec<&str> = Vec::new();
@@ -99,7 +100,7 @@ pub fn build(
             ));
         }
         names.push(&s.name);
-        let (surface, mesh) = build_one(i, s, scenario_path)?;
+        let (surface, mesh) = build_one(i, s, origin)?;
         built.push(surface);
         meshes.extend(mesh);
     }
@@ -144,7 +145,7 @@ fn required<T: Copy>(i: usize, name: &str, value: Option<T>) -> Result<T, ParamE
 fn build_one(
     i: usize,
     s: &SurfaceFile,
-    scenario_path: &Path,
+    origin: &Origin,
 ) -> Result<(BuiltSurface, Option<MeshFile>), ParamError> {
     let under = |e: ParamError| e.under(&format!("surface[{i}]"));
     only_for(i, s)?;
@@ -196,8 +197,8 @@ fn build_one(
             let file = s.file.as_deref().ok_or_else(|| {
                 ParamError::new(key(i, "file"), "(missing)", "given for shape mesh")
             })?;
-            let (shown, bytes) = read_mesh(file, scenario_path)
-                .map_err(|e| ParamError::new(key(i, "file"), file, e))?;
+            let (shown, bytes) =
+                read_mesh(file, origin).map_err(|e| ParamError::new(key(i, "file"), file, e))?;
             let data = MeshData::from_bytes(&bytes, file)
                 .and_then(|d| MeshSurface::new(&s.name, &d, placement, material))
                 .map(|m| m.with_normals(s.normals.unwrap_or_default()))
@@ -232,10 +233,10 @@ fn build_one(
     Ok((BuiltSurface::Primitive(surface), None))
 }
 
-/// The mesh file `file` of a scenario at `scenario_path`: (the path it was
+/// The mesh file `file` of a scenario from `origin`: (the path it was
 /// found at, its bytes), read within the input-file size limit.
-fn read_mesh(file: &str, scenario_path: &Path) -> Result<(String, Vec<u8>), String> {
-    let folder = scenario_path.parent().unwrap_or(Path::new("."));
+fn read_mesh(file: &str, origin: &Origin) -> Result<(String, Vec<u8>), String> {
+    let folder = origin.folder().unwrap_or(Path::new("."));
     for candidate in [folder.join(file), PathBuf::from(file)] {
         if candidate.is_file() {
             let shown = candidate.display().to_string();
@@ -244,7 +245,7 @@ fn read_mesh(file: &str, scenario_path: &Path) -> Result<(String, Vec<u8>), Stri
                 .map_err(|e| format!("a readable mesh file ({e})"));
         }
     }
-    if crate::builtins::is_builtin_path(scenario_path)
+    if origin.is_builtin()
         && let Some(bytes) = crate::builtins::mesh_bytes(file)
     {
         return Ok((file.to_string(), bytes.to_vec()));

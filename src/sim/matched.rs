@@ -75,10 +75,10 @@ pub fn twin_stiffness(
     schedule: &ScheduleParams,
 ) -> Result<[f64; TASK_AXES], PhysicsError> {
     let mut twin = scenario.clone();
-    twin.file.impedance = ImpedanceParams::Dynamic(*schedule);
+    twin.set_impedance(ImpedanceParams::Dynamic(*schedule));
     let mut sim = super::build(&twin)?;
     let mut mean = StiffnessMean {
-        window: window(twin.file.task.duration_s),
+        window: window(twin.task().duration_s),
         columns: None,
         sum: [0.0; TASK_AXES],
         samples: 0,

@@ -275,14 +275,14 @@ pub struct RunOutput {
 
 /// The number of physics steps of a scenario's run.
 pub fn steps(scenario: &Scenario) -> u64 {
-    (scenario.file.task.duration_s / scenario.file.physics.dt).round() as u64
+    (scenario.task().duration_s / scenario.physics().dt).round() as u64
 }
 
 /// Builds a scenario's simulation: its world at the start state, its
 /// controller and its reference. With impedance `matched`, this first runs
 /// the dynamic twin ([`matched::twin_stiffness`]) for the constant K_i.
 pub fn build(scenario: &Scenario) -> Result<Simulation, PhysicsError> {
-    let file = &scenario.file;
+    let file = scenario.file();
     let world = World::new(
         &scenario.arm,
         &scenario.q0,

@@ -102,7 +102,7 @@ impl MetricsRecorder {
     /// The recorder of a run of `scenario` of `steps` physics steps: its
     /// metric windows, its health thresholds, its path and its axes.
     pub fn for_scenario(steps: u64, scenario: &Scenario) -> Self {
-        let file = &scenario.file;
+        let file = scenario.file();
         Self::with_limits(
             steps,
             &file.metrics,
@@ -185,7 +185,7 @@ impl MetricsRecorder {
     /// The summary of the finished `sim` of `scenario`; `wall_time_s` is the
     /// loop's wall-clock time (s).
     pub fn finish(&self, sim: &Simulation, scenario: &Scenario, wall_time_s: f64) -> RunSummary {
-        let file = &scenario.file;
+        let file = scenario.file();
         let dt = file.physics.dt;
         let steps = sim.world().step_count();
         let axes = scenario.axes;

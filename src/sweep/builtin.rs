@@ -8,16 +8,18 @@ use std::path::Path;
 
 use super::SweepError;
 use super::file::SweepFile;
-use crate::builtins::{self, Named};
+use crate::builtins;
+use crate::scenario::Origin;
+use crate::scenario::builtin::{Named, named};
 
 /// The sweep `arg` names: the file at that path if there is one, else the
 /// built-in of that name (a trailing `.toml` is ignored). The error for
 /// neither is one line naming both places looked in and the built-ins.
 pub fn resolve(arg: &Path) -> Result<SweepFile, SweepError> {
-    let (name, looked) = match builtins::named(arg, builtins::SWEEPS) {
+    let (name, looked) = match named(arg, builtins::SWEEPS) {
         Named::File(path) => return SweepFile::load(path),
         Named::BuiltIn(name, text) => {
-            return SweepFile::parse(text, &builtins::builtin_path(name));
+            return SweepFile::parse(text, Origin::BuiltIn(name.to_string()));
         }
         Named::Neither { name, looked } => (name, looked),
     };
@@ -36,7 +38,7 @@ pub fn resolve(arg: &Path) -> Result<SweepFile, SweepError> {
 /// Whether `file` is a built-in sweep (its bases are then built-in
 /// scenarios, never files).
 pub fn is_builtin(file: &SweepFile) -> bool {
-    builtins::is_builtin_path(&file.path)
+    file.origin.is_builtin()
 }
 
 /// What `dynimp sweeps` prints: one line per built-in sweep, its name and
@@ -45,7 +47,7 @@ pub fn listing() -> String {
     let width = builtins::sweep_names().map(str::len).max().unwrap_or(0);
     let mut out = String::new();
     for (name, text) in builtins::SWEEPS {
-        let what = match SweepFile::parse(text, &builtins::builtin_path(name)) {
+        let what = match SweepFile::parse(text, Origin::BuiltIn(name.to_string())) {
             Ok(file) => file.outline(),
             Err(e) => format!("(does not parse: {e})"),
         };

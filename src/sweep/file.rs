@@ -13,11 +13,12 @@
 //! log_uniform = { "wall.motion.amplitude_m" = [1e-3, 5e-2] }
 //! ```
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use toml::{Table, Value};
 
 use super::SweepError;
+use crate::scenario::Origin;
 
 /// Most runs a sweep may plan: a bound on the work a file can ask for
 /// (10^6 runs of the 0.8 s wipe is weeks of CPU on a laptop).
@@ -58,7 +59,7 @@ pub struct RandomSpec {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepFile {
     /// Where it was read from.
-    pub path: PathBuf,
+    pub origin: Origin,
     /// The bases as written (`base`, or each of `bases`).
     pub bases: Vec<String>,
     /// `[grid]`: each key with its list of values, sorted by key.
@@ -76,9 +77,10 @@ impl SweepFile {
         Self::parse(&text, path)
     }
 
-    /// Parses sweep TOML `text` as if read from `path`.
-    pub fn parse(text: &str, path: &Path) -> Result<SweepFile, SweepError> {
-        let file = path.display().to_string();
+    /// Parses sweep TOML `text` as if read from `origin` (a path or an [`Origin`]).
+    pub fn parse(text: &str, origin: impl Into<Origin>) -> Result<SweepFile, SweepError> {
+        let origin = origin.into();
+        let file = origin.to_string();
         let bad = |key: &str, value: &dyn std::fmt::Display, message: &str| {
             SweepError::new(&file, key, &value.to_string(), message.to_string())
         };
@@ -133,7 +135,7 @@ impl SweepFile {
             }
         }
         let file = SweepFile {
-            path: path.to_path_buf(),
+            origin,
             bases,
             grid,
             random,
@@ -191,7 +193,7 @@ impl SweepFile {
 
     /// The folder relative bases are read against.
     pub fn folder(&self) -> &Path {
-        match self.path.parent() {
+        match self.origin.folder() {
             Some(p) if !p.as_os_str().is_empty() => p,
             _ => Path::new("."),
         }

@@ -78,8 +78,8 @@ pub fn load_with_progress(
 ) -> Result<Plan, SweepError> {
     let file = builtin::resolve(path)?;
     plan::plan_with_progress(&file, progress).map_err(|mut e| {
-        if !e.file.starts_with(&file.path.display().to_string()) {
-            e.file = format!("{}: {}", file.path.display(), e.file);
+        if !e.file.starts_with(&file.origin.to_string()) {
+            e.file = format!("{}: {}", file.origin, e.file);
         }
         e
     })
@@ -291,7 +291,7 @@ mod tests {
     fn a_panicking_run_is_a_failed_row_and_the_sweep_finishes() {
         let dir = tempfile::tempdir().unwrap();
         let text = "base = \"wipe_dynamic\"\n[grid]\n\"task.duration_s\" = [0.02, 0.03, 0.04]\n";
-        let file = SweepFile::parse(text, &dir.path().join("s.toml")).unwrap();
+        let file = SweepFile::parse(text, dir.path().join("s.toml")).unwrap();
         let plan = plan::plan(&file).unwrap();
         let out = dir.path().join("out");
         let options = SweepOptions {

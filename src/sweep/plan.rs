@@ -15,7 +15,6 @@ use toml::Value;
 
 use super::file::{Distribution, RandomSpec, SweepFile};
 use super::{SweepError, run_id};
-use crate::builtins;
 use crate::scenario::{Override, Scenario};
 
 /// One run of the sweep.
@@ -95,7 +94,7 @@ pub fn plan_with_progress(
         .map(|b| load_base(b, file))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| SweepError {
-            file: format!("{}: base", file.path.display()),
+            file: format!("{}: base", file.origin),
             key: e.key,
             value: e.value,
             message: format!("{}: {}", e.file, e.message),
@@ -171,13 +170,13 @@ pub fn plan_with_progress(
 /// always built-ins.
 fn load_base(name: &str, file: &SweepFile) -> Result<Scenario, crate::scenario::ScenarioError> {
     if super::builtin::is_builtin(file) {
-        return builtins::load_builtin(name);
+        return crate::scenario::load_builtin(name);
     }
     let path: PathBuf = file.folder().join(name);
     if path.is_file() {
         Scenario::load(&path)
     } else {
-        builtins::resolve(name)
+        crate::scenario::resolve_arg(name)
     }
 }
 

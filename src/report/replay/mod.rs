@@ -427,7 +427,7 @@ pub struct ReplayRecorder {
 impl ReplayRecorder {
     /// A recorder for a run of `scenario` at `display_rate_hz` (Hz, > 0).
     pub fn new(scenario: &Scenario, display_rate_hz: f64) -> Result<Self, ReplayError> {
-        let (label, text) = match &scenario.file.urdf {
+        let (label, text) = match &scenario.urdf().map(str::to_string) {
             Some(path) => (
                 path.clone(),
                 std::fs::read_to_string(path).map_err(|e| ReplayError::Urdf {
@@ -452,9 +452,9 @@ impl ReplayRecorder {
                 shape: surface_shape(s),
             })
             .collect();
-        let display_rate_hz = budgeted_rate_hz(display_rate_hz, scenario.file.task.duration_s);
+        let display_rate_hz = budgeted_rate_hz(display_rate_hz, scenario.task().duration_s);
         let points_tool = pad_points_tool();
-        let file = &scenario.file;
+        let file = scenario.file();
         let scene = ReplayScene {
             scenario: scenario.name.clone(),
             description: file.description.clone(),
@@ -632,7 +632,7 @@ mod tests {
 
     /// The replay's shape of surface `k` of the built-in `name`.
     fn shape_of(name: &str, k: usize) -> ReplayShape {
-        let s = crate::builtins::load_builtin(name).unwrap();
+        let s = crate::scenario::load_builtin(name).unwrap();
         surface_shape(&s.built_surfaces[k])
     }
 
@@ -650,7 +650,7 @@ mod tests {
                 length_m: 1.4
             }
         );
-        let obstacle = crate::builtins::load_builtin("surfaces/obstacle_in_the_way").unwrap();
+        let obstacle = crate::scenario::load_builtin("surfaces/obstacle_in_the_way").unwrap();
         let boxes: Vec<ReplayShape> = obstacle
             .built_surfaces
             .iter()
@@ -663,7 +663,7 @@ mod tests {
                 half_extents_m: [0.03, 0.05, 0.05]
             }]
         );
-        let mesh = crate::builtins::load_builtin("surfaces/mesh_panel").unwrap();
+        let mesh = crate::scenario::load_builtin("surfaces/mesh_panel").unwrap();
         let ReplayShape::Mesh {
             vertices_m,
             triangles,

@@ -243,13 +243,13 @@ impl Report {
             .map(|c| CaseText {
                 case: c.key(),
                 title: format!("{}, {} configuration", c.spec.title, c.config),
-                file: c.scenario.path.display().to_string(),
+                file: c.scenario.origin.to_string(),
                 paragraph: case_paragraph(c, runs, &rows),
             })
             .collect();
         let (parameters, case_differences) = match cases.first() {
             Some(nominal) => {
-                let base = flat_file(&nominal.scenario.file);
+                let base = flat_file(nominal.scenario.file());
                 let parameters = base
                     .iter()
                     .filter(|(k, _)| k != "description")
@@ -260,7 +260,7 @@ impl Report {
                     .collect();
                 let mut diffs = Vec::new();
                 for case in cases[1..].iter().filter(|c| c.config == nominal.config) {
-                    for (k, v) in flat_file(&case.scenario.file) {
+                    for (k, v) in flat_file(case.scenario.file()) {
                         let nominal_value = base.iter().find(|(bk, _)| *bk == k).map(|(_, v)| v);
                         if k != "description" && nominal_value != Some(&v) {
                             diffs.push(CaseDifference {

@@ -405,7 +405,7 @@ pub(super) fn measure_row(spec: &RowSpec, config: Config, stem: &str, record: &R
         }
     };
     let s = &output.summary;
-    let m = &record.scenario.file.metrics;
+    let m = &record.scenario.metrics();
     let channel = spec.channel;
     // Percentages are of |reference| at the end, as `summary.json`'s `_pct`.
     let scale = if spec.measure.is_pct() {
@@ -553,7 +553,7 @@ pub(super) fn run_line(r: &RunRecord) -> RunLine {
         } else {
             r.mode.to_string()
         },
-        dt: r.scenario.file.physics.dt,
+        dt: r.scenario.physics().dt,
         status: if r.result.is_ok() {
             RunStatus::Ok
         } else {
@@ -640,8 +640,8 @@ pub(super) fn convergence(runs: &[RunRecord]) -> Convergence {
         .collect();
     Convergence {
         case: format!("{nominal}, dynamic"),
-        dt: a.map_or(f64::NAN, |r| r.scenario.file.physics.dt),
-        half_dt: b.map_or(f64::NAN, |r| r.scenario.file.physics.dt),
+        dt: a.map_or(f64::NAN, |r| r.scenario.physics().dt),
+        half_dt: b.map_or(f64::NAN, |r| r.scenario.physics().dt),
         errors,
         rows,
     }

@@ -177,8 +177,8 @@ fn plan(cases: &[Case], horizon_s: Option<f64>) -> Result<Vec<Planned>, Scenario
     let mut plan = Vec::new();
     for case in cases {
         let base = match horizon_s {
-            Some(h) => with_horizon(&case.scenario.file, h),
-            None => case.scenario.file.clone(),
+            Some(h) => with_horizon(case.scenario.file(), h),
+            None => case.scenario.file().clone(),
         };
         let mut variants: Vec<(ImpedanceMode, bool, ScenarioFile)> = MODES
             .iter()
@@ -193,7 +193,7 @@ fn plan(cases: &[Case], horizon_s: Option<f64>) -> Result<Vec<Planned>, Scenario
         }
         for (mode, half_step, file) in variants {
             let scenario =
-                Scenario::from_file(file, case.scenario.name.clone(), &case.scenario.path)?;
+                Scenario::from_file(file, case.scenario.name.clone(), &case.scenario.origin)?;
             plan.push(Planned {
                 case: case.key(),
                 stem: case.spec.stem,

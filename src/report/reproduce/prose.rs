@@ -43,7 +43,7 @@ pub(super) fn case_paragraph(case: &Case, runs: &[RunRecord], rows: &[Row]) -> S
     }) = find(runs, &key, ImpedanceMode::Dynamic, false)
     {
         let s = &out.summary;
-        let target = scenario.file.task.force_n[1];
+        let target = scenario.task().force_n[1];
         let mut text = format!(
             "With dynamic impedance the pad touches the wall at t = {} s",
             num(s.first_contact_s.unwrap_or(f64::NAN))
@@ -61,7 +61,7 @@ pub(super) fn case_paragraph(case: &Case, runs: &[RunRecord], rows: &[Row]) -> S
         ) {
             text += &format!(
                 "; after the {} s transient Fy stays within {} % of the {} N target (99 % of the samples within {} %)",
-                num(scenario.file.metrics.transient_s),
+                num(scenario.metrics().transient_s),
                 num(max),
                 num(target),
                 num(p99)
@@ -175,7 +175,7 @@ pub(super) fn readings(cases: &[Case], runs: &[RunRecord]) -> Vec<Reading> {
     let mut out = Vec::new();
     if let Some(nominal) = cases.first().map(|c| &c.scenario) {
         let d: Vec<String> = nominal.arm.joints.iter().map(|j| num(j.damping)).collect();
-        let schedule = with_mode(&nominal.file, ImpedanceMode::Dynamic)
+        let schedule = with_mode(nominal.file(), ImpedanceMode::Dynamic)
             .impedance
             .schedule()
             .copied()
@@ -210,10 +210,10 @@ pub(super) fn readings(cases: &[Case], runs: &[RunRecord]) -> Vec<Reading> {
             reading: format!(
                 "task.start = {:?}: pressed is at rest with the reference force along the pad's normal and the joint integral \
                  holding it, as the paper's figures imply (docs/paper-readings.md 'Paper results table').",
-                nominal.file.task.start
+                nominal.task().start
             ),
         });
-        let imp = with_mode(&nominal.file, ImpedanceMode::Dynamic).impedance;
+        let imp = with_mode(nominal.file(), ImpedanceMode::Dynamic).impedance;
         if let ImpedanceParams::Dynamic(ScheduleParams {
             design_gain,
             zeta,
@@ -270,7 +270,7 @@ pub(super) fn readings(cases: &[Case], runs: &[RunRecord]) -> Vec<Reading> {
         .collect();
     let turned = TILTS
         .iter()
-        .any(|stem| file_of(stem).is_some_and(|s| s.file.task.rpy_ref_follows_wall));
+        .any(|stem| file_of(stem).is_some_and(|s| s.task().rpy_ref_follows_wall));
     let posture = if turned {
         "the posture reference is turned with the tilted wall (task.rpy_ref_follows_wall)"
     } else {

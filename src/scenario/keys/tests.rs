@@ -65,7 +65,7 @@ fn only_a_key_without_a_written_default_says_what_leaving_it_out_means() {
 fn every_key_a_built_in_resolves_to_is_listed_with_its_mode_and_shape() {
     let listed = keys();
     for name in crate::builtins::names() {
-        let scenario = crate::builtins::load_builtin(name).unwrap();
+        let scenario = crate::scenario::load_builtin(name).unwrap();
         let table: Table = scenario.resolved_toml().parse().unwrap();
         let mode = scenario.file.impedance.mode_name();
         for leaf in resolved_leaves(&table) {
