@@ -15,7 +15,7 @@ bin=${CARGO_TARGET_DIR:-target}/release/dynimp
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 status=0
-for f in $(find scenarios -name '*.toml' | sort); do
+for f in $(find scenarios -name '*.toml' -not -path 'scenarios/base/*' | sort); do  # bases are extended, not run
   name=${f#scenarios/}
   name=${name%.toml}
   out="$work/${name//\//__}"

@@ -239,6 +239,10 @@ enum ScenariosAction {
     Show {
         /// The built-in's name, e.g. `wipe_dynamic`, `robustness_envelope`.
         name: String,
+        /// A scenario's every key as the run uses it (its `extends` chain
+        /// merged, every default filled in), as `scenario.resolved.toml`.
+        #[arg(long)]
+        resolved: bool,
     },
 }
 

@@ -10,7 +10,7 @@ use dynimp::sim::{self, RunOptions, trace};
 fn nominal(duration_s: f64) -> Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wipe_dynamic.toml");
     let text = std::fs::read_to_string(&path).unwrap();
-    let mut file: ScenarioFile = toml::from_str(&text).unwrap();
+    let mut file: ScenarioFile = Scenario::from_text(&text, "n".into(), &path).unwrap().file;
     file.task.duration_s = duration_s;
     Scenario::from_file(file, "short".into(), &path).unwrap_or_else(|e| panic!("{e}"))
 }

@@ -11,7 +11,7 @@ use dynimp::sim::{self, RunOptions, Trace};
 
 fn short(edit: impl FnOnce(&mut ScenarioFile)) -> Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wipe_dynamic.toml");
-    let mut file: ScenarioFile = toml::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let mut file: ScenarioFile = Scenario::load(&path).unwrap().file;
     // The first 20 ms of the wipe, at the wipe's speed.
     let s = 0.02 / file.task.duration_s;
     let (a, b) = (file.task.start_m, file.task.end_m);

@@ -12,14 +12,20 @@ pub(crate) fn cmd_scenarios(action: Option<ScenariosAction>) -> Result<(), Failu
                 outln!("{name:width$}  {}", builtins::description(text));
             }
         }
-        Some(ScenariosAction::Show { name }) => {
+        Some(ScenariosAction::Show { name, resolved }) => {
             let text = builtins::scenario_text(&name).ok_or_else(|| {
                 Failure::input(anyhow!(
                     "no built-in scenario named '{name}' (built-ins: {})",
                     builtins::names().collect::<Vec<_>>().join(", ")
                 ))
             })?;
-            out!("{text}");
+            if resolved {
+                let scenario =
+                    dynimp::scenario::load_builtin(&name).map_err(|e| Failure::input(e.into()))?;
+                out!("{}", scenario.resolved_toml());
+            } else {
+                out!("{text}");
+            }
         }
     }
     Ok(())
@@ -28,7 +34,12 @@ pub(crate) fn cmd_scenarios(action: Option<ScenariosAction>) -> Result<(), Failu
 pub(crate) fn cmd_sweeps(action: Option<ScenariosAction>) -> Result<(), Failure> {
     let text = match action {
         None => sweep::builtin::listing(),
-        Some(ScenariosAction::Show { name }) => sweep::builtin::show(&name)
+        Some(ScenariosAction::Show { resolved: true, .. }) => {
+            return Err(Failure::input(anyhow!(
+                "--resolved: a sweep has no resolved form (it is for `dynimp scenarios show`)"
+            )));
+        }
+        Some(ScenariosAction::Show { name, .. }) => sweep::builtin::show(&name)
             .map_err(|e| Failure::input(anyhow!(e)))?
             .to_string(),
     };

@@ -170,7 +170,13 @@ impl Scenario {
                 message,
             }
         })?;
-        Self::from_file(file, name, &origin)
+        Self::from_file(file, name, &origin).map_err(|mut e| {
+            // A bad value of a base names the base that wrote it.
+            if !resolved.layers.is_empty() {
+                e.file = resolve::owner(&resolved.layers, &e.key, &origin).to_string();
+            }
+            e
+        })
     }
 
     /// Validates a parsed scenario read from `origin` (which relative paths
@@ -371,7 +377,9 @@ impl Scenario {
         }
     }
 
-    /// The scenario with every default filled in, as TOML.
+    /// The scenario with every default filled in and its `extends` chain
+    /// merged, as TOML (`dynimp scenarios show NAME --resolved`): no `urdf`
+    /// with the built-in arm, mesh files as the scenario wrote them.
     pub fn resolved_toml(&self) -> String {
         toml::to_string_pretty(&self.file).unwrap_or_else(|e| format!("# cannot serialise: {e}\n"))
     }

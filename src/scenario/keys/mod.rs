@@ -6,7 +6,7 @@
 //! serde file types by serialising their defaults ([`ScenarioFile`] with the
 //! default `[wall]`, [`ImpedanceParams::defaults_of`] for each mode, a
 //! `[[surface]]` entry of each shape) and walking the tables. A key given
-//! only when set (`name`, `urdf`, `task.surface`, `surface[I].radius_m`)
+//! only when set (`extends`, `name`, `urdf`, `task.surface`, `surface[I].radius_m`)
 //! is found by serialising a file with every optional field filled; the
 //! shapes a surface key belongs to are those whose entry the surface
 //! builder accepts with it. The unit, range and meaning of each key are
@@ -105,6 +105,7 @@ fn default_file() -> ScenarioFile {
 /// `[[surface]]` given (their values are placeholders, never shown).
 fn filled_file() -> ScenarioFile {
     ScenarioFile {
+        extends: Some(String::new()),
         name: Some(String::new()),
         urdf: Some(String::new()),
         task: TaskParams {

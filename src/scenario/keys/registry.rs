@@ -172,6 +172,10 @@ pub(super) fn registry() -> Vec<KeyDoc> {
     let shapes: Vec<&str> = shapes.iter().map(String::as_str).collect();
     let mut docs = vec![
         // Top level.
+        doc("extends", "-",
+            "a path relative to the scenario file's folder, or a built-in scenario or base by name (base/paper, base/tuned); a chain of at most 8, no cycle",
+            "The base this file extends: tables merge key by key, arrays and scalars replace; an [impedance] naming another mode starts from that mode's defaults")
+            .omitted("no base"),
         doc("name", "-", NAME_RULE,
             "The scenario's name: the run folder runs/<name>/ and `scenario` in summary.json")
             .omitted("the file's stem (a built-in's name)"),
