@@ -201,7 +201,8 @@ fn an_error_in_a_base_names_the_base() {
         e.starts_with(&dir.path().join("type.toml").display().to_string()),
         "{e}"
     );
-    assert!(e.contains("task.duration_s"), "{e}");
+    // The key's line in the base that wrote it.
+    assert!(e.contains("task.duration_s (line 3)"), "{e}");
     let e = load(dir.path(), "b.toml").unwrap_err();
     assert!(
         e.starts_with(&dir.path().join("value.toml").display().to_string()),

@@ -43,29 +43,6 @@ impl ScenarioSource {
             ScenarioSource::Dir(dir) => Scenario::load(&dir.join(format!("{name}.toml"))),
         }
     }
-
-    /// Every scenario of this source as (name, TOML text), sorted by name;
-    /// for a folder, its `*.toml` files (not its subfolders).
-    pub fn texts(&self) -> std::io::Result<Vec<(String, String)>> {
-        match self {
-            ScenarioSource::BuiltIn => Ok(SCENARIOS
-                .iter()
-                .map(|(n, t)| (n.to_string(), t.to_string()))
-                .collect()),
-            ScenarioSource::Dir(dir) => {
-                let mut out = Vec::new();
-                for entry in std::fs::read_dir(dir)? {
-                    let path = entry?.path();
-                    if path.is_file() && path.extension().is_some_and(|e| e == "toml") {
-                        let name = path.file_stem().unwrap_or_default().to_string_lossy();
-                        out.push((name.into_owned(), std::fs::read_to_string(&path)?));
-                    }
-                }
-                out.sort();
-                Ok(out)
-            }
-        }
-    }
 }
 
 /// The scenario a command-line argument names: the file at that path if

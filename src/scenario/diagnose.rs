@@ -54,7 +54,7 @@ pub(crate) fn parse(text: &str) -> Result<ScenarioFile, (String, String, String)
 /// tables the entry is named by its index from 0, as `--set` names it:
 /// `surface[1].radius_m` under the second `[[surface]]`, and
 /// `surface[1].motion.amplitude_m` under a `[surface.motion]` that follows it.
-fn key_on_line(text: &str, line: usize) -> Option<String> {
+pub(super) fn key_on_line(text: &str, line: usize) -> Option<String> {
     let lines: Vec<&str> = text.lines().collect();
     let here = lines.get(line.checked_sub(1)?)?.trim();
     // Each header line above: (its index, the name, whether `[[...]]`).
@@ -101,6 +101,20 @@ fn key_on_line(text: &str, line: usize) -> Option<String> {
         Some(t) if !t.is_empty() => format!("{t}.{name}"),
         _ => name.to_string(),
     })
+}
+
+/// The line (1-based) of `text` that writes dotted `key`, if one does.
+pub(super) fn line_of(text: &str, key: &str) -> Option<usize> {
+    // Only the lines that write the key's last part are looked at whole.
+    let last = key.rsplit('.').next().unwrap_or(key);
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| {
+            l.split_once('=')
+                .is_some_and(|(name, _)| name.trim() == last)
+        })
+        .map(|(i, _)| i + 1)
+        .find(|&l| key_on_line(text, l).as_deref() == Some(key))
 }
 
 /// Every array `given` holds, at every depth, has the length of the same

@@ -153,15 +153,26 @@ impl Scenario {
     ) -> Result<Scenario, ScenarioError> {
         let origin = origin.into();
         let resolved = resolve::resolve(text, &origin)?;
+        // In a merged chain, an error names the file of the chain that
+        // wrote the key (and its line there).
+        let owner = |key: &str| -> (String, Option<usize>) {
+            match resolve::owner(&resolved.layers, key) {
+                Some(layer) => (
+                    layer.origin.to_string(),
+                    diagnose::line_of(&layer.text, key),
+                ),
+                None => (origin.to_string(), None),
+            }
+        };
         let file = diagnose::parse(&resolved.text).map_err(|(key, value, message)| {
-            // In a merged chain the line is the merged text's: name the
-            // file of the chain that wrote the key instead.
             let (file, key) = if resolved.layers.is_empty() {
                 (origin.to_string(), key)
             } else {
                 let bare = key.split(" (line").next().unwrap_or(&key).to_string();
-                let owner = resolve::owner(&resolved.layers, &bare, &origin);
-                (owner.to_string(), bare)
+                match owner(&bare) {
+                    (file, Some(line)) => (file, format!("{bare} (line {line})")),
+                    (file, None) => (file, bare),
+                }
             };
             ScenarioError {
                 file,
@@ -171,9 +182,8 @@ impl Scenario {
             }
         })?;
         Self::from_file(file, name, &origin).map_err(|mut e| {
-            // A bad value of a base names the base that wrote it.
             if !resolved.layers.is_empty() {
-                e.file = resolve::owner(&resolved.layers, &e.key, &origin).to_string();
+                e.file = owner(&e.key).0;
             }
             e
         })

@@ -88,11 +88,12 @@ impl From<&Origin> for Origin {
     }
 }
 
-/// One file of an `extends` chain: where it came from and its own table
-/// (without `extends`).
+/// One file of an `extends` chain: where it came from, its text and its
+/// own table (without `extends`).
 #[derive(Debug, Clone)]
 pub(super) struct Layer {
     pub origin: Origin,
+    pub text: String,
     pub table: Table,
 }
 
@@ -132,9 +133,14 @@ pub(super) fn resolve(text: &str, origin: &Origin) -> Result<Resolved, ScenarioE
     }
     let mut layers = Vec::new();
     let mut at = origin.clone();
+    let mut at_text = text.to_string();
     loop {
         let Some(value) = table.remove(EXTENDS_KEY) else {
-            layers.push(Layer { origin: at, table });
+            layers.push(Layer {
+                origin: at,
+                text: at_text,
+                table,
+            });
             break;
         };
         let Value::String(name) = value else {
@@ -146,6 +152,7 @@ pub(super) fn resolve(text: &str, origin: &Origin) -> Result<Resolved, ScenarioE
         };
         layers.push(Layer {
             origin: at.clone(),
+            text: std::mem::take(&mut at_text),
             table,
         });
         if layers.len() > MAX_EXTENDS_DEPTH {
@@ -173,6 +180,7 @@ pub(super) fn resolve(text: &str, origin: &Origin) -> Result<Resolved, ScenarioE
             message: e.message().replace('\n', " "),
         })?;
         at = base;
+        at_text = base_text;
     }
     let mut merged = Table::new();
     for layer in layers.iter().rev() {
@@ -294,8 +302,8 @@ fn merge(base: &mut Table, over: Table) {
 
 /// The file of the chain that wrote dotted `key` (`task.force_n`,
 /// `surface[1].radius_m`): the first layer, from the scenario itself down,
-/// whose own table holds it; the scenario's own origin when none does.
-pub(super) fn owner<'a>(layers: &'a [Layer], key: &str, own: &'a Origin) -> &'a Origin {
+/// whose own table holds it.
+pub(super) fn owner<'a>(layers: &'a [Layer], key: &str) -> Option<&'a Layer> {
     let holds = |table: &Table| {
         let mut at = Value::Table(table.clone());
         for part in key.split('.') {
@@ -316,10 +324,7 @@ pub(super) fn owner<'a>(layers: &'a [Layer], key: &str, own: &'a Origin) -> &'a 
         }
         true
     };
-    layers
-        .iter()
-        .find(|l| holds(&l.table))
-        .map_or(own, |l| &l.origin)
+    layers.iter().find(|l| holds(&l.table))
 }
 
 /// The URDF file a scenario from `origin` names (see
@@ -363,29 +368,19 @@ mod tests {
         let layers = vec![
             Layer {
                 origin: Origin::BuiltIn("top".into()),
+                text: String::new(),
                 table: t("[task]\nduration_s = 1.0\n"),
             },
             Layer {
                 origin: Origin::BuiltIn("base".into()),
+                text: String::new(),
                 table: t("[task]\nforce_n = [0, 1, 0]\n[[surface]]\nname = \"a\"\n"),
             },
         ];
-        let own = Origin::BuiltIn("top".into());
-        assert_eq!(
-            owner(&layers, "task.duration_s", &own).to_string(),
-            "built-in:top"
-        );
-        assert_eq!(
-            owner(&layers, "task.force_n", &own).to_string(),
-            "built-in:base"
-        );
-        assert_eq!(
-            owner(&layers, "surface[0].name", &own).to_string(),
-            "built-in:base"
-        );
-        assert_eq!(
-            owner(&layers, "surface[1].name", &own).to_string(),
-            "built-in:top"
-        );
+        let at = |key: &str| owner(&layers, key).map(|l| l.origin.to_string());
+        assert_eq!(at("task.duration_s").as_deref(), Some("built-in:top"));
+        assert_eq!(at("task.force_n").as_deref(), Some("built-in:base"));
+        assert_eq!(at("surface[0].name").as_deref(), Some("built-in:base"));
+        assert_eq!(at("surface[1].name"), None);
     }
 }

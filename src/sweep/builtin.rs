@@ -58,12 +58,17 @@ pub fn listing() -> String {
 
 /// The TOML text of the built-in sweep `name` (`dynimp sweeps show NAME`),
 /// or a one-line error listing the built-ins.
-pub fn show(name: &str) -> Result<&'static str, String> {
+pub fn show(name: &str) -> Result<&'static str, SweepError> {
     builtins::sweep_text(name).ok_or_else(|| {
-        format!(
-            "no built-in sweep named '{}' (built-ins: {})",
-            crate::params::clip_value(name),
-            builtins::sweep_names().collect::<Vec<_>>().join(", ")
+        let shown = crate::params::clip_value(name);
+        SweepError::new(
+            &shown,
+            "(file)",
+            &shown,
+            format!(
+                "no built-in sweep named '{shown}' (built-ins: {})",
+                builtins::sweep_names().collect::<Vec<_>>().join(", ")
+            ),
         )
     })
 }
@@ -115,7 +120,7 @@ mod tests {
         for want in ["nope", "robustness_envelope", "impedance_ablation"] {
             assert!(e.contains(want), "{e}");
         }
-        let e = show("nope").unwrap_err();
+        let e = show("nope").unwrap_err().to_string();
         assert!(e.contains("robustness_envelope"), "{e}");
     }
 
