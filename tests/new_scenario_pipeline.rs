@@ -322,3 +322,31 @@ fn the_resolved_toml_lists_every_key_and_runs_to_the_same_trace() {
         "the resolved file runs to another trace"
     );
 }
+
+/// The force the pad presses with along its normal at t = 0 (N): the
+/// trace's first `Fy`.
+fn start_force(text: &str) -> f64 {
+    let name = "surfaces/sphere";
+    let s = Scenario::from_text(text, "pressed".into(), Origin::BuiltIn(name.into())).unwrap();
+    let out = sim::run(&s, &RunOptions::default()).unwrap();
+    out.trace.column("Fy").unwrap()[0]
+}
+
+/// A pressed start works against a surface that is not a `[wall]`: the
+/// tool starts moved into the sphere along its normal until the pad's
+/// points, each with its share of the sphere's 1e5 N/m, press the
+/// reference force (10 N) along the pad's normal; touching, it presses
+/// nothing.
+#[test]
+fn a_pressed_start_presses_a_sphere_with_the_reference_force() {
+    let touching = dynimp::builtins::scenario_text("surfaces/sphere").unwrap();
+    assert!(touching.contains("start = \"touching\""));
+    let pressed = touching.replace("start = \"touching\"", "start = \"pressed\"");
+    let f = start_force(&pressed);
+    assert!(
+        (f - 10.0).abs() < 1e-3 * 10.0,
+        "pressed start: Fy(0) = {f} N"
+    );
+    let f = start_force(touching);
+    assert!(f.abs() < 0.5, "touching start: Fy(0) = {f} N");
+}

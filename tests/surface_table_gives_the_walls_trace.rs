@@ -40,7 +40,7 @@ fn trace_of(dir: &Path, scenario: &Path) -> Vec<u8> {
 #[test]
 fn a_wall_and_the_same_plane_surface_give_identical_traces() {
     // Both from the touching start: the pressed start moves a [wall], never
-    // a [[surface]] (without a [wall] it is refused).
+    // a [[surface]] (without a [wall] it moves the tool into the surface).
     let text = dynimp::builtins::scenario_text("tuned/wipe_dynamic")
         .expect("built-in")
         .replace("[task]\n", "[task]\nstart = \"touching\"\n");

@@ -236,12 +236,14 @@ pub(super) fn start_rates(
 
 /// IK of the reference's pose along the whole run, warm-started along it,
 /// and of the wall's surface from the start; returns the start
-/// configuration q0 (rad).
+/// configuration q0 (rad), the start pose moved by `start_shift` (m, world;
+/// a pressed start without a `[wall]`, `place::press_into`).
 pub(super) fn check_reachable(
     file: &ScenarioFile,
     arm: &Arm,
     g: &Geometry,
     reference: &dyn Reference,
+    start_shift: &Vec3,
 ) -> Result<JointVec<6>, ParamError> {
     let t = &file.task;
     let method = file.controller.ik_method;
@@ -269,7 +271,8 @@ pub(super) fn check_reachable(
         )
     };
     let seed = JointVec::<6>::from(t.start_seed_rad);
-    let start_pose = reference.at(0.0).pose;
+    let mut start_pose = reference.at(0.0).pose;
+    start_pose.translation += start_shift;
     let q0 = ik::solve(arm, &start_pose, &seed, method, &options)
         .map_err(|e| unreachable(&start_key, 0.0, &start_pose.translation, &e))?
         .q;

@@ -1,5 +1,5 @@
 //! Scenario files (`scenarios/*.toml`) in two stages: the raw serde file type
-//! [`ScenarioFile`] ([`file`]: every field documented with its unit and
+//! [`ScenarioFile`] ([`mod@file`]: every field documented with its unit and
 //! default, unknown keys rejected), then the validated [`Scenario`] the run
 //! uses. This module assembles the stages, each in its own file with a
 //! typed output:
@@ -50,7 +50,7 @@ use crate::metrics::MetricsParams;
 use crate::model::{Arm, JointVec};
 use crate::params::ParamError;
 use crate::physics::{ContactParams, Surface, WallParams};
-use crate::task::{Projection, ScenarioReference, StraightPath, SurfacePath};
+use crate::task::{Projection, Reference, ScenarioReference, StraightPath, SurfacePath};
 
 pub use builtin::{ScenarioSource, init_text, load_builtin, resolve_arg};
 pub use check::{MAX_DT_S, MAX_STEPS, MAX_TILT_DEG, MIN_CONTROL_PERIODS, MIN_DT_S};
@@ -257,7 +257,10 @@ impl Scenario {
             }
         };
         let reference = make_reference(&file.task, geometry.task_rotation, &built_surfaces);
-        let q0 = check::check_reachable(&file, &arm, &geometry, &reference).map_err(bad)?;
+        let start_shift =
+            place::press_into(&file, &built_surfaces, &reference.at(0.0).pose).map_err(bad)?;
+        let q0 = check::check_reachable(&file, &arm, &geometry, &reference, &start_shift)
+            .map_err(bad)?;
         let v0 = check::start_rates(&file, &arm, geometry.wall.as_ref(), &q0).map_err(bad)?;
         let t = &file.task;
         Ok(Scenario {

@@ -4,8 +4,9 @@
 //! `task.rpy_ref_deg` (see [`super`] for the geometry of the task).
 
 use super::check::MAX_TILT_DEG;
+use super::surfaces::{self, BuiltSurface};
 use super::{ScenarioFile, StartMode};
-use crate::math::{Mat3, Vec3, exp_so3, rpy_to_rot};
+use crate::math::{Mat3, Pose, Vec3, exp_so3, rpy_to_rot};
 use crate::params::{ParamError, check_nonneg, check_positive, check_vector};
 use crate::physics::{ContactMaterial, Pad, Wall, WallParams, bounds, pad_points_tool};
 
@@ -31,13 +32,6 @@ pub(super) fn place(file: &ScenarioFile) -> Result<Geometry, ParamError> {
     // The wall through the path's start, tilted about an axis through it
     // (without `[wall]`, its default fixes the flush posture only).
     let w = &file.wall.clone().unwrap_or_default();
-    if file.wall.is_none() && t.start == StartMode::Pressed {
-        return Err(ParamError::new(
-            "task.start",
-            "\"pressed\"",
-            "\"touching\" without a [wall]: the pressed start places the [wall] (a [[surface]] is not moved)",
-        ));
-    }
     check_nonneg("wall.offset_m", w.offset_m)?;
     bounds::check_offset("wall.offset_m", w.offset_m)?;
     w.motion.check().map_err(|e| e.under("wall"))?;
@@ -85,9 +79,10 @@ pub(super) fn place(file: &ScenarioFile) -> Result<Geometry, ParamError> {
         .map(|c| -(task_rotation * c).dot(&n_tilted))
         .fold(0.0_f64, f64::max);
     let stiffness = check_positive("wall.stiffness_n_per_m", w.stiffness_n_per_m)?;
+    // Without a [wall] the pressed start moves the tool instead
+    // ([`press_into`]); the default wall only fixes the flush posture.
     let press = match t.start {
-        StartMode::Touching => 0.0,
-        StartMode::Pressed => {
+        StartMode::Pressed if file.wall.is_some() => {
             let material = ContactMaterial {
                 stiffness_n_per_m: stiffness,
                 damping_n_s_per_m: w.damping_n_s_per_m,
@@ -95,6 +90,7 @@ pub(super) fn place(file: &ScenarioFile) -> Result<Geometry, ParamError> {
             };
             press_depth(&task_rotation, &n_tilted, &material, t.force_n[1])
         }
+        _ => 0.0,
     };
     let limit = file.contact.max_penetration_m;
     if press > limit {
@@ -188,4 +184,107 @@ fn press_depth(rotation: &Mat3, n: &Vec3, material: &ContactMaterial, force_n: f
         }
     }
     0.5 * (lo + hi)
+}
+
+/// Bisection steps of [`press_into`]: 2^-60 of a bracket of centimetres.
+const PRESS_STEPS: usize = 60;
+/// Largest shift (m) a pressed start may move the tool into a surface.
+const MAX_PRESS_SHIFT_M: f64 = 0.05;
+
+/// The tool's shift (m, world) at t = 0 for a pressed start without a
+/// `[wall]`: along the inward normal of the surface at the start pose
+/// `start` (`task.surface`, else the surface nearest to it, asked through
+/// [`crate::physics::Surface::signed_distance`]), so that the static force
+/// the pad's points press with along the pad's normal (tool y) is
+/// `task.force_n[1]`: each point carries its share of the surface's
+/// material ([`Pad::point_law`]) times its depth, found by bisection as the
+/// force grows with the shift. Zero for a touching start or with a `[wall]`
+/// (which [`place`] moves instead).
+pub(super) fn press_into(
+    file: &ScenarioFile,
+    built: &[BuiltSurface],
+    start: &Pose,
+) -> Result<Vec3, ParamError> {
+    let t = &file.task;
+    if t.start != StartMode::Pressed || file.wall.is_some() || t.force_n[1] <= 0.0 {
+        return Ok(Vec3::zeros());
+    }
+    let p0 = start.translation;
+    let surface = match t.surface.as_deref().and_then(|n| surfaces::find(built, n)) {
+        Some(s) => s.surface(),
+        None => built
+            .iter()
+            .map(BuiltSurface::surface)
+            .min_by(|a, b| {
+                let d =
+                    |s: &dyn crate::physics::Surface| s.signed_distance(&p0, 0.0).distance_m.abs();
+                d(*a).total_cmp(&d(*b))
+            })
+            .ok_or_else(|| ParamError::new("task.start", "\"pressed\"", "a surface to press"))?,
+    };
+    let inward = -surface.signed_distance(&p0, 0.0).normal_w;
+    let pad = Pad::default();
+    let k = pad.point_law(surface.material()).stiffness_n_per_m;
+    let y_tool = start.rotation * Vec3::y();
+    // The force along the pad's normal with the tool moved by `s` inward.
+    let force = |s: f64| -> f64 {
+        pad.points_tool
+            .iter()
+            .map(|c| {
+                let p = p0 + start.rotation * c + inward * s;
+                let d = surface.signed_distance(&p, 0.0);
+                if d.distance_m < 0.0 {
+                    -k * d.distance_m * (-d.normal_w).dot(&y_tool)
+                } else {
+                    0.0
+                }
+            })
+            .sum()
+    };
+    let target = t.force_n[1];
+    let unheld = || {
+        ParamError::new(
+            "task.start",
+            "\"pressed\"",
+            format!(
+                "a start that presses task.force_n[1] = {target} N within {MAX_PRESS_SHIFT_M} m of the surface {}: start touching",
+                surface.name()
+            ),
+        )
+    };
+    // Bracket the shift: lo below the force, hi at or above it.
+    let (mut lo, mut hi) = (-MAX_PRESS_SHIFT_M, MAX_PRESS_SHIFT_M);
+    if !(force(lo) < target && force(hi) >= target) {
+        return Err(unheld());
+    }
+    for _ in 0..PRESS_STEPS {
+        let mid = 0.5 * (lo + hi);
+        if force(mid) < target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let shift = 0.5 * (lo + hi);
+    let depth = pad
+        .points_tool
+        .iter()
+        .map(|c| {
+            -surface
+                .signed_distance(&(p0 + start.rotation * c + inward * shift), 0.0)
+                .distance_m
+        })
+        .fold(0.0_f64, f64::max);
+    let limit = file.contact.max_penetration_m;
+    if depth > limit {
+        return Err(ParamError::new(
+            "contact.max_penetration_m",
+            format!("{limit:?}"),
+            format!(
+                "at least the pressed start's depth {depth:.3e} m into the surface {} (task.force_n[1] = {target} N): the start cannot hold; press less or start touching",
+                surface.name()
+            ),
+        ));
+    }
+    Ok(inward * shift)
 }

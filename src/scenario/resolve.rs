@@ -11,7 +11,7 @@
 //! tables merge key by key; arrays (also `[[surface]]`) and scalars
 //! replace. Where the extending file sets `impedance.mode` to another mode
 //! than the base's, its `[impedance]` starts from that mode's defaults, as
-//! `--set impedance.mode=MODE` does ([`super::overrides::mode_base`]).
+//! `--set impedance.mode=MODE` does (`overrides::mode_base`).
 //! Relative paths inside a base (`urdf`, a mesh's `file`) resolve against
 //! the extending file's folder: the one the run names.
 
