@@ -213,8 +213,8 @@ pub(super) fn registry() -> Vec<KeyDoc> {
             format!("at least 2 waypoints, consecutive ones distinct, each {}; only with task.surface", position()),
             "Waypoints of the followed path, traversed at constant speed over duration_s")
             .omitted("no waypoints (required with task.surface)"),
-        doc("task.start", "-", format!("{} (`pressed` needs a `[wall]`)", one_of(&["pressed", "touching"])),
-            "How the run starts: pressed = at rest pressing the reference force along the normal, the controller holding it; touching = the deepest pad point just touching, zero force"),
+        doc("task.start", "-", one_of(&["pressed", "touching"]),
+            "How the run starts: pressed = at rest pressing the reference force along the normal (a [wall] is moved to the pad; without one the tool is moved into the surface), the controller holding it; touching = the deepest pad point just touching, zero force"),
         // [wall]
         doc("wall.offset_m", "m", format!("finite, >= 0, at most {MAX_POSITION_M} m"),
             "Distance from the path's start to the wall's surface along the inward normal (0: the pad just touches at t = 0)"),
