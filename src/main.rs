@@ -21,7 +21,7 @@ use clap::{Parser, Subcommand};
 mod cli;
 use cli::error::{CliError, EXIT_INPUT};
 use cli::inspect::{self, CrosscheckArgs, DynamicsArgs, IkArgs};
-use cli::listing::{self, CompletionsArgs, InitArgs, KeysArgs, ListArgs};
+use cli::listing::{self, CompletionsArgs, InitArgs, KeysArgs, ScenariosArgs, SweepsArgs};
 use cli::run::{self as single, CompareArgs, ReplayArgs, RunArgs};
 use cli::study::{self, ReproduceArgs, SweepArgs};
 
@@ -50,9 +50,9 @@ enum Command {
     /// finished in DIR, then DIR/results.csv, results.jsonl, maps/ and summary.md.
     Sweep(SweepArgs),
     /// List the built-in scenarios with their descriptions, or print one.
-    Scenarios(ListArgs),
+    Scenarios(ScenariosArgs),
     /// List the built-in sweeps with what each plans, or print one.
-    Sweeps(ListArgs),
+    Sweeps(SweepsArgs),
     /// Print every scenario key: unit, default, allowed values or range, meaning.
     Keys(KeysArgs),
     /// Write a commented scenario file to start from (never overwrites).

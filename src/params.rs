@@ -123,10 +123,11 @@ impl FileKeyError {
         }
     }
 
-    /// A parameter error of the file `file`.
-    pub fn param(file: &std::path::Path, e: ParamError) -> Self {
+    /// A parameter error of the file `file` (a path's `display()`, or a
+    /// scenario's origin).
+    pub fn param(file: impl std::fmt::Display, e: ParamError) -> Self {
         Self {
-            file: file.display().to_string(),
+            file: file.to_string(),
             key: e.key,
             value: e.value,
             message: format!("it must be {}", e.requirement),

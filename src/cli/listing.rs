@@ -12,21 +12,42 @@ use dynimp::sweep;
 
 use super::error::{CliError, InitError};
 
-/// What `dynimp scenarios` and `dynimp sweeps` do besides listing.
+/// What `dynimp scenarios` does besides listing.
 #[derive(Subcommand)]
-pub(crate) enum ShowAction {
+pub(crate) enum ScenariosAction {
     /// Print a built-in's TOML.
     Show {
-        /// The built-in's name, e.g. `wipe_dynamic`, `robustness_envelope`.
+        /// The built-in's name, e.g. `wipe_dynamic`.
+        name: String,
+        /// A scenario's every key as the run uses it (its `extends` chain
+        /// merged, every default filled in), as `scenario.resolved.toml`.
+        #[arg(long)]
+        resolved: bool,
+    },
+}
+
+/// What `dynimp sweeps` does besides listing.
+#[derive(Subcommand)]
+pub(crate) enum SweepsAction {
+    /// Print a built-in's TOML.
+    Show {
+        /// The built-in's name, e.g. `robustness_envelope`.
         name: String,
     },
 }
 
-/// `dynimp scenarios` and `dynimp sweeps`.
+/// `dynimp scenarios`.
 #[derive(Args)]
-pub(crate) struct ListArgs {
+pub(crate) struct ScenariosArgs {
     #[command(subcommand)]
-    action: Option<ShowAction>,
+    action: Option<ScenariosAction>,
+}
+
+/// `dynimp sweeps`.
+#[derive(Args)]
+pub(crate) struct SweepsArgs {
+    #[command(subcommand)]
+    action: Option<SweepsAction>,
 }
 
 /// `dynimp keys`.
@@ -72,7 +93,7 @@ enum CompletionTarget {
 }
 
 /// `dynimp scenarios [show NAME]`.
-pub(crate) fn scenarios(args: ListArgs) -> Result<(), CliError> {
+pub(crate) fn scenarios(args: ScenariosArgs) -> Result<(), CliError> {
     match args.action {
         None => {
             let width = builtins::names().map(str::len).max().unwrap_or(0);
@@ -80,24 +101,28 @@ pub(crate) fn scenarios(args: ListArgs) -> Result<(), CliError> {
                 outln!("{name:width$}  {}", builtins::description(text));
             }
         }
-        Some(ShowAction::Show { name }) => {
+        Some(ScenariosAction::Show { name, resolved }) => {
             let Some(text) = builtins::scenario_text(&name) else {
                 return Err(CliError::UnknownScenario {
                     name,
                     names: builtins::names().collect::<Vec<_>>().join(", "),
                 });
             };
-            out!("{text}");
+            if resolved {
+                out!("{}", dynimp::scenario::load_builtin(&name)?.resolved_toml());
+            } else {
+                out!("{text}");
+            }
         }
     }
     Ok(())
 }
 
 /// `dynimp sweeps [show NAME]`.
-pub(crate) fn sweeps(args: ListArgs) -> Result<(), CliError> {
+pub(crate) fn sweeps(args: SweepsArgs) -> Result<(), CliError> {
     let text = match args.action {
         None => sweep::builtin::listing(),
-        Some(ShowAction::Show { name }) => sweep::builtin::show(&name)?.to_string(),
+        Some(SweepsAction::Show { name }) => sweep::builtin::show(&name)?.to_string(),
     };
     out!("{text}");
     Ok(())
@@ -127,7 +152,7 @@ pub(crate) fn init(args: InitArgs) -> Result<(), CliError> {
     if shown.chars().any(char::is_control) {
         return Err(InitError::ControlCharacter { file: one_line }.into());
     }
-    let text = builtins::init_text(&shown, &from).map_err(|error| InitError::From {
+    let text = dynimp::scenario::init_text(&shown, &from).map_err(|error| InitError::From {
         from: from.clone(),
         error,
     })?;

@@ -101,5 +101,5 @@ pub(crate) fn default_dir(name: &str, what: &'static str) -> Result<PathBuf, Cli
 
 /// The scenario a command-line argument names, with the `--set` overrides.
 pub(crate) fn load_scenario(arg: &str, set: &[Override]) -> Result<Scenario, CliError> {
-    Ok(dynimp::builtins::resolve(arg)?.with_overrides(set)?)
+    Ok(dynimp::scenario::resolve_arg(arg)?.with_overrides(set)?)
 }

@@ -3,11 +3,11 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use dynimp::builtins::ScenarioSource;
 use dynimp::report::RunStatus;
 use dynimp::report::reproduce::{self, Case, Config, PAPER_CASES};
 use dynimp::report::{self, OutputKind};
 use dynimp::scenario::ScenarioError;
+use dynimp::scenario::ScenarioSource;
 use dynimp::study::{self, ReproduceOptions};
 use dynimp::sweep::{self, Shard};
 

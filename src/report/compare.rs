@@ -106,7 +106,7 @@ fn leaves(prefix: &str, table: &toml::Table, out: &mut Vec<(String, String)>) {
 pub fn resolved_differences(a: &Scenario, b: &Scenario) -> Vec<KeyDifference> {
     let flat = |s: &Scenario| {
         let mut out = Vec::new();
-        if let Ok(t) = toml::Table::try_from(&s.file) {
+        if let Ok(t) = toml::Table::try_from(s.file()) {
             leaves("", &t, &mut out);
         }
         out.retain(|(k, _)| k != "description" && k != "name");

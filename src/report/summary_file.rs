@@ -290,8 +290,11 @@ mod tests {
     /// The summary of a short run of the nominal wipe (a NaN where no
     /// number was made is written null and read back NaN).
     fn summary() -> RunSummary {
-        let mut scenario = crate::builtins::resolve("wipe_dynamic").unwrap();
-        scenario.file.task.duration_s = 0.02;
+        let short: crate::scenario::Override = "task.duration_s=0.02".parse().unwrap();
+        let scenario = crate::scenario::resolve_arg("wipe_dynamic")
+            .unwrap()
+            .with_overrides(&[short])
+            .unwrap();
         crate::sim::run(&scenario, &crate::sim::RunOptions::default())
             .unwrap()
             .summary

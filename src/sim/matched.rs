@@ -91,12 +91,12 @@ impl StiffnessMean {
 /// `mode = "dynamic"` and the same constants `schedule`; `None` for a
 /// scenario of another mode.
 pub fn twin(scenario: &Scenario) -> Option<Scenario> {
-    let schedule: ScheduleParams = match &scenario.file.impedance {
+    let schedule: ScheduleParams = match scenario.impedance() {
         ImpedanceParams::Matched(schedule) => *schedule,
         _ => return None,
     };
     let mut twin = scenario.clone();
-    twin.file.impedance = ImpedanceParams::Dynamic(schedule);
+    twin.set_impedance(ImpedanceParams::Dynamic(schedule));
     Some(twin)
 }
 

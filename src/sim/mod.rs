@@ -265,7 +265,7 @@ pub struct RunOutput {
 
 /// The number of physics steps of a scenario's run.
 pub fn steps(scenario: &Scenario) -> u64 {
-    (scenario.file.task.duration_s / scenario.file.physics.dt).round() as u64
+    (scenario.task().duration_s / scenario.physics().dt).round() as u64
 }
 
 /// Builds a scenario's simulation: its world at the start state, its
@@ -282,7 +282,7 @@ pub fn build_with(
     scenario: &Scenario,
     matched_stiffness: Option<[f64; TASK_AXES]>,
 ) -> Result<Simulation, PhysicsError> {
-    let file = &scenario.file;
+    let file = scenario.file();
     let mut spec = scenario.controller_spec();
     if let ControllerSpec::Hybrid {
         impedance: ImpedanceParams::Matched(_),

@@ -89,7 +89,7 @@ pub fn compare(
     let [(ra, ea), (rb, eb)]: [_; 2] = ended.try_into().expect("two runs");
     let side = |s: &Scenario| CompareSide {
         label: s.name.clone(),
-        file: s.path.display().to_string(),
+        file: s.origin.to_string(),
     };
     let mut comparison = Comparison::new(side(a), &ra.summary, side(b), &rb.summary);
     comparison.differences = resolved_differences(a, b);

@@ -85,8 +85,8 @@ fn plan(cases: &[Case], horizon_s: Option<f64>) -> Result<Plan<Planned>, Scenari
     let mut plan = Plan::default();
     for case in cases {
         let base = match horizon_s {
-            Some(h) => with_horizon(&case.scenario.file, h),
-            None => case.scenario.file.clone(),
+            Some(h) => with_horizon(case.scenario.file(), h),
+            None => case.scenario.file().clone(),
         };
         let mut variants: Vec<(ImpedanceMode, bool, ScenarioFile)> = MODES
             .iter()
@@ -102,7 +102,7 @@ fn plan(cases: &[Case], horizon_s: Option<f64>) -> Result<Plan<Planned>, Scenari
         let mut dynamic = None;
         for (mode, half_step, file) in variants {
             let scenario =
-                Scenario::from_file(file, case.scenario.name.clone(), &case.scenario.path)?;
+                Scenario::from_file(file, case.scenario.name.clone(), &case.scenario.origin)?;
             let planned = Planned {
                 case: case.key(),
                 stem: case.spec.stem,
@@ -161,7 +161,7 @@ fn run_planned(
         Some(RunOutcome::Interrupted) => return RunOutcome::Interrupted,
     }
     let mut mean = (p.mode == ImpedanceMode::Dynamic && !p.half_step)
-        .then(|| StiffnessMean::new(p.scenario.file.task.duration_s));
+        .then(|| StiffnessMean::new(p.scenario.task().duration_s));
     let mut extra: Vec<&mut dyn Recorder> = Vec::new();
     if let Some(m) = mean.as_mut() {
         extra.push(m);

@@ -38,7 +38,7 @@ pub fn twin_stiffness(scenario: &Scenario) -> Result<Option<[f64; TASK_AXES]>, P
         return Ok(None);
     };
     let mut sim = sim::build(&twin)?;
-    let mut mean = StiffnessMean::new(twin.file.task.duration_s);
+    let mut mean = StiffnessMean::new(twin.task().duration_s);
     for _ in 0..sim::steps(&twin) {
         sim.step(&mut [&mut mean])?;
     }

@@ -75,6 +75,7 @@ mod run_folder_reruns_anywhere;
 mod run_writes_svg_plots_with_their_text;
 mod runs_are_deterministic;
 mod scenario_keys_doc_is_current;
+mod scenarios_extend_and_resolve;
 mod sensor_reads_the_pad_on_the_wall;
 mod surface_queries_skip_far_and_start_warm;
 mod surface_table_gives_the_walls_trace;

@@ -100,7 +100,7 @@ impl Recorder for LawCheck {
 
 #[test]
 fn a_trough_written_here_is_pressed_by_the_material_law() {
-    let mut scenario = dynimp::builtins::load_builtin("tuned/wipe_dynamic").unwrap();
+    let mut scenario = dynimp::scenario::load_builtin("tuned/wipe_dynamic").unwrap();
     // The trough's bottom where the wall was: the pressed start (placed
     // against the wall) starts the pad 0.1 mm deep at its centre line.
     let wall = scenario.built_surfaces[0].surface().pose(0.0).translation;

@@ -41,7 +41,7 @@ fn trace_of(dir: &Path, scenario: &Path) -> Vec<u8> {
 #[test]
 fn a_wall_and_the_same_plane_surface_give_identical_traces() {
     // Both from the touching start: the pressed start moves a [wall], never
-    // a [[surface]] (without a [wall] it is refused).
+    // a [[surface]] (without a [wall] it moves the tool into the surface).
     let text = dynimp::builtins::scenario_text("tuned/wipe_dynamic")
         .expect("built-in")
         .replace("[task]\n", "[task]\nstart = \"touching\"\n");
@@ -107,9 +107,9 @@ const PLANE_AS_MESH_FY_TOL_N: f64 = 1e-6;
 fn the_plane_as_mesh_scenario_presses_like_the_tuned_wipe() {
     // plane_as_mesh starts touching (no [wall] to press); so does its twin here.
     let fy = |name: &str| -> Vec<f64> {
-        let mut s = dynimp::builtins::load_builtin(name).unwrap();
+        let mut s = dynimp::scenario::load_builtin(name).unwrap();
         s.file.task.start = dynimp::scenario::StartMode::Touching;
-        let s = dynimp::scenario::Scenario::from_file(s.file, s.name, &s.path).unwrap();
+        let s = dynimp::scenario::Scenario::from_file(s.file, s.name, &s.origin).unwrap();
         let out = dynimp::sim::run(&s, &dynimp::sim::RunOptions::default()).unwrap();
         out.trace.column("Fy").expect("an Fy column")
     };

@@ -161,6 +161,10 @@ pub(super) fn registry() -> Vec<KeyDoc> {
     let shapes = crate::shape::Shape::every(()).map(|s| s.name());
     let mut docs = vec![
         // Top level.
+        doc("extends", "-",
+            "a path relative to the scenario file's folder, or a built-in scenario or base by name (base/paper, base/tuned); a chain of at most 8, no cycle",
+            "The base this file extends: tables merge key by key, arrays and scalars replace; an [impedance] naming another mode starts from that mode's defaults")
+            .omitted("no base"),
         doc("name", "-", NAME_RULE,
             "The scenario's name: the run folder runs/<name>/ and `scenario` in summary.json")
             .omitted("the file's stem (a built-in's name)"),
@@ -198,8 +202,8 @@ pub(super) fn registry() -> Vec<KeyDoc> {
             format!("at least 2 waypoints, consecutive ones distinct, each {}; only with task.surface", position()),
             "Waypoints of the followed path, traversed at constant speed over duration_s")
             .omitted("no waypoints (required with task.surface)"),
-        doc("task.start", "-", format!("{} (`pressed` needs a `[wall]`)", one_of(&["pressed", "touching"])),
-            "How the run starts: pressed = at rest pressing the reference force along the normal, the controller holding it; touching = the deepest pad point just touching, zero force"),
+        doc("task.start", "-", one_of(&["pressed", "touching"]),
+            "How the run starts: pressed = at rest pressing the reference force along the normal (a [wall] is moved to the pad; without one the tool is moved into the surface), the controller holding it; touching = the deepest pad point just touching, zero force"),
         // [wall]
         doc("wall.offset_m", "m", format!("finite, >= 0, at most {MAX_POSITION_M} m"),
             "Distance from the path's start to the wall's surface along the inward normal (0: the pad just touches at t = 0)"),
