@@ -29,7 +29,7 @@ use dynimp::math::{Pose, SplitMix64, Vec3, rpy_to_rot};
 use dynimp::metrics::Channel;
 use dynimp::model::{Arm, JointVec};
 use dynimp::names;
-use dynimp::report::replay::{self, ReplayError, ReplayRecorder};
+use dynimp::report::replay::{self, ReplayRecorder};
 use dynimp::report::reproduce::{self, Case, Config, PAPER_CASES};
 use dynimp::report::{self, OutputKind, Provenance, RunFiles};
 use dynimp::scenario::{Override, OverrideError, Scenario};
@@ -597,9 +597,12 @@ fn cmd_run(
 
 fn cmd_replay(run_dir: &Path, out: Option<PathBuf>, quiet: bool) -> Result<(), Failure> {
     let page = out.unwrap_or_else(|| run_dir.join(replay::REPLAY_FILE));
-    let written = replay::replay_run_dir(run_dir, &page).map_err(|e| match e {
-        ReplayError::Scenario(_) | ReplayError::NotOurs(_) => Failure::input(e.into()),
-        _ => Failure::run(e.into()),
+    let written = study::replay_run_dir(run_dir, &page).map_err(|e| {
+        if e.is_input() {
+            Failure::input(e.into())
+        } else {
+            Failure::run(e.into())
+        }
     })?;
     if !quiet {
         outln!(

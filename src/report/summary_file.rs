@@ -123,6 +123,14 @@ impl SummaryFile {
         }
     }
 
+    /// The scenario's name (`None` for a run that did not start).
+    pub fn scenario(&self) -> Option<&str> {
+        match self {
+            SummaryFile::Ran { provenance, .. } => Some(&provenance.scenario),
+            SummaryFile::NotRun { .. } => None,
+        }
+    }
+
     /// The error of a failed run.
     pub fn error(&self) -> Option<&str> {
         match self {

@@ -9,14 +9,16 @@
 //! the order of the plan whatever order the runs finish in. A run that
 //! waits for another starts only once that one has ended, and is handed its
 //! outcome; runs are started in waves (first those that wait for nothing,
-//! then those that wait for a run of the first wave, ...).
+//! then those that wait for a run of the first wave, ...). A run that
+//! panics (a bug) fails alone, [`RunError::Panicked`], whoever called the
+//! executor.
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::sim::RunOutcome;
+use crate::sim::{RunError, RunOutcome};
 
 /// The runs of a study, in a fixed order: specifications `S`, each maybe
 /// waiting for an earlier one.
@@ -136,10 +138,36 @@ pub enum ExecuteError {
 /// `None` for a run still to make.
 pub type Resume<'a, S, T> = dyn Fn(&S) -> Option<T> + Sync + 'a;
 
+/// `run()`, isolated: a run that panics (a bug) is
+/// [`RunOutcome::Failed`] with [`RunError::Panicked`] and the panic's
+/// message, and nothing else. The runs of a plan share nothing (each its
+/// own scenario, simulation and folder), so nothing a panicking run leaves
+/// half-updated is seen by another.
+fn isolated<T>(run: impl FnOnce() -> RunOutcome<T>) -> RunOutcome<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)).unwrap_or_else(|payload| {
+        RunOutcome::Failed {
+            error: RunError::Panicked(panic_message(payload.as_ref()).to_string()),
+            partial: None,
+        }
+    })
+}
+
+/// The text a panic was raised with (`panic!("...")`), or a placeholder
+/// for a payload that is not text.
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> &str {
+    payload
+        .downcast_ref::<&str>()
+        .copied()
+        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
+        .unwrap_or("(a panic without a message)")
+}
+
 /// Runs every run of `plan` with `run` (handed the spec and, for a run
 /// that waits, the outcome of the run it waits for), and returns the
 /// outcomes in plan order. A run for which `resume` gives a value is
-/// [`RunOutcome::Completed`] with it and not run.
+/// [`RunOutcome::Completed`] with it and not run. A run that panics is
+/// [`RunOutcome::Failed`] with [`RunError::Panicked`], and the others go
+/// on ([`isolated`]).
 pub fn execute<S, T>(
     plan: &Plan<S>,
     options: &ExecuteOptions,
@@ -180,7 +208,7 @@ where
                 RunOutcome::Completed(t)
             } else {
                 let first = plan.after[i].map(|j| done[j].as_ref().expect("an earlier wave"));
-                run(spec, first)
+                isolated(|| run(spec, first))
             };
             let n = ended.fetch_add(1, Ordering::Relaxed) + 1;
             if let Some(progress) = options.progress {
@@ -210,7 +238,6 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::RunError;
 
     /// A deterministic "run": a few thousand steps of a logistic map from
     /// the spec, plus the waited-for run's value.
@@ -341,6 +368,52 @@ mod tests {
             .collect();
         assert_eq!(got, [100, 1, 102, 3, 104, 5]);
         assert_eq!((executed.resumed, ran.into_inner()), (3, 3));
+    }
+
+    #[test]
+    fn a_run_that_panics_fails_alone_and_the_others_go_on() {
+        let mut plan: Plan<usize> = (0..5).collect();
+        // A run that waits for the panicking one is handed its failure.
+        plan.push_after(5, 2);
+        for jobs in [1, 2] {
+            let options = ExecuteOptions {
+                jobs: Some(jobs),
+                ..Default::default()
+            };
+            let executed = execute(&plan, &options, None, |&i, first| {
+                if i == 2 {
+                    panic!("a bug met by run {i}");
+                }
+                match first {
+                    None => RunOutcome::Completed(10 * i),
+                    Some(o) => RunOutcome::Completed(o.error().unwrap().to_string().len()),
+                }
+            })
+            .unwrap();
+            let o = &executed.outcomes;
+            let done: Vec<Option<&usize>> = o.iter().map(RunOutcome::completed).collect();
+            let message = "the run panicked: a bug met by run 2";
+            assert_eq!(
+                done,
+                [
+                    Some(&0),
+                    Some(&10),
+                    None,
+                    Some(&30),
+                    Some(&40),
+                    Some(&message.len())
+                ],
+                "{jobs} threads"
+            );
+            assert!(matches!(
+                &o[2],
+                RunOutcome::Failed {
+                    error: RunError::Panicked(m),
+                    partial: None
+                } if m == "a bug met by run 2"
+            ));
+            assert_eq!(o[2].error().unwrap().to_string(), message);
+        }
     }
 
     #[test]

@@ -144,8 +144,8 @@ type Simulate<'a> = dyn Fn(&Scenario, &Path) -> std::io::Result<RunOutcome<RunOu
 /// Runs every run of `plan` in `options.shard` that `options.out` does not
 /// hold finished, then, if every run of the sweep is finished, writes
 /// `results.csv`, `results.jsonl`, `maps/` and `summary.md`. Each run is
-/// isolated: one that panics is a failed run with the panic's message, and
-/// the others carry on. An `Err` is a failure to create `DIR` or to write
+/// isolated by the executor: one that panics is a failed run with the
+/// panic's message, and the others carry on. An `Err` is a failure to create `DIR` or to write
 /// the table.
 pub fn run_sweep(plan: &Plan, options: &SweepOptions) -> std::io::Result<SweepOutcome> {
     let files = RunFiles {
@@ -185,32 +185,28 @@ fn run_sweep_with(
         stop: None,
     };
     let finished = |run: &&PlannedRun| finished_summary(&run_dir(dir, run)).map(|_| ());
-    let executed = study::execute(
-        &runs,
-        &execute_options,
-        Some(&finished),
-        |run, _| match execute(plan, run, &run_dir(dir, run), simulate) {
-            Ok(()) => RunOutcome::Completed(()),
-            Err(e) => RunOutcome::Failed {
-                error: RunError::Write(e),
-                partial: None,
-            },
-        },
-    )
+    let executed = study::execute(&runs, &execute_options, Some(&finished), |run, _| {
+        execute(plan, run, &run_dir(dir, run), simulate)
+    })
     .map_err(std::io::Error::other)?;
-    let write_errors: Vec<String> = runs
-        .specs()
-        .iter()
-        .zip(&executed.outcomes)
-        .filter_map(|(run, outcome)| {
-            let e = outcome.error()?;
-            Some(format!(
+    let mut write_errors = Vec::new();
+    for (run, outcome) in runs.specs().iter().zip(&executed.outcomes) {
+        let failure = match outcome.error() {
+            None => None,
+            Some(e @ RunError::Write(_)) => Some(e.to_string()),
+            // It could not start, or it panicked (the executor's isolation).
+            Some(error) => write_not_run(plan, run, &run_dir(dir, run), error)
+                .err()
+                .map(|e| e.to_string()),
+        };
+        if let Some(e) = failure {
+            write_errors.push(format!(
                 "{}: writing {}: {e}",
                 plan.describe(run),
                 run.run_id
-            ))
-        })
-        .collect();
+            ));
+        }
+    }
     let ran = in_shard - executed.resumed;
     let rows = plan
         .runs
@@ -230,55 +226,57 @@ fn run_sweep_with(
     })
 }
 
-/// Makes one run with `simulate`, isolated: a run that cannot be built or
-/// that panics is written as a failed run (its `summary.json` holds
-/// `status = failed` and the message), which a resume finds finished.
-fn execute(
-    plan: &Plan,
-    run: &PlannedRun,
-    folder: &Path,
-    simulate: &Simulate,
-) -> std::io::Result<()> {
-    let scenario = plan.scenario(run).map_err(std::io::Error::other)?;
-    // The run shares nothing with the others (its own scenario and
-    // folder), so nothing it leaves half-updated is seen after a panic;
-    // its staging folder is replaced by the failed run's below.
-    let outcome =
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| simulate(&scenario, folder)));
-    let error = match outcome {
-        Ok(Ok(
+/// Makes one run's folder with `simulate`: [`RunOutcome::Completed`] once
+/// its folder is written (completed or failed at run time), a
+/// [`RunOutcome::Failed`] with no output for a run that could not start
+/// (its folder is written by [`write_not_run`]), or with
+/// [`RunError::Write`] for a folder that could not be written.
+fn execute(plan: &Plan, run: &PlannedRun, folder: &Path, simulate: &Simulate) -> RunOutcome<()> {
+    let write_error = |e: std::io::Error| RunOutcome::Failed {
+        error: RunError::Write(e),
+        partial: None,
+    };
+    let scenario = match plan.scenario(run) {
+        Ok(scenario) => scenario,
+        Err(e) => return write_error(std::io::Error::other(e)),
+    };
+    match simulate(&scenario, folder) {
+        Ok(
             RunOutcome::Completed(_)
             | RunOutcome::Failed {
                 partial: Some(_), ..
             },
-        )) => {
-            return Ok(());
-        }
-        Ok(Ok(RunOutcome::Failed {
+        ) => RunOutcome::Completed(()),
+        Ok(RunOutcome::Failed {
             error,
             partial: None,
-        })) => error,
-        Ok(Ok(RunOutcome::NotStarted | RunOutcome::Interrupted)) => {
-            return Err(std::io::Error::other("the run was stopped before its end"));
+        }) => RunOutcome::Failed {
+            error,
+            partial: None,
+        },
+        Ok(RunOutcome::NotStarted | RunOutcome::Interrupted) => {
+            write_error(std::io::Error::other("the run was stopped before its end"))
         }
-        Ok(Err(e)) => return Err(e),
-        Err(payload) => RunError::Panicked(panic_message(payload.as_ref()).to_string()),
-    };
+        Err(e) => write_error(e),
+    }
+}
+
+/// Writes the folder of a run that could not start or that panicked, as a
+/// failed run (its `summary.json` holds `status = failed` and the
+/// message), which a resume finds finished. It replaces whatever staging
+/// folder the run left.
+fn write_not_run(
+    plan: &Plan,
+    run: &PlannedRun,
+    folder: &Path,
+    error: &RunError,
+) -> std::io::Result<()> {
+    let scenario = plan.scenario(run).map_err(std::io::Error::other)?;
     report::write_atomically(folder, OutputKind::Run, |tmp| {
         scenario.write_run_folder_files(tmp)?;
         let summary = SummaryFile::not_run(&error.to_string());
         fs::write(tmp.join("summary.json"), summary.to_json())
     })
-}
-
-/// The text a panic was raised with (`panic!("...")`), or a placeholder
-/// for a payload that is not text.
-fn panic_message(payload: &(dyn std::any::Any + Send)) -> &str {
-    payload
-        .downcast_ref::<&str>()
-        .copied()
-        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
-        .unwrap_or("(a panic without a message)")
 }
 
 /// Writes the study's files into `dir`: the table, the maps, `summary.md`.

@@ -9,6 +9,8 @@
 //! geometry, the pad) and [`ReplayFrame`]s (what moves, one per display
 //! interval). A [`ReplayRecorder`] takes every physics step and keeps one
 //! frame per [`DISPLAY_RATE_HZ`] interval; [`write_html`] writes the page.
+//! The replay of a run folder after the fact (the run made again) is
+//! [`crate::study::replay`]'s.
 //!
 //! Frames: every pose is `X_W*` in the world frame W (z up, the arm's base
 //! at the origin), as `[x, y, z, qx, qy, qz, qw]`: position (m) and a unit
@@ -94,12 +96,6 @@ pub enum ReplayError {
     /// The vendored library is not in the expected form.
     #[error("replay: the vendored three.js cannot be embedded: {0}")]
     Vendor(&'static str),
-    /// The run folder's scenario could not be loaded.
-    #[error("replay: {0}")]
-    Scenario(#[from] crate::scenario::ScenarioError),
-    /// The re-run failed.
-    #[error("replay: the re-run failed: {0}")]
-    Run(#[from] crate::sim::RunError),
     /// The page could not be written.
     #[error("replay: {0}")]
     Io(#[from] std::io::Error),
@@ -567,70 +563,6 @@ impl Recorder for ReplayRecorder {
         });
     }
 }
-/// What [`replay_run_dir`] wrote.
-#[derive(Debug, Clone, PartialEq)]
-pub struct WrittenReplay {
-    /// The scenario's name (the run folder's name).
-    pub scenario: String,
-    /// Frames in the page.
-    pub frames: usize,
-    /// Size of the page (bytes).
-    pub bytes: u64,
-    /// The run's failure, for a run that failed (the page ends there).
-    pub failure: Option<String>,
-}
-
-/// Writes the replay of the run in `run_dir` to `page`: re-runs the
-/// folder's `scenario.resolved.toml` (runs are deterministic, so the re-run
-/// is the run) with a [`ReplayRecorder`]. A run that failed gets its replay
-/// up to the failure, which the page states. Refused before any work when
-/// `page` holds a file that is not a replay page ([`check_page_replaceable`]).
-pub fn replay_run_dir(run_dir: &Path, page: &Path) -> Result<WrittenReplay, ReplayError> {
-    check_page_replaceable(page)?;
-    let mut scenario = Scenario::load(&run_dir.join("scenario.resolved.toml"))?;
-    // The run's own name (summary.json's `scenario`), else the folder's.
-    let summary = std::fs::read_to_string(run_dir.join("summary.json")).ok();
-    let named = summary
-        .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
-        .and_then(|v| v["scenario"].as_str().map(String::from));
-    if let Some(name) = named.or_else(|| {
-        run_dir
-            .canonicalize()
-            .ok()?
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-    }) {
-        scenario.name = name;
-    }
-    let mut recorder = ReplayRecorder::new(&scenario, DISPLAY_RATE_HZ)?;
-    let outcome = crate::sim::run_attempt(
-        &scenario,
-        &crate::sim::RunOptions::default(),
-        &mut [&mut recorder],
-        None,
-    );
-    let failure = match outcome {
-        crate::sim::RunOutcome::Completed(_) => None,
-        crate::sim::RunOutcome::Failed {
-            error: e @ crate::sim::RunError::Physics(_),
-            ..
-        } => Some(e.to_string()),
-        crate::sim::RunOutcome::Failed { error, .. } => return Err(error.into()),
-        crate::sim::RunOutcome::NotStarted | crate::sim::RunOutcome::Interrupted => {
-            return Err(crate::sim::RunError::Stopped.into());
-        }
-    };
-    let (mut scene, frames) = recorder.finish();
-    scene.failure.clone_from(&failure);
-    write_html(page, &scene, &frames)?;
-    Ok(WrittenReplay {
-        scenario: scene.scenario,
-        frames: frames.len(),
-        bytes: std::fs::metadata(page)?.len(),
-        failure,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
