@@ -6,7 +6,8 @@
 
 use dynimp::builtins::load_builtin;
 use dynimp::control::impedance::{ImpedanceParams, MATCHED_WINDOW_S, TASK_AXIS_NAMES};
-use dynimp::sim::{RunOptions, run};
+use dynimp::sim::RunOptions;
+use dynimp::study::run;
 
 /// The twin's mean against the trace's: both sum the same f64 samples in
 /// the same order, so only the division can differ (relative).
@@ -25,8 +26,10 @@ fn matched_stiffness_is_the_dynamic_twins_window_mean() {
     let mut matched = dynamic.clone();
     matched.file.impedance = ImpedanceParams::Matched(schedule);
 
-    let d = run(&dynamic, &RunOptions::default()).unwrap();
-    let m = run(&matched, &RunOptions::default()).unwrap();
+    let d = run(&dynamic, &RunOptions::default(), &mut []);
+    let d = d.completed().unwrap();
+    let m = run(&matched, &RunOptions::default(), &mut []);
+    let m = m.completed().unwrap();
     let k = m
         .summary
         .impedance
