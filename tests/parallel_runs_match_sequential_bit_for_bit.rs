@@ -13,7 +13,7 @@ const HORIZON_S: f64 = 0.08;
 
 /// A run's summary as JSON without its wall-clock time.
 fn summary_without_timing(r: &reproduce::RunRecord) -> Value {
-    let mut v = serde_json::to_value(&r.result.as_ref().unwrap().summary).unwrap();
+    let mut v = serde_json::to_value(r.summary().unwrap()).unwrap();
     v.as_object_mut().unwrap().remove("wall_time_s");
     v
 }
@@ -42,8 +42,8 @@ fn parallel_and_sequential_runs_are_identical() {
             (&s.case, &s.mode, s.half_step)
         );
         let (tp, ts) = (
-            &p.result.as_ref().unwrap().trace.values,
-            &s.result.as_ref().unwrap().trace.values,
+            &p.outcome.completed().unwrap().trace.values,
+            &s.outcome.completed().unwrap().trace.values,
         );
         assert!(!tp.is_empty());
         assert_eq!(tp.len(), ts.len());

@@ -126,7 +126,7 @@ fn the_report_holds_every_row_and_parses_back() {
         Config::ALL.len() * PAPER_CASES.len() * MODES.len() + 1
     );
     assert!(
-        result.runs.iter().any(|r| r.result.is_ok()),
+        result.runs.iter().any(|r| r.summary().is_some()),
         "every run failed"
     );
     let report: Report =
@@ -278,12 +278,12 @@ fn a_failing_run_is_reported_and_the_others_carry_on() {
     let result = dynimp::study::reproduce(&cases, &options).unwrap();
     for r in &result.runs {
         assert_eq!(
-            r.result.is_err(),
+            r.failure().is_some(),
             r.case == "stiffer_wall_5pct",
             "{} {}: {:?}",
             r.case,
             r.mode,
-            r.result.as_ref().err()
+            r.failure()
         );
     }
     let row = result

@@ -192,15 +192,9 @@ pub fn reproduce(
     )?;
     let mut runs = Vec::with_capacity(plan.len());
     for (p, outcome) in plan.specs().iter().zip(executed.outcomes) {
-        let (result, partial) = match outcome {
-            RunOutcome::Completed(ran) => (Ok(ran.output), None),
-            RunOutcome::Failed { error, partial } => {
-                (Err(error.to_string()), partial.map(|r| r.output))
-            }
-            RunOutcome::NotStarted | RunOutcome::Interrupted => {
-                return Err(ReproduceError::Interrupted);
-            }
-        };
+        if outcome.stopped() {
+            return Err(ReproduceError::Interrupted);
+        }
         runs.push(RunRecord {
             case: p.case.clone(),
             stem: p.stem,
@@ -208,8 +202,7 @@ pub fn reproduce(
             mode: p.mode,
             half_step: p.half_step,
             scenario: p.scenario.clone(),
-            result,
-            partial,
+            outcome: outcome.map(|ran| ran.output),
         });
     }
 

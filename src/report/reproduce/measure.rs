@@ -357,15 +357,57 @@ struct Measured {
     spikes: Vec<Spike>,
 }
 
+/// Why a completed run gives no number for a row (the row's `reason`).
+#[derive(Debug, thiserror::Error)]
+enum Unmeasurable {
+    /// The row is read at the paper's end time, which the run does not end at.
+    #[error("the run ends at {end_s} s, not at the paper's {PAPER_END_S} s")]
+    EndsOffPaper {
+        /// The run's end (s).
+        end_s: f64,
+    },
+    /// The summary has no such statistic for the channel.
+    #[error("summary.json has no {key} for {channel}")]
+    NoStatistic {
+        /// The statistic's key in `summary.json`.
+        key: &'static str,
+        /// The channel.
+        channel: &'static str,
+    },
+    /// The run ends before the late window does.
+    #[error("the run ends at {end_s} s, before the late window {window_s:?} s ends")]
+    EndsBeforeLateWindow {
+        /// The run's end (s).
+        end_s: f64,
+        /// `metrics.late_window_s` (s).
+        window_s: [f64; 2],
+    },
+    /// The channel's reference is zero: no percentage of it.
+    #[error("{channel} has no target for a percentage")]
+    NoTarget {
+        /// The channel.
+        channel: &'static str,
+    },
+    /// The trace has no column of the channel.
+    #[error("the trace has no {channel} column")]
+    NoColumn {
+        /// The channel.
+        channel: &'static str,
+    },
+    /// The channel's error series is not finite, or too short for the spike rule.
+    #[error("the {channel} error is not finite or too short")]
+    NotFinite {
+        /// The channel.
+        channel: &'static str,
+    },
+}
+
 /// Our number of one row in one run of case `stem` in `config`.
 pub(super) fn measure_row(spec: &RowSpec, config: Config, stem: &str, record: &RunRecord) -> Row {
     let mut row = blank_row(spec, config, stem, Verdict::Failed, None);
-    let output = match &record.result {
-        Ok(o) => o,
-        Err(e) => {
-            row.reason = Some(format!("run failed: {e}"));
-            return row;
-        }
+    let Some(output) = record.outcome.completed() else {
+        row.reason = record.failure().map(|e| format!("run failed: {e}"));
+        return row;
     };
     let s = &output.summary;
     let m = &record.scenario.file.metrics;
@@ -392,14 +434,12 @@ pub(super) fn measure_row(spec: &RowSpec, config: Config, stem: &str, record: &R
     } else {
         whole(Statistic::MaxAbsError)
     };
-    let no_trace = || format!("the trace has no {channel} column");
-    let measured: Result<Measured, String> = match spec.measure {
+    let measured: Result<Measured, Unmeasurable> = match spec.measure {
         Measure::FinalPctOfReference | Measure::FinalNotComparable => {
             if (s.sim_time_s - PAPER_END_S).abs() > 1e-9 {
-                Err(format!(
-                    "the run ends at {} s, not at the paper's {PAPER_END_S} s",
-                    s.sim_time_s
-                ))
+                Err(Unmeasurable::EndsOffPaper {
+                    end_s: s.sim_time_s,
+                })
             } else {
                 let reference = record
                     .scenario
@@ -434,14 +474,17 @@ pub(super) fn measure_row(spec: &RowSpec, config: Config, stem: &str, record: &R
                         .map(|c| c.t_of_max_abs_error),
                     spikes: Vec::new(),
                 })
-                .ok_or_else(|| format!("summary.json has no {} for {channel}", key.key()))
+                .ok_or(Unmeasurable::NoStatistic {
+                    key: key.key(),
+                    channel,
+                })
         }
         Measure::LateMaxPct => {
             if s.sim_time_s + 1e-9 < m.late_window_s[1] {
-                Err(format!(
-                    "the run ends at {} s, before the late window {:?} s ends",
-                    s.sim_time_s, m.late_window_s
-                ))
+                Err(Unmeasurable::EndsBeforeLateWindow {
+                    end_s: s.sim_time_s,
+                    window_s: m.late_window_s,
+                })
             } else {
                 whole(Statistic::MaxLatePct)
                     .map(|value| Measured {
@@ -449,13 +492,13 @@ pub(super) fn measure_row(spec: &RowSpec, config: Config, stem: &str, record: &R
                         at_s: None,
                         spikes: Vec::new(),
                     })
-                    .ok_or_else(|| format!("{channel} has no target for a percentage"))
+                    .ok_or(Unmeasurable::NoTarget { channel })
             }
         }
         Measure::MaxExcludingSpikes | Measure::MaxExcludingSpikesPct => {
             let k = scale.unwrap_or(f64::NAN);
             match error_series(output, channel) {
-                None => Err(no_trace()),
+                None => Err(Unmeasurable::NoColumn { channel }),
                 Some((t, e)) => excluding_spikes(&t, &e)
                     .map(|r| Measured {
                         value: r.max_abs * k,
@@ -469,7 +512,7 @@ pub(super) fn measure_row(spec: &RowSpec, config: Config, stem: &str, record: &R
                             })
                             .collect(),
                     })
-                    .ok_or_else(|| format!("the {channel} error is not finite or too short")),
+                    .ok_or(Unmeasurable::NotFinite { channel }),
             }
         }
         Measure::PeakAboveReference | Measure::PeakAboveReferencePct => {
@@ -479,7 +522,7 @@ pub(super) fn measure_row(spec: &RowSpec, config: Config, stem: &str, record: &R
                     at_s: Some(t),
                     spikes: Vec::new(),
                 })
-                .ok_or_else(no_trace)
+                .ok_or(Unmeasurable::NoColumn { channel })
         }
     };
     match measured {
@@ -498,7 +541,7 @@ pub(super) fn measure_row(spec: &RowSpec, config: Config, stem: &str, record: &R
         }
         Err(reason) => {
             row.verdict = Verdict::Failed;
-            row.reason = Some(reason);
+            row.reason = Some(reason.to_string());
         }
     }
     row
@@ -517,14 +560,14 @@ pub(super) fn run_line(r: &RunRecord) -> RunLine {
             r.mode.to_string()
         },
         dt: r.scenario.file.physics.dt,
-        status: if r.result.is_ok() {
+        status: if s.is_some() {
             RunStatus::Ok
         } else {
             RunStatus::Failed
         },
-        error: r.result.as_ref().err().cloned(),
+        error: r.failure(),
         // A failed run's verdict is its partial summary's (`run_failed` first).
-        health: Some(s.or(r.partial.as_ref().map(|o| &o.summary)).map_or_else(
+        health: Some(r.outcome.output().map(|o| &o.summary).map_or_else(
             || ProblemKind::RunFailed.name().into(),
             |s| s.health.verdict(),
         )),
@@ -564,7 +607,7 @@ pub(super) fn convergence(runs: &[RunRecord]) -> Convergence {
         match r {
             None => errors.push(format!("no run {what}")),
             Some(r) => {
-                if let Err(e) = &r.result {
+                if let Some(e) = r.failure() {
                     errors.push(format!("the run {what} failed: {e}"));
                 }
             }

@@ -43,7 +43,7 @@ pub mod write;
 
 use crate::control::impedance::{ImpedanceMode, ImpedanceParams};
 use crate::scenario::{Scenario, ScenarioFile};
-use crate::sim::{RunOutput, RunSummary};
+use crate::sim::{RunError, RunOutcome, RunOutput, RunSummary};
 
 pub use cases::{
     Case, CaseSpec, Config, MODES, N_PAPER_ROWS, PAPER_CASES, PaperFigure, load_cases,
@@ -54,7 +54,7 @@ pub use measure::{Convergence, ConvergenceRow, Row, RunLine, Verdict, verdict};
 pub use write::write_reproduction;
 
 /// One run of the reproduction.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct RunRecord {
     /// The case's key ([`Config::key`]: `wipe_dynamic`, `tuned/wipe_dynamic`).
     pub case: String,
@@ -68,16 +68,25 @@ pub struct RunRecord {
     pub half_step: bool,
     /// The scenario as run (mode, horizon and step applied).
     pub scenario: Scenario,
-    /// The output, or the run's error message.
-    pub result: Result<RunOutput, String>,
-    /// The output up to the failure of a run that failed at run time.
-    pub partial: Option<RunOutput>,
+    /// How the run ended: its output, or its error with the output up to
+    /// a run-time failure.
+    pub outcome: RunOutcome<RunOutput>,
 }
 
 impl RunRecord {
     /// The run's summary, if it succeeded.
     pub fn summary(&self) -> Option<&RunSummary> {
-        self.result.as_ref().ok().map(|o| &o.summary)
+        self.outcome.completed().map(|o| &o.summary)
+    }
+
+    /// Why the run did not complete (`None` for a run that did): its
+    /// error's message.
+    pub fn failure(&self) -> Option<String> {
+        match &self.outcome {
+            RunOutcome::Completed(_) => None,
+            RunOutcome::Failed { error, .. } => Some(error.to_string()),
+            RunOutcome::NotStarted | RunOutcome::Interrupted => Some(RunError::Stopped.to_string()),
+        }
     }
 
     /// The run's folder under its case's: the mode, with `_dt_half` for the
@@ -111,7 +120,7 @@ pub fn with_mode(file: &ScenarioFile, mode: ImpedanceMode) -> ScenarioFile {
 }
 
 /// Every run of a reproduction and its report.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Reproduction {
     /// The runs, in plan order (case by case, modes in [`MODES`] order, the
     /// half-step run after the nominal case's modes).

@@ -25,7 +25,7 @@ pub(super) fn case_paragraph(case: &Case, runs: &[RunRecord], rows: &[Row]) -> S
         .map(|&m| (m, find(runs, &key, m, false)))
         .collect();
     for (mode, r) in &by_mode {
-        if let Some(RunRecord { result: Err(e), .. }) = r {
+        if let Some(e) = r.and_then(RunRecord::failure) {
             p.push(format!("The {mode}-impedance run failed: {e}."));
         }
     }
@@ -36,11 +36,8 @@ pub(super) fn case_paragraph(case: &Case, runs: &[RunRecord], rows: &[Row]) -> S
             .and_then(|(_, r)| r.and_then(RunRecord::summary))
             .and_then(|s| stat(s, "Fy", key))
     };
-    if let Some(RunRecord {
-        result: Ok(out),
-        scenario,
-        ..
-    }) = find(runs, &key, ImpedanceMode::Dynamic, false)
+    if let Some((out, scenario)) = find(runs, &key, ImpedanceMode::Dynamic, false)
+        .and_then(|r| Some((r.outcome.completed()?, &r.scenario)))
     {
         let s = &out.summary;
         let target = scenario.file.task.force_n[1];

@@ -6,6 +6,7 @@ use std::path::Path;
 use rayon::prelude::*;
 
 use crate::control::impedance::ImpedanceMode;
+use crate::sim::RunOutcome;
 
 use super::super::figures::{self, FigureKind, PlotRun};
 use super::super::{Provenance, SummaryFile, fmt_number};
@@ -281,17 +282,23 @@ pub fn write_reproduction(dir: &Path, reproduction: &Reproduction) -> std::io::R
                 r.scenario.resolved_toml(),
             )?;
             let provenance = Provenance::current(&r.scenario.name);
-            match (&r.result, &r.partial) {
-                (Ok(out), _) => std::fs::write(
+            match &r.outcome {
+                RunOutcome::Completed(out) => std::fs::write(
                     run_dir.join("summary.json"),
                     SummaryFile::completed(&provenance, &out.summary).to_json(),
                 )?,
                 // Failed at run time: the summary up to the failure, `status: "failed"`.
-                (Err(e), Some(out)) => std::fs::write(
+                RunOutcome::Failed {
+                    error,
+                    partial: Some(out),
+                } => std::fs::write(
                     run_dir.join("summary.json"),
-                    SummaryFile::failed(&provenance, e, &out.summary).to_json(),
+                    SummaryFile::failed(&provenance, &error.to_string(), &out.summary).to_json(),
                 )?,
-                (Err(e), None) => std::fs::write(run_dir.join("error.txt"), format!("{e}\n"))?,
+                _ => std::fs::write(
+                    run_dir.join("error.txt"),
+                    format!("{}\n", r.failure().unwrap_or_default()),
+                )?,
             }
         }
         // Figures in parallel (PNG encoding dominates); each is its own file,
@@ -316,7 +323,7 @@ pub fn write_reproduction(dir: &Path, reproduction: &Reproduction) -> std::io::R
                 .filter(|&&m| kind != FigureKind::Impedance || m != ImpedanceMode::None)
                 .filter_map(|&m| {
                     let r = find(&reproduction.runs, stem, m, false)?;
-                    r.result.as_ref().ok().map(|o| PlotRun {
+                    r.outcome.completed().map(|o| PlotRun {
                         label: m.as_str(),
                         style: MODES.iter().position(|x| *x == m).unwrap_or(0),
                         scenario: &r.scenario,
