@@ -15,7 +15,7 @@ use super::run::{failure_message, run};
 /// Why [`compare`] gave no comparison.
 #[derive(Debug, thiserror::Error)]
 pub enum CompareError {
-    /// A run could not start.
+    /// A run could not start (or panicked, [`RunError::Panicked`]).
     #[error("{scenario}: the run could not start: {error}")]
     NotStarted {
         /// The scenario's name.
