@@ -12,7 +12,7 @@ use dynimp::params::{FileKeyError, ParamError};
 use dynimp::report::out_dir::OutDirError;
 use dynimp::report::replay::ReplayError;
 use dynimp::scenario::{OverrideError, ScenarioError};
-use dynimp::study::{CompareError, ReproduceError, RunError};
+use dynimp::study::{CompareError, ReplayRunError, ReproduceError, RunError};
 use dynimp::sweep::builtin::UnknownSweep;
 use dynimp::sweep::shard::ShardError;
 
@@ -218,7 +218,7 @@ pub(crate) enum CliError {
     /// `replay` of a folder that does not re-run, or a page not ours (exit
     /// 2); any other replay error is a failure (exit 1).
     #[error(transparent)]
-    Replay(Box<ReplayError>),
+    Replay(Box<ReplayRunError>),
     /// `run`'s replay recorder cannot be set up from the scenario (the
     /// URDF's link geometry, a surface).
     #[error(transparent)]
@@ -346,7 +346,7 @@ macro_rules! from_boxed {
 
 from_boxed!(
     Init(InitError),
-    Replay(ReplayError),
+    Replay(ReplayRunError),
     Crosscheck(CrosscheckError),
 );
 
@@ -369,11 +369,7 @@ impl CliError {
             | Self::Init(_)
             | Self::ReplaySetup(_)
             | Self::Reproduce(ReproduceError::Scenario(_)) => EXIT_INPUT,
-            Self::Replay(error)
-                if matches!(**error, ReplayError::Scenario(_) | ReplayError::NotOurs(_)) =>
-            {
-                EXIT_INPUT
-            }
+            Self::Replay(error) if error.is_input() => EXIT_INPUT,
             Self::Reproduce(ReproduceError::Interrupted) | Self::RunInterrupted { .. } => {
                 EXIT_INTERRUPTED
             }

@@ -178,7 +178,7 @@ pub(crate) fn replay(args: ReplayArgs) -> Result<(), CliError> {
     let page = args
         .out
         .unwrap_or_else(|| args.run_dir.join(replay::REPLAY_FILE));
-    let written = replay::replay_run_dir(&args.run_dir, &page)?;
+    let written = study::replay_run_dir(&args.run_dir, &page)?;
     if !args.quiet.quiet {
         outln!(
             "{}: {} frames, {} bytes -> {}",

@@ -51,6 +51,7 @@ mod impedance_errors_name_their_key;
 mod kinematics_matches_hand_computed_poses;
 mod link_check_fires_on_the_obstacle;
 mod matched_impedance_uses_its_twins_mean;
+mod matched_run_folder_replays;
 mod mesh_surfaces_match_analytic_shapes;
 mod mutated_scenarios_validate_or_are_refused_in_one_line;
 mod new_surface_and_controller_plug_in;
