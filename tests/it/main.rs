@@ -49,6 +49,7 @@ mod ik_round_trips_random_poses;
 mod ik_wiping_path_is_reachable;
 mod impedance_errors_name_their_key;
 mod kinematics_matches_hand_computed_poses;
+mod layers_point_one_way;
 mod link_check_fires_on_the_obstacle;
 mod matched_impedance_uses_its_twins_mean;
 mod matched_run_folder_replays;
