@@ -29,14 +29,28 @@ static FONTS: LazyLock<Arc<fontdb::Database>> = LazyLock::new(|| {
     Arc::new(db)
 });
 
+/// Why a figure could not be rasterised.
+#[derive(Debug, thiserror::Error)]
+pub enum RasterError {
+    /// The SVG does not parse.
+    #[error("figure SVG: {0}")]
+    Svg(#[from] usvg::Error),
+    /// The pixel buffer cannot be allocated (size in px).
+    #[error("figure PNG: cannot allocate {0} x {1} px")]
+    Allocate(u32, u32),
+    /// The PNG cannot be encoded.
+    #[error("figure PNG: {0}")]
+    Encode(String),
+}
+
 /// Renders an SVG document to PNG bytes, at least [`MIN_PNG_SIZE_PX`].
-pub fn svg_to_png(svg: &str) -> Result<Vec<u8>, String> {
+pub fn svg_to_png(svg: &str) -> Result<Vec<u8>, RasterError> {
     let options = usvg::Options {
         font_family: "DejaVu Sans".into(),
         fontdb: FONTS.clone(),
         ..usvg::Options::default()
     };
-    let tree = usvg::Tree::from_str(svg, &options).map_err(|e| format!("figure SVG: {e}"))?;
+    let tree = usvg::Tree::from_str(svg, &options)?;
     let size = tree.size();
     let scale = PNG_SCALE
         .max(MIN_PNG_SIZE_PX.0 as f32 / size.width())
@@ -45,14 +59,15 @@ pub fn svg_to_png(svg: &str) -> Result<Vec<u8>, String> {
         (size.width() * scale).ceil() as u32,
         (size.height() * scale).ceil() as u32,
     );
-    let mut pixmap =
-        Pixmap::new(w, h).ok_or_else(|| format!("figure PNG: cannot allocate {w} x {h} px"))?;
+    let mut pixmap = Pixmap::new(w, h).ok_or(RasterError::Allocate(w, h))?;
     resvg::render(
         &tree,
         Transform::from_scale(scale, scale),
         &mut pixmap.as_mut(),
     );
-    pixmap.encode_png().map_err(|e| format!("figure PNG: {e}"))
+    pixmap
+        .encode_png()
+        .map_err(|e| RasterError::Encode(e.to_string()))
 }
 
 /// Writes `svg` as `dir/NAME.svg` and its rendering as `dir/NAME.png`
