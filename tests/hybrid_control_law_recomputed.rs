@@ -62,6 +62,9 @@ const MATCHED_STIFFNESS: [f64; 6] = [0.0, 2.0e3, 0.0, 5.0, 0.0, 3.0];
 /// The impedance must move the torque by at least this (N m) against mode
 /// `none`, so that the comparison proves x_e enters the law.
 const IMPEDANCE_EFFECT_NM: f64 = 1e3 * TORQUE_TOL_NM;
+/// The reference's rotation rate, fed forward, must move the torque by at
+/// least this (N m), so that the comparison proves the law reads it.
+const FEED_FORWARD_EFFECT_NM: f64 = 1e3 * TORQUE_TOL_NM;
 
 #[test]
 fn torque_matches_the_equations_over_two_updates_in_every_mode() {
@@ -142,10 +145,12 @@ fn check_two_updates(
         force: Vec3::new(1.0, 7.0, -2.0),
         moment: Vec3::new(0.01, 0.02, -0.03),
     };
-    // The reference moves along -x at 0.3 m/s between the two updates.
-    let p_refs = [p_ref, p_ref - Vec3::new(0.3 * dt, 0.0, 0.0)];
+    // The reference moves along -x at 0.3 m/s between the two updates and
+    // turns at `w_ref` (rad/s, world): its twist, which the law feeds forward.
+    let v_ref = Vec3::new(-0.3, 0.0, 0.0);
+    let w_ref = Vec3::new(0.2, -0.4, 0.1);
+    let p_refs = [p_ref, p_ref + v_ref * dt];
 
-    let mut prev_p_ref: Option<Vec3> = None;
     let mut int_e = JointVec::<6>::zeros();
     let mut int_f = Vec3::zeros();
     let mut int_m = Vec3::zeros();
@@ -157,8 +162,8 @@ fn check_two_updates(
         let p_ref = p_refs[k];
         let target = TaskTarget {
             pose: Pose::new(r_ref, p_ref),
-            velocity_w: Vec3::zeros(),
-            angular_velocity_w: Vec3::zeros(),
+            velocity_w: v_ref,
+            angular_velocity_w: w_ref,
             force_tool: Vec3::new(0.0, 10.0, 0.0),
             moment_tool: Vec3::zeros(),
         };
@@ -228,25 +233,33 @@ fn check_two_updates(
         let q_hat_none = solve(r_hat_none, p_hat_none, q_hat_none_prev);
         q_hat_none_prev = Some(q_hat_none);
         // Joint PID; the derivative acts on the measured rates, with the
-        // reference velocity (x and z) fed forward and the motion along the
-        // force axis (tool y) left undamped: both through J^-1.
+        // reference's velocity (tool x and z) and its rotation rate about
+        // the posture axis (tool y) fed forward, and the motion along the
+        // force axis (tool y) left undamped: all through J^-1. No moment
+        // admittance here (its gain is 0 by default).
         let e = q_hat - q;
         int_e += e * dt;
-        let p_ref_dot = prev_p_ref.map_or(Vec3::zeros(), |prev| (p_ref - prev) / dt);
-        prev_p_ref = Some(p_ref);
         let v_tool = j.fixed_rows::<3>(0) * v;
-        let v_free = x_tool * x_tool.dot(&p_ref_dot)
-            + z_tool * z_tool.dot(&p_ref_dot)
+        let v_free = x_tool * x_tool.dot(&v_ref)
+            + z_tool * z_tool.dot(&v_ref)
             + y_tool * y_tool.dot(&v_tool);
-        let twist = nalgebra::Vector6::new(v_free.x, v_free.y, v_free.z, 0.0, 0.0, 0.0);
+        let w_free = y_tool * y_tool.dot(&w_ref);
+        let twist =
+            nalgebra::Vector6::new(v_free.x, v_free.y, v_free.z, w_free.x, w_free.y, w_free.z);
         let q_free_dot = j.try_inverse().unwrap() * twist;
-        if k == 1 {
-            assert!(p_ref_dot.x < 0.0, "the reference moved");
-        }
         let e_dot = q_free_dot - v;
         let tau_po = JointVec::<6>::from_fn(|i, _| {
             params.kp[i] * e[i] + params.ki[i] * int_e[i] + params.kd[i] * e_dot[i]
         });
+        // The rotation feed-forward must move the torque: Kd J^-1 [0; w_free].
+        let w_only = nalgebra::Vector6::new(0.0, 0.0, 0.0, w_free.x, w_free.y, w_free.z);
+        let w_effect =
+            JointVec::<6>::from_fn(|i, _| params.kd[i] * (j.try_inverse().unwrap() * w_only)[i]);
+        assert!(
+            w_effect.amax() > FEED_FORWARD_EFFECT_NM,
+            "{mode}, update {k}: the rotation feed-forward moves the torque by only {}",
+            w_effect.amax()
+        );
         // The joint error toward the virtual target without x_e.
         let e_none = q_hat_none - q;
         // Force and moment PI through J^T.

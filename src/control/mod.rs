@@ -16,9 +16,9 @@
 //! R_hat   = R_ref R_free(angles_free + S_m x_e,rot)   virtual target posture
 //! q_hat   = IK(p_hat, R_hat)                          warm-started at the last q_hat
 //! tau_po  = Kp e + Ki int(e) + Kd (q_f' - q')        joint PID (Section 3.1), e = q_hat - q
-//! q_f'    = J^-1 [R S_p R^T p_ref' + R S_f R^T J_v q'; R w_m]  reference velocity fed forward,
-//!                                                     force-axis motion left undamped
-//!                                                     while the sensor feels contact
+//! q_f'    = J^-1 [R S_p R^T p_ref' + R S_f R^T J_v q';   reference twist (p_ref', w_ref)
+//!                 R (S_o R^T w_ref + w_m)]            fed forward, force-axis motion left
+//!                                                     undamped while the sensor feels contact
 //! w_m     = LPF(W clamp(A m_err, +-w_max))            moment admittance: the rate the
 //!                                                     moment axes are damped toward
 //! w(cop)  cop = (-Mx/Fy, ., Mz/Fy)                    centre-of-pressure weight, 1 on an
@@ -52,7 +52,7 @@
 //! Project choices that differ from the paper's literal law (the first and
 //! the last because the literal form is unstable here):
 //! - The PID's derivative acts on the measured joint rates with the
-//!   reference's velocity fed forward, `Kd (q_f' - q')`, instead of on
+//!   reference's twist fed forward, `Kd (q_f' - q')`, instead of on
 //!   `d/dt (q_hat - q)`. With the free axes following the measurement,
 //!   `q_hat - q` is an oblique projection of the joint error: the literal
 //!   derivative leaves the free directions undamped and, together with the
@@ -429,7 +429,6 @@ pub struct HybridController {
     pub hold_start_wrench: bool,
     // State.
     q_hat: Option<JointVec<6>>,
-    prev_target_position: Option<Vec3>,
     joint_integral: JointVec<6>,
     force_integral: Vec3,
     moment_integral: Vec3,
@@ -479,7 +478,6 @@ impl HybridController {
             impedance: Impedance::new(impedance, active, matched_stiffness),
             hold_start_wrench: false,
             q_hat: None,
-            prev_target_position: None,
             joint_integral: JointVec::zeros(),
             force_integral: Vec3::zeros(),
             moment_integral: Vec3::zeros(),
@@ -698,13 +696,11 @@ impl Controller for HybridController {
 
         // Joint PID on the virtual target (Section 3.1).
         let e = JointVec::<6>::from_fn(|i, _| wrap_angle(q_hat[i] - q[i]));
-        // Derivative on the measured rates, with the reference's velocity fed
+        // Derivative on the measured rates, with the reference's twist fed
         // forward and the motion along the force axes left free:
-        // e' = J^-1 [S_p p_ref' + R S_f R^T v_T; 0] - q', v_T = J_v q'.
-        let p_ref_dot = self.prev_target_position.map_or(Vec3::zeros(), |prev| {
-            (target.pose.translation - prev) / self.dt
-        });
-        self.prev_target_position = Some(target.pose.translation);
+        // e' = J^-1 [R S_p R^T p_ref' + R S_f R^T v_T; R (S_o R^T w_ref + w_m)] - q',
+        // v_T = J_v q'.
+        let p_ref_dot = target.velocity_w;
         let v_tool = jacobian.fixed_rows::<3>(0) * sensors.v;
         let v_force = if touching {
             r * select(&self.axes.force, &(r.transpose() * v_tool))
@@ -776,7 +772,13 @@ impl Controller for HybridController {
         } else {
             Vec3::zeros()
         };
-        let w_cmd = r * self.moment_rate;
+        // The reference's rotation rate on the posture-controlled axes, the
+        // admittance's on the moment axes (tool axes).
+        let w_ref_posture = select_complement(
+            &self.axes.moment,
+            &(r.transpose() * target.angular_velocity_w),
+        );
+        let w_cmd = r * (w_ref_posture + self.moment_rate);
         let twist = nalgebra::Vector6::new(v_free.x, v_free.y, v_free.z, w_cmd.x, w_cmd.y, w_cmd.z);
         let e_dot = jacobian.lu().solve(&twist).unwrap_or_else(JointVec::zeros) - sensors.v;
         self.joint_integral += e * self.dt;
