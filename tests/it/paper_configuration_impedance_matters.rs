@@ -4,10 +4,10 @@
 //! at least 20 %; and the
 //! dynamic schedule K_i = K |s_i| holds exactly for a hand-set joint velocity.
 
+use dynimp::control::hybrid::impedance_filter::schedule_s;
 use dynimp::control::impedance::{
     Impedance, ImpedanceParams, ScheduleMap, ScheduleParams, ScheduleSource, TASK_AXES,
 };
-use dynimp::control::schedule_s;
 use dynimp::kinematics::{tool_jacobian, tool_pose};
 use dynimp::metrics::Channel;
 use dynimp::model::JointVec;

@@ -33,7 +33,7 @@
 //! other), the angle is exact; the controller uses it to slow the moment
 //! admittance's turn as the pad nears flush (`moment_rate_alignment_gain_per_s`).
 
-use super::cop_lever;
+use super::centre_of_pressure::cop_lever;
 use crate::math::{Vec3, Wrench};
 
 /// Below this slip speed (m/s) the friction's direction is not known and
