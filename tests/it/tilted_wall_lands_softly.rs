@@ -1,5 +1,5 @@
 //! The moment admittance's alignment bound (`controller.moment_rate_alignment_gain_per_s`,
-//! `src/control/alignment.rs`; docs/paper-config.md, "Landing"): on the tuned
+//! `src/control/hybrid/alignment.rs`; docs/paper-config.md, "Landing"): on the tuned
 //! x-tilted wall the far edge lands softly with it and hard without it, and
 //! on a flush contact it changes nothing, bit for bit.
 

@@ -15,7 +15,7 @@
 //! to the surface.
 
 use super::{clamp_integral, lowpass_alpha};
-use crate::math::Vec3;
+use crate::math::{Mat3, Vec3};
 
 /// The force loop's gains and state.
 #[derive(Debug, Clone)]
@@ -55,9 +55,9 @@ impl ForceLoop {
         }
     }
 
-    /// `f_cmd` (N, tool axes) for the force error `f_err` (N, tool axes),
-    /// the state advanced by `dt` (s) first.
-    pub fn update(&mut self, f_err: &Vec3, touching: bool, dt: f64) -> Vec3 {
+    /// `R f_cmd` (N, world axes) for the force error `f_err` (N, tool axes)
+    /// and the tool posture `r`, the state advanced by `dt` (s) first.
+    pub fn update(&mut self, f_err: &Vec3, touching: bool, r: &Mat3, dt: f64) -> Vec3 {
         let f_integrated = if touching { *f_err } else { Vec3::zeros() };
         self.integral = clamp_integral(
             self.integral + f_integrated * dt,
@@ -73,7 +73,7 @@ impl ForceLoop {
             self.rate = Vec3::zeros();
         }
         self.prev_err = Some(*f_err);
-        f_err * self.kp + self.integral * self.ki + self.rate * self.kd_s
+        r * (f_err * self.kp + self.integral * self.ki + self.rate * self.kd_s)
     }
 }
 
@@ -97,7 +97,7 @@ mod tests {
         let mut integral = 0.0_f64;
         let mut rate = 0.0;
         for (k, &e) in errs.iter().enumerate() {
-            let f = force.update(&Vec3::new(0.0, e, 0.0), true, dt);
+            let f = force.update(&Vec3::new(0.0, e, 0.0), true, &Mat3::identity(), dt);
             integral = (integral + e * dt).clamp(-bound, bound);
             if k == 1 {
                 // (40 + 45) dt = 8.5e-3 > L / Kfi = 6e-3: clamped.
@@ -114,7 +114,7 @@ mod tests {
             assert_eq!((f.x, f.z), (0.0, 0.0));
         }
         // Without contact: the integral held, the derivative reset.
-        let f = force.update(&Vec3::new(0.0, 2.0, 0.0), false, dt);
+        let f = force.update(&Vec3::new(0.0, 2.0, 0.0), false, &Mat3::identity(), dt);
         assert!(
             (f.y - (kp * 2.0 + ki * integral)).abs() < FORCE_TOL_N,
             "{f:?}"

@@ -71,7 +71,7 @@
 //! the joint accelerations (`acceleration`), estimated from the measured
 //! rates by a backward difference at the control period, low-passed by a
 //! first-order filter of cut-off `accel_filter_hz`. `impedance.s_map` maps
-//! it to task axes ([`schedule_s`]): `inverse_transpose` (default),
+//! it to task axes ([`impedance_filter::schedule_s`]): `inverse_transpose` (default),
 //! s = J^-T D u expressed in the tool frame (with u = q' the joint viscous
 //! torque seen at the tool, N and N m; then x_e(inf) = 1/K,
 //! docs/paper-config.md), or `literal`, component i of D J^T u driving task
@@ -298,7 +298,7 @@ impl Controller for HybridController {
             .update(&q_hat, &sensors.q, &sensors.v, &q_ref_rate, self.dt);
 
         // Force and moment through J^T (Section 3.3).
-        let f_cmd_w = r * self.force.update(&f_err, touching, self.dt);
+        let f_cmd_w = self.force.update(&f_err, touching, &r, self.dt);
         let j_v = jacobian.fixed_rows::<3>(0);
         let j_w = jacobian.fixed_rows::<3>(3);
         let tau_fm = j_v.transpose() * f_cmd_w + j_w.transpose() * moment.command_w;
