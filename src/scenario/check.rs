@@ -3,16 +3,16 @@
 //! check that the arm reaches its reference along the whole run and the
 //! wall from the start.
 
+use super::ScenarioFile;
 use super::file::TaskParams;
 use super::place::Geometry;
 use super::surfaces::{self, BuiltSurface};
-use super::{ScenarioFile, StartMode};
 use crate::control::impedance::{ImpedanceParams, ScheduleParams};
 use crate::ik::{self, IkOptions};
 use crate::math::{Pose, Vec3};
 use crate::model::{Arm, JointVec};
 use crate::params::{ParamError, check_all_finite, check_nonneg, check_positive, check_vector};
-use crate::physics::{Wall, WallParams, bounds};
+use crate::physics::bounds;
 use crate::task::Reference;
 
 /// Smallest physics step (s): below it a run's step count explodes and
@@ -200,28 +200,29 @@ pub(super) fn check_task_surface(t: &TaskParams, built: &[BuiltSurface]) -> Resu
 /// Samples of the path checked with IK before a run.
 const PATH_CHECK_SAMPLES: usize = 81;
 
-/// The joint rates at t = 0 (rad/s): on a pressed start against a `[wall]`
-/// that moves, those that give the tool the wall's velocity at t = 0 and no
-/// rotation (the wall translates), so the pad presses it at rest relative to
-/// it, as a steady contact would; otherwise zero. The paper's vibrating-wall
-/// figure (Section 6.3) has no start spike, which a pad at rest in the world
-/// against a wall moving at full speed would give (the contact damper alone:
-/// C_w |v_w|, about 94 N at 0.31 m/s and 300 N s/m).
+/// The joint rates at t = 0 (rad/s): on a pressed start against a surface
+/// that moves (`pressed`, [`super::place::pressed`]), those that give the
+/// tool the surface's velocity at the start point `p0_w` (m, world) at
+/// t = 0 and no rotation (a surface translates), so the pad presses it at
+/// rest relative to it, as a steady contact would; otherwise zero. The
+/// paper's vibrating-wall figure (Section 6.3) has no start spike, which a
+/// pad at rest in the world against a wall moving at full speed would give
+/// (the contact damper alone: C_w |v_w|, about 94 N at 0.31 m/s and 300 N s/m).
 pub(super) fn start_rates(
-    file: &ScenarioFile,
     arm: &Arm,
-    wall: Option<&WallParams>,
+    pressed: Option<&BuiltSurface>,
+    p0_w: &Vec3,
     q0: &JointVec<6>,
 ) -> Result<JointVec<6>, ParamError> {
-    let Some(wall) = wall.filter(|_| file.task.start == StartMode::Pressed) else {
+    let Some(surface) = pressed else {
         return Ok(JointVec::zeros());
     };
-    let v_wall = Wall::new(wall)?.velocity_w(0.0);
-    if v_wall == Vec3::zeros() {
+    let v_surface = surface.surface().signed_distance(p0_w, 0.0).velocity_w;
+    if v_surface == Vec3::zeros() {
         return Ok(JointVec::zeros());
     }
     let mut twist = JointVec::<6>::zeros();
-    twist.fixed_rows_mut::<3>(0).copy_from(&v_wall);
+    twist.fixed_rows_mut::<3>(0).copy_from(&v_surface);
     crate::kinematics::tool_jacobian(arm, q0)
         .lu()
         .solve(&twist)
@@ -229,15 +230,16 @@ pub(super) fn start_rates(
             ParamError::new(
                 "task.start",
                 "\"pressed\"",
-                "a start configuration away from a singularity: the tool cannot move with the moving wall there",
+                "a start configuration away from a singularity: the tool cannot move with the moving surface there",
             )
         })
 }
 
 /// IK of the reference's pose along the whole run, warm-started along it,
-/// and of the wall's surface from the start; returns the start
-/// configuration q0 (rad), the start pose moved by `start_shift` (m, world;
-/// a pressed start without a `[wall]`, `place::press_into`).
+/// and of the plane placed through the start (the `[wall]`) from the start;
+/// returns the start configuration q0 (rad), the start pose moved by
+/// `start_shift` (m, world; a pressed start against a surface placed as
+/// written, `place::press_into`).
 pub(super) fn check_reachable(
     file: &ScenarioFile,
     arm: &Arm,
@@ -285,13 +287,12 @@ pub(super) fn check_reachable(
             .q;
     }
     // The wall's surface must be within reach of the pad from the start.
-    let Some(w) = &file.wall else {
+    let Some(plane) = &g.start_plane else {
         return Ok(q0);
     };
-    let contact_point = g.start - g.tilt * g.normal * w.offset_m;
     ik::solve(
         arm,
-        &Pose::new(g.task_rotation, contact_point),
+        &Pose::new(g.task_rotation, plane.reach_w),
         &q0,
         method,
         &options,
@@ -299,7 +300,7 @@ pub(super) fn check_reachable(
     .map_err(|e| {
         ParamError::new(
             "wall.offset_m",
-            w.offset_m,
+            plane.offset_m,
             format!("within reach: the pad never reaches the wall: {e}"),
         )
     })?;

@@ -161,6 +161,35 @@ impl Default for WallFile {
     }
 }
 
+/// The name of the `[wall]`'s surface (`task.surface`, messages).
+pub const WALL_NAME: &str = "wall";
+
+impl WallFile {
+    /// The `[wall]` as the `plane` entry it stands for: named
+    /// [`WALL_NAME`], its material and its motion (along its normal, after
+    /// the tilt). Its frame keys are unused: the wall is placed by its
+    /// own rule through the task's start, from its other keys (`offset_m`,
+    /// `normal`, `tilt_deg`, `tilt_axis`; the scenario's place stage).
+    pub fn plane(&self) -> SurfaceFile {
+        SurfaceFile {
+            name: WALL_NAME.into(),
+            shape: Shape::Plane {},
+            position_m: [0.0; 3],
+            rpy_deg: [0.0; 3],
+            side: Side::Outside,
+            motion: SurfaceMotionFile {
+                amplitude_m: self.motion.amplitude_m,
+                frequency_hz: self.motion.frequency_hz,
+                phase_rad: self.motion.phase_rad,
+                direction: None,
+            },
+            stiffness_n_per_m: self.stiffness_n_per_m,
+            damping_n_s_per_m: self.damping_n_s_per_m,
+            friction: self.friction,
+        }
+    }
+}
+
 /// A `[[surface]]` entry's mesh as written: `shape = "mesh"` with these keys.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -49,7 +49,7 @@ use crate::math::{Mat3, Vec3, rpy_deg_to_rot};
 use crate::metrics::MetricsParams;
 use crate::model::{Arm, JointVec};
 use crate::params::ParamError;
-use crate::physics::{ContactParams, Surface, WallParams};
+use crate::physics::{ContactParams, Surface};
 use crate::task::{Projection, Reference, ScenarioReference, StraightPath, SurfacePath};
 
 pub use builtin::{ScenarioSource, init_text, load_builtin, resolve_arg};
@@ -74,19 +74,17 @@ pub struct Scenario {
     /// Where it was read from.
     pub origin: Origin,
     /// The file with every default filled in and its `extends` chain
-    /// merged (`extends` itself is then unset). The library outside
-    /// `scenario` reads it through the accessors ([`Self::dt`],
-    /// [`Self::task`], ...).
-    pub file: ScenarioFile,
+    /// merged (`extends` itself is then unset), read through the accessors
+    /// ([`Self::file`], [`Self::dt`], [`Self::task`], ...).
+    file: ScenarioFile,
     /// The arm, shared by every scenario derived from this one with the
     /// same URDF ([`Self::with_overrides`]): a sweep parses its URDF once.
     pub arm: Arc<Arm>,
     /// The URDF text the arm was built from (the built-in's when `urdf` is
     /// omitted), shared like [`Self::arm`].
     pub urdf_text: Arc<str>,
-    /// The wall as the physics builds it, if the scenario has one.
-    pub wall: Option<WallParams>,
-    /// Every surface, built: the wall first (if any), then `[[surface]]` in order.
+    /// Every surface, built: the `[wall]`'s plane first (if any), then
+    /// `[[surface]]` in order.
     pub built_surfaces: Vec<BuiltSurface>,
     /// The mesh files the surfaces were read from.
     pub meshes: Vec<MeshFile>,
@@ -95,9 +93,9 @@ pub struct Scenario {
     /// Joint angles at t = 0 (rad): IK of the start pose.
     pub q0: JointVec<6>,
     /// Joint rates at t = 0 (rad/s): zero, except on a pressed start against
-    /// a moving `[wall]`, where the tool moves with the wall
-    /// (`J(q0) v0 = [v_wall(0); 0]`, world axes), so the pad starts at rest
-    /// relative to the surface it presses (`check::start_rates`).
+    /// a moving surface, where the tool moves with it
+    /// (`J(q0) v0 = [v_surface(0); 0]`, world axes), so the pad starts at
+    /// rest relative to the surface it presses (`check::start_rates`).
     pub v0: JointVec<6>,
     /// Force- and moment-controlled axes.
     pub axes: HybridAxes,
@@ -212,9 +210,9 @@ impl Scenario {
             file.wall = Some(WallFile::default());
         }
         check::check_numbers(&file).map_err(bad)?;
-        let geometry = place::place(&file).map_err(bad)?;
-        let (built_surfaces, meshes) =
-            surfaces::build(&file, geometry.wall.as_ref(), origin).map_err(bad)?;
+        let entries = surfaces::entries(&file);
+        let geometry = place::place(&file, &entries).map_err(bad)?;
+        let (built_surfaces, meshes) = surfaces::build(&entries, &geometry, origin).map_err(bad)?;
         check::check_task_surface(&file.task, &built_surfaces).map_err(bad)?;
         let name = file.name.clone().unwrap_or(name);
         file.name = Some(name.clone());
@@ -234,11 +232,19 @@ impl Scenario {
             }
         };
         let reference = make_reference(&file.task, geometry.task_rotation, &built_surfaces);
+        let start = reference.at(0.0).pose;
+        let pressed = place::pressed(&file, &entries, &built_surfaces, &start.translation);
         let start_shift =
-            place::press_into(&file, &built_surfaces, &reference.at(0.0).pose).map_err(bad)?;
+            place::press_into(&file, &entries, &built_surfaces, pressed, &start).map_err(bad)?;
         let q0 = check::check_reachable(&file, &arm, &geometry, &reference, &start_shift)
             .map_err(bad)?;
-        let v0 = check::start_rates(&file, &arm, geometry.wall.as_ref(), &q0).map_err(bad)?;
+        let v0 = check::start_rates(
+            &arm,
+            pressed.map(|k| &built_surfaces[k]),
+            &(start.translation + start_shift),
+            &q0,
+        )
+        .map_err(bad)?;
         let t = &file.task;
         Ok(Scenario {
             name,
@@ -249,7 +255,6 @@ impl Scenario {
             },
             arm,
             urdf_text,
-            wall: geometry.wall,
             built_surfaces,
             meshes,
             task_rotation: geometry.task_rotation,
@@ -345,6 +350,11 @@ impl Scenario {
     /// The `[wall]` table as resolved (the default when there is no wall).
     pub fn wall_file(&self) -> WallFile {
         self.file.wall.clone().unwrap_or_default()
+    }
+
+    /// The surface named `name` (`wall` for the `[wall]`), as built.
+    pub fn surface(&self, name: &str) -> Option<&dyn Surface> {
+        surfaces::find(&self.built_surfaces, name).map(BuiltSurface::surface)
     }
 
     /// The surfaces of the scenario, as the physics queries them.

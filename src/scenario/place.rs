@@ -1,10 +1,12 @@
-//! Place: the wall through the path's start (tilted about an axis through
-//! it, shifted so the pad's deepest point touches, or presses, at t = 0)
-//! and the task frame `R_ref`, the flush posture turned by
-//! `task.rpy_ref_deg` (see [`super`] for the geometry of the task).
+//! Place: the task frame `R_ref`, the flush posture turned by
+//! `task.rpy_ref_deg`, and each surface entry's placement rule: the plane
+//! placed through the path's start (the `[wall]`: tilted about an axis
+//! through it, shifted so the pad's deepest point touches, or presses, at
+//! t = 0), and the surface a pressed start presses (see [`super`] for the
+//! geometry of the task).
 
 use super::check::MAX_TILT_DEG;
-use super::surfaces::{self, BuiltSurface};
+use super::surfaces::{BuiltSurface, PlacementRule, StartPlane, SurfaceEntry};
 use super::{ScenarioFile, StartMode};
 use crate::math::{Mat3, Pose, Vec3, exp_so3, rpy_to_rot};
 use crate::params::{ParamError, check_nonneg, check_positive, check_vector};
@@ -12,29 +14,81 @@ use crate::physics::{ContactMaterial, Pad, Wall, WallParams, bounds, pad_points_
 
 /// The scenario's geometry once its numbers are checked.
 pub(super) struct Geometry {
-    /// The path's start (m, world).
-    pub start: Vec3,
-    /// The wall as the physics builds it, if the scenario has one.
-    pub wall: Option<WallParams>,
-    /// The wall's tilt rotation.
-    pub tilt: Mat3,
-    /// The untilted outward normal (unit).
-    pub normal: Vec3,
     /// The task frame `R_ref`: the flush posture (tool axes in world).
     pub task_rotation: Mat3,
+    /// The plane an entry's rule placed through the start (the `[wall]`).
+    pub start_plane: Option<PlacedPlane>,
 }
 
-/// Places the wall and the task frame of `file`, whose other numbers are
-/// checked ([`super::check::check_numbers`]).
-pub(super) fn place(file: &ScenarioFile) -> Result<Geometry, ParamError> {
+/// A plane placed through the start ([`PlacementRule::ThroughStart`]).
+pub(super) struct PlacedPlane {
+    /// Its index among the surface entries.
+    pub entry: usize,
+    /// The plane as the physics builds it.
+    pub wall: WallParams,
+    /// Its `offset_m` (m), which the reach check names.
+    pub offset_m: f64,
+    /// The point the pad must reach from the start (m, world): the start
+    /// moved by `offset_m` along the tilted inward normal.
+    pub reach_w: Vec3,
+}
+
+/// The entry a pressed start presses, if it is named or placed: the one
+/// `task.surface` names, else the one placed through the start (the
+/// `[wall]`); `None` for a touching start, or when the nearest surface is
+/// pressed ([`pressed`]).
+fn pressed_entry(file: &ScenarioFile, entries: &[SurfaceEntry]) -> Option<usize> {
+    if file.task.start != StartMode::Pressed {
+        return None;
+    }
+    match &file.task.surface {
+        Some(name) => entries.iter().position(|e| &e.file.name == name),
+        None => entries
+            .iter()
+            .position(|e| matches!(e.rule, PlacementRule::ThroughStart(_))),
+    }
+}
+
+/// The surface a pressed start presses (its index among the entries and
+/// the surfaces built from them): [`pressed_entry`], else the surface
+/// nearest to the start point `p0_w` (m, world; by
+/// [`crate::physics::Surface::signed_distance`]). `None` for a touching start.
+pub(super) fn pressed(
+    file: &ScenarioFile,
+    entries: &[SurfaceEntry],
+    built: &[BuiltSurface],
+    p0_w: &Vec3,
+) -> Option<usize> {
+    if file.task.start != StartMode::Pressed {
+        return None;
+    }
+    pressed_entry(file, entries).or_else(|| {
+        let d = |s: &BuiltSurface| s.surface().signed_distance(p0_w, 0.0).distance_m.abs();
+        (0..built.len()).min_by(|&a, &b| d(&built[a]).total_cmp(&d(&built[b])))
+    })
+}
+
+/// Places the task frame of `file`, whose other numbers are checked
+/// ([`super::check::check_numbers`]), and the plane of the entry placed
+/// through the start (without one, the default `[wall]`'s normal fixes
+/// the flush posture only).
+pub(super) fn place(file: &ScenarioFile, entries: &[SurfaceEntry]) -> Result<Geometry, ParamError> {
     let t = &file.task;
     let start = Vec3::from(t.start_m);
-    // The wall through the path's start, tilted about an axis through it
-    // (without `[wall]`, its default fixes the flush posture only).
-    let w = &file.wall.clone().unwrap_or_default();
+    let through_start = entries.iter().enumerate().find_map(|(i, e)| match &e.rule {
+        PlacementRule::ThroughStart(rule) => Some((i, e, rule)),
+        PlacementRule::AsWritten => None,
+    });
+    let default_rule = StartPlane::from(&super::WallFile::default());
+    let default_plane = super::WallFile::default().plane();
+    let (w, plane) = match through_start {
+        Some((_, e, rule)) => (rule, &e.file),
+        None => (&default_rule, &default_plane),
+    };
+    // The plane through the path's start, tilted about an axis through it.
     check_nonneg("wall.offset_m", w.offset_m)?;
     bounds::check_offset("wall.offset_m", w.offset_m)?;
-    w.motion.check().map_err(|e| e.under("wall"))?;
+    plane.motion.law().check().map_err(|e| e.under("wall"))?;
     let normal = check_vector("wall.normal", w.normal, true)?.normalize();
     let tilt_axis = check_vector("wall.tilt_axis", w.tilt_axis, false)?;
     if !(w.tilt_deg.is_finite() && w.tilt_deg.abs() <= MAX_TILT_DEG) {
@@ -78,19 +132,20 @@ pub(super) fn place(file: &ScenarioFile) -> Result<Geometry, ParamError> {
         .iter()
         .map(|c| -(task_rotation * c).dot(&n_tilted))
         .fold(0.0_f64, f64::max);
-    let stiffness = check_positive("wall.stiffness_n_per_m", w.stiffness_n_per_m)?;
-    // Without a [wall] the pressed start moves the tool instead
-    // ([`press_into`]); the default wall only fixes the flush posture.
-    let press = match t.start {
-        StartMode::Pressed if file.wall.is_some() => {
-            let material = ContactMaterial {
-                stiffness_n_per_m: stiffness,
-                damping_n_s_per_m: w.damping_n_s_per_m,
-                friction: w.friction,
-            };
-            press_depth(&task_rotation, &n_tilted, &material, t.force_n[1])
-        }
-        _ => 0.0,
+    let stiffness = check_positive("wall.stiffness_n_per_m", plane.stiffness_n_per_m)?;
+    // A pressed start against this plane moves the plane instead of the
+    // tool ([`press_into`]); the default wall only fixes the flush posture.
+    let pressed_here =
+        through_start.is_some_and(|(i, _, _)| pressed_entry(file, entries) == Some(i));
+    let press = if pressed_here {
+        let material = ContactMaterial {
+            stiffness_n_per_m: stiffness,
+            damping_n_s_per_m: plane.damping_n_s_per_m,
+            friction: plane.friction,
+        };
+        press_depth(&task_rotation, &n_tilted, &material, t.force_n[1])
+    } else {
+        0.0
     };
     let limit = file.contact.max_penetration_m;
     if press > limit {
@@ -99,7 +154,7 @@ pub(super) fn place(file: &ScenarioFile) -> Result<Geometry, ParamError> {
             format!("{limit:?}"),
             format!(
                 "at least the pressed start's depth {press:.3e} m (task.force_n[1] = {} N on wall.stiffness_n_per_m = {} N/m, wall.tilt_deg = {}): the start cannot hold; press less, stiffen the wall or start touching",
-                t.force_n[1], w.stiffness_n_per_m, w.tilt_deg
+                t.force_n[1], plane.stiffness_n_per_m, w.tilt_deg
             ),
         ));
     }
@@ -111,11 +166,11 @@ pub(super) fn place(file: &ScenarioFile) -> Result<Geometry, ParamError> {
         tilt_rad,
         tilt_axis: w.tilt_axis,
         tilt_pivot_m: Some((start + shift).into()),
-        motion: w.motion,
+        motion: plane.motion.law(),
         motion_direction_w: None,
-        stiffness_n_per_m: w.stiffness_n_per_m,
-        damping_n_s_per_m: w.damping_n_s_per_m,
-        friction: w.friction,
+        stiffness_n_per_m: plane.stiffness_n_per_m,
+        damping_n_s_per_m: plane.damping_n_s_per_m,
+        friction: plane.friction,
     };
     Wall::new(&wall).map_err(|e| match e.key.as_str() {
         // Derived from what the user wrote: name that instead.
@@ -133,14 +188,15 @@ pub(super) fn place(file: &ScenarioFile) -> Result<Geometry, ParamError> {
         }
         _ => e,
     })?;
-    let wall = file.wall.is_some().then_some(wall);
-
-    Ok(Geometry {
-        start,
+    let start_plane = through_start.map(|(entry, _, _)| PlacedPlane {
+        entry,
         wall,
-        tilt,
-        normal,
+        offset_m: w.offset_m,
+        reach_w: start - tilt * normal * w.offset_m,
+    });
+    Ok(Geometry {
         task_rotation,
+        start_plane,
     })
 }
 
@@ -191,37 +247,32 @@ const PRESS_STEPS: usize = 60;
 /// Largest shift (m) a pressed start may move the tool into a surface.
 const MAX_PRESS_SHIFT_M: f64 = 0.05;
 
-/// The tool's shift (m, world) at t = 0 for a pressed start without a
-/// `[wall]`: along the inward normal of the surface at the start pose
-/// `start` (`task.surface`, else the surface nearest to it, asked through
+/// The tool's shift (m, world) at t = 0 for a pressed start against the
+/// surface `pressed` (its index among `entries` and `built`, [`pressed`])
+/// when that surface is placed as written: along its inward normal at the
+/// start pose `start` (asked through
 /// [`crate::physics::Surface::signed_distance`]), so that the static force
 /// the pad's points press with along the pad's normal (tool y) is
 /// `task.force_n[1]`: each point carries its share of the surface's
 /// material ([`Pad::point_law`]) times its depth, found by bisection as the
-/// force grows with the shift. Zero for a touching start or with a `[wall]`
-/// (which [`place`] moves instead).
+/// force grows with the shift. Zero for a touching start, or against a
+/// plane placed through the start (which [`place`] moves instead).
 pub(super) fn press_into(
     file: &ScenarioFile,
+    entries: &[SurfaceEntry],
     built: &[BuiltSurface],
+    pressed: Option<usize>,
     start: &Pose,
 ) -> Result<Vec3, ParamError> {
     let t = &file.task;
-    if t.start != StartMode::Pressed || file.wall.is_some() || t.force_n[1] <= 0.0 {
+    let Some(k) = pressed.filter(|&k| entries[k].rule == PlacementRule::AsWritten) else {
+        return Ok(Vec3::zeros());
+    };
+    if t.force_n[1] <= 0.0 {
         return Ok(Vec3::zeros());
     }
     let p0 = start.translation;
-    let surface = match t.surface.as_deref().and_then(|n| surfaces::find(built, n)) {
-        Some(s) => s.surface(),
-        None => built
-            .iter()
-            .map(BuiltSurface::surface)
-            .min_by(|a, b| {
-                let d =
-                    |s: &dyn crate::physics::Surface| s.signed_distance(&p0, 0.0).distance_m.abs();
-                d(*a).total_cmp(&d(*b))
-            })
-            .ok_or_else(|| ParamError::new("task.start", "\"pressed\"", "a surface to press"))?,
-    };
+    let surface = built[k].surface();
     let inward = -surface.signed_distance(&p0, 0.0).normal_w;
     let pad = Pad::default();
     let k = pad.point_law(surface.material()).stiffness_n_per_m;

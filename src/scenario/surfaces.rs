@@ -1,6 +1,8 @@
-//! The scenario's surfaces: the `[wall]` shorthand and every `[[surface]]`
-//! entry checked and built once, at load time, so that a run only clones
-//! them. Keys in errors are `surface[I].KEY`, I counted from 0 in file order.
+//! The scenario's surfaces as one list: every `[[surface]]` entry, and the
+//! `[wall]` shorthand turned into a `plane` entry plus a placement rule
+//! ([`entries`]), checked and built once, at load time, so that a run only
+//! clones them. Keys in errors are `surface[I].KEY`, I counted from 0 in
+//! file order (`wall.KEY` for the wall).
 //!
 //! A mesh file is read relative to the scenario file's folder (then to the
 //! working directory); a built-in scenario, which has no folder, reads the
@@ -11,7 +13,8 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::Origin;
-use super::file::{ScenarioFile, SurfaceFile};
+use super::file::{ScenarioFile, SurfaceFile, WallFile};
+use super::place::Geometry;
 use crate::math::{Pose, rpy_deg_to_rot};
 use crate::params::{ParamError, check_nonneg, check_positive, check_vector};
 use crate::physics::{
@@ -71,61 +74,159 @@ impl MeshFile {
     }
 }
 
-/// The key of field `key` of surface `i`.
-fn key(i: usize, key: &str) -> String {
-    format!("surface[{i}].{key}")
+/// One surface of the resolved scenario: a `[[surface]]` entry as
+/// written, or the `[wall]` as its `plane` entry ([`WallFile::plane`]).
+#[derive(Debug, Clone)]
+pub(super) struct SurfaceEntry {
+    /// The entry.
+    pub file: SurfaceFile,
+    /// The table it was written in, which its keys are named under in errors.
+    pub table: Table,
+    /// How it is placed.
+    pub rule: PlacementRule,
 }
 
-/// Builds the wall (if any) and every `[[surface]]` of `file`, read from
-/// `origin`; returns the surfaces and the mesh files read.
-pub fn build(
-    file: &ScenarioFile,
-    wall: Option<&WallParams>,
+/// The table a surface entry was written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Table {
+    /// `[wall]`.
+    Wall,
+    /// The `[[surface]]` entry of this index (from 0, in file order).
+    Surface(usize),
+}
+
+impl std::fmt::Display for Table {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Table::Wall => f.write_str("wall"),
+            Table::Surface(i) => write!(f, "surface[{i}]"),
+        }
+    }
+}
+
+impl SurfaceEntry {
+    /// The dotted key of its field `key`.
+    fn key(&self, key: &str) -> String {
+        format!("{}.{key}", self.table)
+    }
+}
+
+/// How a surface entry is placed in the world.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) enum PlacementRule {
+    /// By its `position_m` and `rpy_deg` (a `[[surface]]` entry).
+    AsWritten,
+    /// Through the task's start (the `[wall]`): [`super::place`] puts the
+    /// plane through `task.start_m` moved by `offset_m` along the inward
+    /// `normal`, tilts it by `tilt_deg` about `tilt_axis` through the
+    /// start, and shifts it along its normal so that the pad's deepest
+    /// point touches (or, on a pressed start, presses) at t = 0.
+    ThroughStart(StartPlane),
+}
+
+/// The placement keys of `[wall]` ([`PlacementRule::ThroughStart`]).
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct StartPlane {
+    /// Distance (m) from the start to the surface along the inward normal.
+    pub offset_m: f64,
+    /// Outward normal before the tilt (world).
+    pub normal: [f64; 3],
+    /// Tilt angle (deg).
+    pub tilt_deg: f64,
+    /// Tilt axis through the start (world).
+    pub tilt_axis: [f64; 3],
+}
+
+impl From<&WallFile> for StartPlane {
+    fn from(w: &WallFile) -> Self {
+        Self {
+            offset_m: w.offset_m,
+            normal: w.normal,
+            tilt_deg: w.tilt_deg,
+            tilt_axis: w.tilt_axis,
+        }
+    }
+}
+
+/// The surfaces of `file` as one list: the `[wall]` first (if any), then
+/// every `[[surface]]` in order.
+pub(super) fn entries(file: &ScenarioFile) -> Vec<SurfaceEntry> {
+    let wall = file.wall.iter().map(|w| SurfaceEntry {
+        file: w.plane(),
+        table: Table::Wall,
+        rule: PlacementRule::ThroughStart(StartPlane::from(w)),
+    });
+    let written = file.surface.iter().enumerate().map(|(i, s)| SurfaceEntry {
+        file: s.clone(),
+        table: Table::Surface(i),
+        rule: PlacementRule::AsWritten,
+    });
+    wall.chain(written).collect()
+}
+
+/// Builds every entry of `entries`, placed by its rule (`geometry` holds
+/// the plane placed through the start); returns the surfaces, in the
+/// entries' order, and the mesh files read.
+pub(super) fn build(
+    entries: &[SurfaceEntry],
+    geometry: &Geometry,
     origin: &Origin,
 ) -> Result<(Vec<BuiltSurface>, Vec<MeshFile>), ParamError> {
     let mut built = Vec::new();
     let mut names: Vec<&str> = Vec::new();
-    if let Some(w) = wall {
-        built.push(BuiltSurface::new(Wall::new(w)?));
-        names.push("wall");
-    }
     let mut meshes = Vec::new();
-    for (i, s) in file.surface.iter().enumerate() {
+    for (i, entry) in entries.iter().enumerate() {
+        let s = &entry.file;
         if s.name.trim().is_empty() || names.contains(&s.name.as_str()) {
             return Err(ParamError::new(
-                key(i, "name"),
+                entry.key("name"),
                 format!("{:?}", s.name),
                 "a non-empty name no other surface (nor `[wall]`, named wall) has",
             ));
         }
         names.push(&s.name);
-        let (surface, mesh) = build_one(i, s, origin)?;
+        let placed = geometry
+            .start_plane
+            .as_ref()
+            .filter(|p| p.entry == i)
+            .map(|p| &p.wall);
+        let (surface, mesh) = build_one(entry, placed, origin)?;
         built.push(surface);
-        meshes.extend(mesh);
+        if let (Some(bytes), Table::Surface(surface)) = (mesh, entry.table) {
+            meshes.push(MeshFile {
+                surface,
+                bytes: Arc::new(bytes),
+            });
+        }
     }
     Ok((built, meshes))
 }
 
+/// Builds `entry`; `placed` is its plane as its rule placed it (a
+/// [`PlacementRule::ThroughStart`] entry), else it is placed as written.
+/// Returns the surface and the bytes of its mesh file, if it is a mesh.
 fn build_one(
-    i: usize,
-    s: &SurfaceFile,
+    entry: &SurfaceEntry,
+    placed: Option<&WallParams>,
     origin: &Origin,
-) -> Result<(BuiltSurface, Option<MeshFile>), ParamError> {
-    let under = |e: ParamError| e.under(&format!("surface[{i}]"));
-    let position = check_vector(&key(i, "position_m"), s.position_m, false)?;
-    let rpy = check_vector(&key(i, "rpy_deg"), s.rpy_deg, false)?;
+) -> Result<(BuiltSurface, Option<Vec<u8>>), ParamError> {
+    let s = &entry.file;
+    let key = |k: &str| entry.key(k);
+    let under = |e: ParamError| e.under(&entry.table.to_string());
+    let position = check_vector(&key("position_m"), s.position_m, false)?;
+    let rpy = check_vector(&key("rpy_deg"), s.rpy_deg, false)?;
     let rotation = rpy_deg_to_rot(&rpy);
     let material = ContactMaterial {
-        stiffness_n_per_m: check_positive(&key(i, "stiffness_n_per_m"), s.stiffness_n_per_m)?,
-        damping_n_s_per_m: check_nonneg(&key(i, "damping_n_s_per_m"), s.damping_n_s_per_m)?,
+        stiffness_n_per_m: check_positive(&key("stiffness_n_per_m"), s.stiffness_n_per_m)?,
+        damping_n_s_per_m: check_nonneg(&key("damping_n_s_per_m"), s.damping_n_s_per_m)?,
         friction: s.friction,
     };
     s.friction
         .validate()
-        .map_err(|e| e.under(&key(i, "friction")))?;
+        .map_err(|e| e.under(&key("friction")))?;
     let z_w = rotation.column(2).into_owned();
     let direction: [f64; 3] = match s.motion.direction {
-        Some(d) => check_vector(&key(i, "motion.direction"), d, true)?.into(),
+        Some(d) => check_vector(&key("motion.direction"), d, true)?.into(),
         None => z_w.into(),
     };
     let motion = s.motion.law();
@@ -135,21 +236,24 @@ fn build_one(
         Ok(Shape::Plane {}) => {
             if s.side != Side::Outside {
                 return Err(ParamError::new(
-                    key(i, "side"),
+                    key("side"),
                     "\"inside\"",
                     "\"outside\" for a plane (its solid is behind its +z; turn it with rpy_deg)",
                 ));
             }
-            let wall = WallParams {
-                point_m: position.into(),
-                normal: z_w.into(),
-                tilt_rad: 0.0,
-                motion,
-                motion_direction_w: s.motion.direction.map(|_| direction),
-                stiffness_n_per_m: material.stiffness_n_per_m,
-                damping_n_s_per_m: material.damping_n_s_per_m,
-                friction: material.friction,
-                ..WallParams::default()
+            let wall = match placed {
+                Some(wall) => wall.clone(),
+                None => WallParams {
+                    point_m: position.into(),
+                    normal: z_w.into(),
+                    tilt_rad: 0.0,
+                    motion,
+                    motion_direction_w: s.motion.direction.map(|_| direction),
+                    stiffness_n_per_m: material.stiffness_n_per_m,
+                    damping_n_s_per_m: material.damping_n_s_per_m,
+                    friction: material.friction,
+                    ..WallParams::default()
+                },
             };
             return Ok((
                 BuiltSurface::new(Wall::named(&s.name, &wall).map_err(under)?),
@@ -166,18 +270,12 @@ fn build_one(
     };
     let file = mesh.file.as_str();
     let (shown, bytes) =
-        read_mesh(file, origin).map_err(|e| ParamError::new(key(i, "file"), file, e))?;
+        read_mesh(file, origin).map_err(|e| ParamError::new(key("file"), file, e))?;
     let data = MeshData::from_bytes(&bytes, file)
         .and_then(|d| MeshSurface::new(&s.name, &d, placement, material))
         .map(|m| m.with_normals(mesh.normals.unwrap_or_default()))
-        .map_err(|e| ParamError::new(key(i, "file"), &shown, format!("a valid mesh: {e}")))?;
-    Ok((
-        BuiltSurface::new(data),
-        Some(MeshFile {
-            surface: i,
-            bytes: Arc::new(bytes),
-        }),
-    ))
+        .map_err(|e| ParamError::new(key("file"), &shown, format!("a valid mesh: {e}")))?;
+    Ok((BuiltSurface::new(data), Some(bytes)))
 }
 
 /// The mesh file `file` of a scenario from `origin`: (the path it was

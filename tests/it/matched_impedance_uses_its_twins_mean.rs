@@ -22,9 +22,9 @@ fn rel(a: f64, b: f64) -> f64 {
 #[test]
 fn matched_stiffness_is_the_dynamic_twins_window_mean() {
     let dynamic = load_builtin("wipe_dynamic").unwrap();
-    let schedule = *dynamic.file.impedance.schedule().expect("a dynamic file");
+    let schedule = *dynamic.impedance().schedule().expect("a dynamic file");
     let mut matched = dynamic.clone();
-    matched.file.impedance = ImpedanceParams::Matched(schedule);
+    matched.set_impedance(ImpedanceParams::Matched(schedule));
 
     let d = run(&dynamic, &RunOptions::default(), &mut []);
     let d = d.completed().unwrap();

@@ -106,7 +106,7 @@ fn a_trough_written_here_is_pressed_by_the_material_law() {
     let wall = scenario.built_surfaces[0].surface().pose(0.0).translation;
     let trough = || Trough {
         y0_m: wall.y,
-        z0_m: scenario.file.task.start_m[2],
+        z0_m: scenario.task().start_m[2],
         material: ContactMaterial {
             stiffness_n_per_m: STIFFNESS_N_PER_M,
             damping_n_s_per_m: 0.0,

@@ -25,7 +25,7 @@ fn late_fy_pct(file: &str, mode: Option<ImpedanceParams>) -> f64 {
     let path = support::repo().join("scenarios").join(file);
     let mut scenario = Scenario::load(&path).unwrap();
     if let Some(m) = mode {
-        scenario.file.impedance = m;
+        scenario.set_impedance(m);
     }
     let s = run(&scenario, &RunOptions::default()).unwrap().summary;
     s.metrics

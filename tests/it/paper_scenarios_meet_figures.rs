@@ -201,8 +201,9 @@ fn tilted_wall_about_z_tracks_the_inclined_surface() {
     let a = points.iter().map(|p| p.x.abs()).fold(0.0_f64, f64::max);
     let n_edge = points.iter().filter(|p| p.x == a).count() as f64;
     let k_w = tuned_scenario("tilted_wall_30_about_z.toml")
-        .wall
+        .surface("wall")
         .unwrap()
+        .material()
         .stiffness_n_per_m;
     let d_edge = FORCE_REF_N * N_PAD_POINTS as f64 / (n_edge * k_w * TILT_RAD.cos());
     let d_flush = FORCE_REF_N / k_w;

@@ -5,7 +5,6 @@
 
 use dynimp::kinematics::tool_pose;
 use dynimp::model::JointVec;
-use dynimp::physics::Wall;
 use dynimp::scenario::{Override, Scenario};
 use dynimp::sim::{RunOptions, run};
 
@@ -32,8 +31,12 @@ fn vibrating_wall() -> Scenario {
 fn the_tool_starts_with_the_walls_velocity_and_no_rotation() {
     let s = vibrating_wall();
     let arm = &s.arm;
-    let wall = Wall::new(s.wall.as_ref().unwrap()).unwrap();
-    let v_wall = wall.velocity_w(0.0);
+    let p0 = tool_pose(arm, &s.q0).translation;
+    let v_wall = s
+        .surface("wall")
+        .unwrap()
+        .signed_distance(&p0, 0.0)
+        .velocity_w;
     assert!(v_wall.norm() > 0.3, "the wall moves at t = 0: {v_wall:?}");
     let ahead: JointVec<6> = s.q0 + s.v0 * FD_STEP_S;
     let behind: JointVec<6> = s.q0 - s.v0 * FD_STEP_S;
@@ -57,10 +60,13 @@ fn the_tool_starts_with_the_walls_velocity_and_no_rotation() {
 
 #[test]
 fn the_sensor_reads_the_reference_force_at_the_start() {
-    let mut s = vibrating_wall();
-    s.file.task.duration_s = 0.001;
-    let wall = s.wall.clone().unwrap();
-    let kick = wall.damping_n_s_per_m * Wall::new(&wall).unwrap().velocity_w(0.0).norm();
+    let s = vibrating_wall()
+        .with_overrides(&["task.duration_s=0.001".parse::<Override>().unwrap()])
+        .unwrap();
+    let wall = s.surface("wall").unwrap();
+    let p0 = tool_pose(&s.arm, &s.q0).translation;
+    let v_wall = wall.signed_distance(&p0, 0.0).velocity_w;
+    let kick = wall.material().damping_n_s_per_m * v_wall.norm();
     assert!(
         kick > 10.0 * START_FORCE_TOL_N,
         "the check can fail: kick {kick} N"
@@ -68,9 +74,9 @@ fn the_sensor_reads_the_reference_force_at_the_start() {
     let out = run(&s, &RunOptions::default()).unwrap();
     let fy = out.trace.column("Fy").unwrap()[0];
     assert!(
-        (fy - s.file.task.force_n[1]).abs() < START_FORCE_TOL_N,
+        (fy - s.task().force_n[1]).abs() < START_FORCE_TOL_N,
         "Fy at t = 0 is {fy} N; at rest in the world it would be about {} N",
-        s.file.task.force_n[1] + kick
+        s.task().force_n[1] + kick
     );
 }
 

@@ -269,7 +269,7 @@ fn a_failing_run_is_reported_and_the_others_carry_on() {
         .position(|c| c.spec.stem == "stiffer_wall_5pct")
         .unwrap();
     let s = &cases[k].scenario;
-    let mut file = s.file.clone();
+    let mut file = s.file().clone();
     file.contact.max_penetration_m = 1e-4;
     cases[k].scenario = Scenario::from_file(file, s.name.clone(), &s.origin).unwrap();
     let options = ReproduceOptions {
@@ -326,7 +326,7 @@ fn a_failing_run_is_reported_and_the_others_carry_on() {
         "{failed}"
     );
     // It stopped before the horizon's steps.
-    let horizon_steps = (0.06 / cases[k].scenario.file.physics.dt).round() as u64;
+    let horizon_steps = (0.06 / cases[k].scenario.dt()).round() as u64;
     assert!(
         failed["steps"].as_u64().unwrap() < horizon_steps,
         "{failed}"

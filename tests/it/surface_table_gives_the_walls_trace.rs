@@ -107,9 +107,10 @@ const PLANE_AS_MESH_FY_TOL_N: f64 = 1e-6;
 fn the_plane_as_mesh_scenario_presses_like_the_tuned_wipe() {
     // plane_as_mesh starts touching (no [wall] to press); so does its twin here.
     let fy = |name: &str| -> Vec<f64> {
-        let mut s = dynimp::scenario::load_builtin(name).unwrap();
-        s.file.task.start = dynimp::scenario::StartMode::Touching;
-        let s = dynimp::scenario::Scenario::from_file(s.file, s.name, &s.origin).unwrap();
+        let s = dynimp::scenario::load_builtin(name).unwrap();
+        let mut file = s.file().clone();
+        file.task.start = dynimp::scenario::StartMode::Touching;
+        let s = dynimp::scenario::Scenario::from_file(file, s.name, &s.origin).unwrap();
         let out = dynimp::sim::run(&s, &dynimp::sim::RunOptions::default()).unwrap();
         out.trace.column("Fy").expect("an Fy column")
     };

@@ -10,7 +10,10 @@ use crate::support;
 fn nominal(duration_s: f64) -> Scenario {
     let path = support::repo().join("scenarios/wipe_dynamic.toml");
     let text = std::fs::read_to_string(&path).unwrap();
-    let mut file: ScenarioFile = Scenario::from_text(&text, "n".into(), &path).unwrap().file;
+    let mut file: ScenarioFile = Scenario::from_text(&text, "n".into(), &path)
+        .unwrap()
+        .file()
+        .clone();
     file.task.duration_s = duration_s;
     Scenario::from_file(file, "short".into(), &path).unwrap_or_else(|e| panic!("{e}"))
 }
@@ -42,7 +45,7 @@ fn every_row_has_one_value_per_named_column() {
     assert_eq!(out.trace.rows().count() as u64, out.summary.steps + 1);
     // The time column is the step's time: the fill order matches the names.
     let t = out.trace.column("t").unwrap();
-    let dt = scenario.file.physics.dt;
+    let dt = scenario.dt();
     for (k, tk) in t.iter().enumerate() {
         assert_eq!(*tk, k as f64 * dt);
     }

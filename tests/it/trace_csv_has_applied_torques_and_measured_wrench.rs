@@ -11,7 +11,7 @@ use crate::support;
 
 fn short(edit: impl FnOnce(&mut ScenarioFile)) -> Scenario {
     let path = support::repo().join("scenarios/wipe_dynamic.toml");
-    let mut file: ScenarioFile = Scenario::load(&path).unwrap().file;
+    let mut file: ScenarioFile = Scenario::load(&path).unwrap().file().clone();
     // The first 20 ms of the wipe, at the wipe's speed.
     let s = 0.02 / file.task.duration_s;
     let (a, b) = (file.task.start_m, file.task.end_m);

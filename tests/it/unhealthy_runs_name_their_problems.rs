@@ -21,7 +21,7 @@ fn nominal() -> Scenario {
 /// The kinds of the run of the nominal wipe edited by `edit`.
 fn kinds_of(edit: impl FnOnce(&mut ScenarioFile)) -> (Vec<ProblemKind>, Health) {
     let base = nominal();
-    let mut file = base.file.clone();
+    let mut file = base.file().clone();
     edit(&mut file);
     let scenario = Scenario::from_file(file, "edited".into(), &base.origin).unwrap();
     let out = sim::run(&scenario, &RunOptions::default()).unwrap();
@@ -135,7 +135,7 @@ fn run_cli(scenario: &Path, out: &Path, strict: bool) -> std::process::Output {
 #[test]
 fn strict_exits_3_and_every_summary_carries_health() {
     let dir = tempfile::tempdir().unwrap();
-    let mut file = nominal().file.clone();
+    let mut file = nominal().file().clone();
     // Named by its file stem (`coarse`), not the nominal's resolved name.
     file.name = None;
     file.physics.dt = 2e-4;
