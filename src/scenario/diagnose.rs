@@ -3,24 +3,39 @@
 //! every depth (serde reads the first N elements of a longer array and
 //! drops the rest).
 
-use super::{ScenarioFile, file};
+use serde::Deserialize;
 
-/// Parses scenario TOML; an error is (`KEY (line N)` or `(file)`, the
-/// offending text, the message). Arrays must have exactly the length the
+use super::file::{MeshSource, ScenarioFile, SurfaceFile};
+use crate::control::impedance::ImpedanceParams;
+use crate::physics::MeshNormals;
+use crate::shape::Shape;
+
+/// A key of scenario TOML that does not parse: what its error line names.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct KeyError {
+    /// The dotted key (`KEY (line N)` where the line is known), or `(file)`.
+    pub key: String,
+    /// The offending text as written (clipped).
+    pub value: String,
+    /// What is wrong with it.
+    pub message: String,
+}
+
+/// Parses scenario TOML; an error names the key (`KEY (line N)` or
+/// `(file)`), the offending text and the message. Arrays must have exactly the length the
 /// file's field has: serde reads the first N elements of a longer array and
 /// drops the rest, so that is checked against the parsed file.
-pub(crate) fn parse(text: &str) -> Result<ScenarioFile, (String, String, String)> {
+pub(super) fn parse(text: &str) -> Result<ScenarioFile, KeyError> {
     let file: ScenarioFile = toml::from_str(text).map_err(|e: toml::de::Error| {
         // An error in a `[[surface]]` entry's flattened shape is located on
         // the entry as a whole: its key is found by trying the entry alone.
-        if let Some((key, value, message)) = file::shape_key_error(text) {
+        if let Some(mut named) = shape_key_error(text) {
             let at = (1..=text.lines().count())
-                .find(|&l| key_on_line(text, l).as_deref() == Some(key.as_str()));
-            let key = match at {
-                Some(l) => format!("{key} (line {l})"),
-                None => key,
-            };
-            return (key, value, message);
+                .find(|&l| key_on_line(text, l).as_deref() == Some(named.key.as_str()));
+            if let Some(l) = at {
+                named.key = format!("{} (line {l})", named.key);
+            }
+            return named;
         }
         let start = e.span().map(|s| s.start.min(text.len()));
         let line = start.map(|s| text[..s].matches('\n').count() + 1);
@@ -29,7 +44,7 @@ pub(crate) fn parse(text: &str) -> Result<ScenarioFile, (String, String, String)
                 Some(k) => format!("{k} (line {l})"),
                 None => {
                     // An error inside the tagged `[impedance]` names no key.
-                    if let Some(named) = file::impedance_key_error(text) {
+                    if let Some(named) = impedance_key_error(text) {
                         return named;
                     }
 
@@ -46,17 +61,20 @@ pub(crate) fn parse(text: &str) -> Result<ScenarioFile, (String, String, String)
             .chars()
             .take(60)
             .collect();
-        (key, snippet, e.message().replace('\n', " "))
+        KeyError {
+            key,
+            value: snippet,
+            message: e.message().replace('\n', " "),
+        }
     })?;
-    let given: toml::Value = toml::from_str(text).map_err(|e: toml::de::Error| {
-        (
-            "(file)".into(),
-            String::new(),
-            e.message().replace('\n', " "),
-        )
-    })?;
-    let parsed = toml::Value::try_from(&file)
-        .map_err(|e| ("(file)".into(), String::new(), e.to_string()))?;
+    let whole = |message: String| KeyError {
+        key: "(file)".into(),
+        value: String::new(),
+        message,
+    };
+    let given: toml::Value =
+        toml::from_str(text).map_err(|e: toml::de::Error| whole(e.message().replace('\n', " ")))?;
+    let parsed = toml::Value::try_from(&file).map_err(|e| whole(e.to_string()))?;
     check_lengths("", &given, &parsed)?;
     Ok(file)
 }
@@ -130,12 +148,12 @@ pub(super) fn line_of(text: &str, key: &str) -> Option<usize> {
 }
 
 /// Every array `given` holds, at every depth, has the length of the same
-/// key in `parsed`; the error is (`KEY` or `KEY[I]...`, the array given, the message).
+/// key in `parsed`; the error names `KEY` or `KEY[I]...` and the array given.
 pub(super) fn check_lengths(
     key: &str,
     given: &toml::Value,
     parsed: &toml::Value,
-) -> Result<(), (String, String, String)> {
+) -> Result<(), KeyError> {
     match (given, parsed) {
         (toml::Value::Table(g), toml::Value::Table(p)) => {
             for (k, gv) in g {
@@ -160,19 +178,138 @@ pub(super) fn check_lengths(
         }
         (toml::Value::Array(g), toml::Value::Array(p)) if g.len() != p.len() => {
             let shown: String = given.to_string().chars().take(60).collect();
-            Err((
-                key.to_string(),
-                shown,
-                format!(
+            Err(KeyError {
+                key: key.to_string(),
+                value: shown,
+                message: format!(
                     "invalid length {}, expected an array of length {}",
                     g.len(),
                     p.len()
                 ),
-            ))
+            })
         }
         _ => Ok(()),
     }
 }
+
+/// The key of `[impedance]` that does not deserialize (its dotted key),
+/// if one does not: serde reads the tagged
+/// [`ImpedanceParams`] from a buffer, so the TOML parser's own error names
+/// only the table. Each key is tried alone beside `mode` (`mode` itself
+/// first), so the one named is the one that is wrong. None when the TOML
+/// does not parse or `[impedance]` deserializes.
+fn impedance_key_error(text: &str) -> Option<KeyError> {
+    let doc: toml::Table = toml::from_str(text).ok()?;
+    let table = doc.get("impedance")?.as_table()?;
+    if ImpedanceParams::deserialize(toml::Value::Table(table.clone())).is_ok() {
+        return None;
+    }
+    let alone = |key: &str| {
+        let mut t = toml::Table::new();
+        if let Some(mode) = table.get("mode") {
+            t.insert("mode".into(), mode.clone());
+        }
+        if let Some(v) = table.get(key) {
+            t.insert(key.into(), v.clone());
+        }
+        ImpedanceParams::deserialize(toml::Value::Table(t)).err()
+    };
+    let keys =
+        std::iter::once("mode").chain(table.keys().map(String::as_str).filter(|k| *k != "mode"));
+    for key in keys {
+        if let Some(e) = alone(key) {
+            let value = table
+                .get(key)
+                .map_or_else(|| "(missing)".to_string(), |v| v.to_string());
+            return Some(KeyError {
+                key: format!("impedance.{key}"),
+                value: crate::params::clip_value(&value),
+                message: crate::params::clip_text(
+                    &e.message().replace('\n', " "),
+                    MAX_MESSAGE_CHARS,
+                ),
+            });
+        }
+    }
+    None
+}
+
+/// The `[[surface]]` key that does not deserialize (`surface[I].KEY`), if
+/// one does not: serde reads an entry's flattened
+/// [`Shape`] from a buffer, so the TOML parser's own error names only the
+/// entry. The key named is `shape` when it names no shape, else the key
+/// serde reports unknown (a key of another shape: omitted for this one) or
+/// missing, else the one whose removal leaves the entry short of that key
+/// alone (a bad value). None when the TOML does not parse or every entry
+/// deserializes.
+fn shape_key_error(text: &str) -> Option<KeyError> {
+    let doc: toml::Table = toml::from_str(text).ok()?;
+    let entries = doc.get("surface")?.as_array()?;
+    let read = |t: toml::Table| SurfaceFile::deserialize(toml::Value::Table(t));
+    let every = Shape::every(MeshSource {
+        file: String::new(),
+        normals: Some(MeshNormals::default()),
+    });
+    // The keys some shape takes (to say a key belongs to another shape).
+    let shape_keys: Vec<String> = every
+        .iter()
+        .filter_map(|s| toml::Table::try_from(s).ok())
+        .flat_map(|t| t.keys().cloned().collect::<Vec<_>>())
+        .collect();
+    for (i, entry) in entries.iter().enumerate() {
+        let table = entry.as_table()?;
+        let Err(error) = read(table.clone()) else {
+            continue;
+        };
+        let named = |key: &str, value: String, message: String| {
+            Some(KeyError {
+                key: format!("surface[{i}].{key}"),
+                value: crate::params::clip_value(&value),
+                message: crate::params::clip_text(&message.replace('\n', " "), MAX_MESSAGE_CHARS),
+            })
+        };
+        let given = table.get("shape");
+        let shape = given.and_then(|v| v.as_str()).unwrap_or_default();
+        if !every.iter().any(|s| s.name() == shape) {
+            let value = given.map_or_else(|| "(missing)".into(), |v| v.to_string());
+            return named("shape", value, error.message().to_string());
+        }
+        // serde names an unknown key and a missing one itself.
+        let quoted = |prefix: &str| {
+            let rest = error.message().strip_prefix(prefix)?;
+            Some(rest.split('`').next()?.to_string())
+        };
+        if let Some(key) = quoted("unknown field `") {
+            let value = table.get(&key).map_or_else(String::new, |v| v.to_string());
+            let message = if shape_keys.contains(&key) {
+                format!("omitted for shape {shape}")
+            } else {
+                error.message().to_string()
+            };
+            return named(&key, value, message);
+        }
+        if let Some(key) = quoted("missing field `") {
+            return named(&key, "(missing)".into(), format!("given for shape {shape}"));
+        }
+        // A bad value: the key of the shape whose removal leaves the entry
+        // short of that key alone (the entry's own keys are located by the
+        // parser).
+        let alone = |k: &String| {
+            let mut t = table.clone();
+            t.remove(k);
+            shape_keys.contains(k)
+                && read(t).is_err_and(|e| e.message() == format!("missing field `{k}`"))
+        };
+        if let Some((key, value)) = table.iter().find(|(k, _)| alone(k)) {
+            return named(key, value.to_string(), error.message().to_string());
+        }
+    }
+    None
+}
+
+/// Most characters of a serde message kept in an error line: serde quotes
+/// the offending value in it, which may be megabytes long.
+const MAX_MESSAGE_CHARS: usize = 4 * crate::params::MAX_VALUE_CHARS;
 
 #[cfg(test)]
 mod tests {

@@ -9,8 +9,10 @@
 //! 2. `diagnose`: the merged text to a [`ScenarioFile`], serde's errors as
 //!    one line naming the key (and the file of the chain that wrote it);
 //! 3. `check`: every number in range, the task's surface and path;
-//! 4. `place`: the wall and the task frame (`place::Geometry`), then the
-//!    surfaces ([`surfaces`]);
+//! 4. `place`: the surfaces as one list of entries, the `[wall]` a
+//!    `plane` entry whose placement rule puts it through the task's start
+//!    ([`surfaces`]), the task frame and that plane (`place::Geometry`),
+//!    then every surface built; the surface a pressed start presses;
 //! 5. `check` again: the start configuration and rates, and reachability.
 //!
 //! Geometry of the paper's task (Table 4), world = task axes: the tool moves
@@ -139,23 +141,29 @@ impl Scenario {
                 None => (origin.to_string(), None),
             }
         };
-        let file = diagnose::parse(&resolved.text).map_err(|(key, value, message)| {
-            let (file, key) = if resolved.layers.is_empty() {
-                (origin.to_string(), key)
-            } else {
-                let bare = key.split(" (line").next().unwrap_or(&key).to_string();
-                match owner(&bare) {
-                    (file, Some(line)) => (file, format!("{bare} (line {line})")),
-                    (file, None) => (file, bare),
+        let file = diagnose::parse(&resolved.text).map_err(
+            |diagnose::KeyError {
+                 key,
+                 value,
+                 message,
+             }| {
+                let (file, key) = if resolved.layers.is_empty() {
+                    (origin.to_string(), key)
+                } else {
+                    let bare = key.split(" (line").next().unwrap_or(&key).to_string();
+                    match owner(&bare) {
+                        (file, Some(line)) => (file, format!("{bare} (line {line})")),
+                        (file, None) => (file, bare),
+                    }
+                };
+                ScenarioError {
+                    file,
+                    key,
+                    value,
+                    message,
                 }
-            };
-            ScenarioError {
-                file,
-                key,
-                value,
-                message,
-            }
-        })?;
+            },
+        )?;
         Self::from_file(file, name, &origin).map_err(|mut e| {
             if !resolved.layers.is_empty() {
                 e.file = owner(&e.key).0;

@@ -357,12 +357,10 @@ impl ScenarioFile {
         let file = ScenarioFile::deserialize(given.clone())
             .map_err(|e| TableError::Serde(e.message().replace('\n', " ")))?;
         let parsed = Value::try_from(&file).map_err(|e| TableError::Serde(e.to_string()))?;
-        super::diagnose::check_lengths("", &given, &parsed).map_err(|(key, shown, message)| {
-            TableError::Length {
-                key,
-                shown,
-                message,
-            }
+        super::diagnose::check_lengths("", &given, &parsed).map_err(|e| TableError::Length {
+            key: e.key,
+            shown: e.value,
+            message: e.message,
         })?;
         Ok(file)
     }

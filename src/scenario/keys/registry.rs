@@ -203,7 +203,7 @@ pub(super) fn registry() -> Vec<KeyDoc> {
             "Waypoints of the followed path, traversed at constant speed over duration_s")
             .omitted("no waypoints (required with task.surface)"),
         doc("task.start", "-", one_of(&["pressed", "touching"]),
-            "How the run starts: pressed = at rest pressing the reference force along the normal (a [wall] is moved to the pad; without one the tool is moved into the surface), the controller holding it; touching = the deepest pad point just touching, zero force"),
+            "How the run starts: pressed = at rest pressing the reference force along the normal of the surface task.surface names, else of the [wall], else of the nearest (a [wall] is moved to the pad; the tool is moved into any other surface, and moves with a moving one), the controller holding it; touching = the deepest pad point just touching, zero force"),
         // [wall]
         doc("wall.offset_m", "m", format!("finite, >= 0, at most {MAX_POSITION_M} m"),
             "Distance from the path's start to the wall's surface along the inward normal (0: the pad just touches at t = 0)"),
