@@ -1,6 +1,6 @@
 //! The scenario's surfaces as one list: every `[[surface]]` entry, and the
 //! `[wall]` shorthand turned into a `plane` entry plus a placement rule
-//! ([`entries`]), checked and built once, at load time, so that a run only
+//! (`entries`), checked and built once, at load time, so that a run only
 //! clones them. Keys in errors are `surface[I].KEY`, I counted from 0 in
 //! file order (`wall.KEY` for the wall).
 //!

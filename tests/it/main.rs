@@ -62,6 +62,7 @@ mod pad_held_against_wall_converges;
 mod paper_configuration_impedance_matters;
 mod paper_scenarios_meet_figures;
 mod parallel_runs_match_sequential_bit_for_bit;
+mod pressed_start_moves_with_a_moving_surface;
 mod pressed_start_moves_with_a_moving_wall;
 mod primitive_surfaces_match_hand_formulas;
 mod rapier_agrees_with_analytic_dynamics;
