@@ -282,14 +282,18 @@ fn shape_key_error(text: &str) -> Option<KeyError> {
         if let Some(key) = quoted("unknown field `") {
             let value = table.get(&key).map_or_else(String::new, |v| v.to_string());
             let message = if shape_keys.contains(&key) {
-                format!("omitted for shape {shape}")
+                format!("it must be omitted for shape {shape}")
             } else {
                 error.message().to_string()
             };
             return named(&key, value, message);
         }
         if let Some(key) = quoted("missing field `") {
-            return named(&key, "(missing)".into(), format!("given for shape {shape}"));
+            return named(
+                &key,
+                "(missing)".into(),
+                format!("it must be given for shape {shape}"),
+            );
         }
         // A bad value: the key of the shape whose removal leaves the entry
         // short of that key alone (the entry's own keys are located by the
