@@ -161,6 +161,35 @@ impl Default for WallFile {
     }
 }
 
+/// The name of the `[wall]`'s surface (`task.surface`, messages).
+pub const WALL_NAME: &str = "wall";
+
+impl WallFile {
+    /// The `[wall]` as the `plane` entry it stands for: named
+    /// [`WALL_NAME`], its material and its motion (along its normal, after
+    /// the tilt). Its frame keys are unused: the wall is placed by its
+    /// own rule through the task's start, from its other keys (`offset_m`,
+    /// `normal`, `tilt_deg`, `tilt_axis`; the scenario's place stage).
+    pub fn plane(&self) -> SurfaceFile {
+        SurfaceFile {
+            name: WALL_NAME.into(),
+            shape: Shape::Plane {},
+            position_m: [0.0; 3],
+            rpy_deg: [0.0; 3],
+            side: Side::Outside,
+            motion: SurfaceMotionFile {
+                amplitude_m: self.motion.amplitude_m,
+                frequency_hz: self.motion.frequency_hz,
+                phase_rad: self.motion.phase_rad,
+                direction: None,
+            },
+            stiffness_n_per_m: self.stiffness_n_per_m,
+            damping_n_s_per_m: self.damping_n_s_per_m,
+            friction: self.friction,
+        }
+    }
+}
+
 /// A `[[surface]]` entry's mesh as written: `shape = "mesh"` with these keys.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -312,123 +341,3 @@ pub struct ScenarioFile {
     /// Thresholds of the health verdict.
     pub health: HealthParams,
 }
-
-/// The key of `[impedance]` that does not deserialize, as (dotted key,
-/// value text, message), if one does not: serde reads the tagged
-/// [`ImpedanceParams`] from a buffer, so the TOML parser's own error names
-/// only the table. Each key is tried alone beside `mode` (`mode` itself
-/// first), so the one named is the one that is wrong. None when the TOML
-/// does not parse or `[impedance]` deserializes.
-pub fn impedance_key_error(text: &str) -> Option<(String, String, String)> {
-    let doc: toml::Table = toml::from_str(text).ok()?;
-    let table = doc.get("impedance")?.as_table()?;
-    if ImpedanceParams::deserialize(toml::Value::Table(table.clone())).is_ok() {
-        return None;
-    }
-    let alone = |key: &str| {
-        let mut t = toml::Table::new();
-        if let Some(mode) = table.get("mode") {
-            t.insert("mode".into(), mode.clone());
-        }
-        if let Some(v) = table.get(key) {
-            t.insert(key.into(), v.clone());
-        }
-        ImpedanceParams::deserialize(toml::Value::Table(t)).err()
-    };
-    let keys =
-        std::iter::once("mode").chain(table.keys().map(String::as_str).filter(|k| *k != "mode"));
-    for key in keys {
-        if let Some(e) = alone(key) {
-            let value = table
-                .get(key)
-                .map_or_else(|| "(missing)".to_string(), |v| v.to_string());
-            return Some((
-                format!("impedance.{key}"),
-                crate::params::clip_value(&value),
-                crate::params::clip_text(&e.message().replace('\n', " "), MAX_MESSAGE_CHARS),
-            ));
-        }
-    }
-    None
-}
-
-/// The `[[surface]]` key that does not deserialize, as (`surface[I].KEY`,
-/// value text, message), if one does not: serde reads an entry's flattened
-/// [`Shape`] from a buffer, so the TOML parser's own error names only the
-/// entry. The key named is `shape` when it names no shape, else the key
-/// serde reports unknown (a key of another shape: omitted for this one) or
-/// missing, else the one whose removal leaves the entry short of that key
-/// alone (a bad value). None when the TOML does not parse or every entry
-/// deserializes.
-pub fn shape_key_error(text: &str) -> Option<(String, String, String)> {
-    let doc: toml::Table = toml::from_str(text).ok()?;
-    let entries = doc.get("surface")?.as_array()?;
-    let read = |t: toml::Table| SurfaceFile::deserialize(toml::Value::Table(t));
-    let every = Shape::every(MeshSource {
-        file: String::new(),
-        normals: Some(MeshNormals::default()),
-    });
-    // The keys some shape takes (to say a key belongs to another shape).
-    let shape_keys: Vec<String> = every
-        .iter()
-        .filter_map(|s| toml::Table::try_from(s).ok())
-        .flat_map(|t| t.keys().cloned().collect::<Vec<_>>())
-        .collect();
-    for (i, entry) in entries.iter().enumerate() {
-        let table = entry.as_table()?;
-        let Err(error) = read(table.clone()) else {
-            continue;
-        };
-        let named = |key: &str, value: String, message: String| {
-            Some((
-                format!("surface[{i}].{key}"),
-                crate::params::clip_value(&value),
-                crate::params::clip_text(&message.replace('\n', " "), MAX_MESSAGE_CHARS),
-            ))
-        };
-        let given = table.get("shape");
-        let shape = given.and_then(|v| v.as_str()).unwrap_or_default();
-        if !every.iter().any(|s| s.name() == shape) {
-            let value = given.map_or_else(|| "(missing)".into(), |v| v.to_string());
-            return named("shape", value, error.message().to_string());
-        }
-        // serde names an unknown key and a missing one itself.
-        let quoted = |prefix: &str| {
-            let rest = error.message().strip_prefix(prefix)?;
-            Some(rest.split('`').next()?.to_string())
-        };
-        if let Some(key) = quoted("unknown field `") {
-            let value = table.get(&key).map_or_else(String::new, |v| v.to_string());
-            let message = if shape_keys.contains(&key) {
-                format!("it must be omitted for shape {shape}")
-            } else {
-                error.message().to_string()
-            };
-            return named(&key, value, message);
-        }
-        if let Some(key) = quoted("missing field `") {
-            return named(
-                &key,
-                "(missing)".into(),
-                format!("it must be given for shape {shape}"),
-            );
-        }
-        // A bad value: the key of the shape whose removal leaves the entry
-        // short of that key alone (the entry's own keys are located by the
-        // parser).
-        let alone = |k: &String| {
-            let mut t = table.clone();
-            t.remove(k);
-            shape_keys.contains(k)
-                && read(t).is_err_and(|e| e.message() == format!("missing field `{k}`"))
-        };
-        if let Some((key, value)) = table.iter().find(|(k, _)| alone(k)) {
-            return named(key, value.to_string(), error.message().to_string());
-        }
-    }
-    None
-}
-
-/// Most characters of a serde message kept in an error line: serde quotes
-/// the offending value in it, which may be megabytes long.
-const MAX_MESSAGE_CHARS: usize = 4 * crate::params::MAX_VALUE_CHARS;

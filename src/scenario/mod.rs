@@ -9,8 +9,10 @@
 //! 2. `diagnose`: the merged text to a [`ScenarioFile`], serde's errors as
 //!    one line naming the key (and the file of the chain that wrote it);
 //! 3. `check`: every number in range, the task's surface and path;
-//! 4. `place`: the wall and the task frame (`place::Geometry`), then the
-//!    surfaces ([`surfaces`]);
+//! 4. `place`: the surfaces as one list of entries, the `[wall]` a
+//!    `plane` entry whose placement rule puts it through the task's start
+//!    ([`surfaces`]), the task frame and that plane (`place::Geometry`),
+//!    then every surface built; the surface a pressed start presses;
 //! 5. `check` again: the start configuration and rates, and reachability.
 //!
 //! Geometry of the paper's task (Table 4), world = task axes: the tool moves
@@ -49,7 +51,7 @@ use crate::math::{Mat3, Vec3, rpy_deg_to_rot};
 use crate::metrics::MetricsParams;
 use crate::model::{Arm, JointVec};
 use crate::params::ParamError;
-use crate::physics::{ContactParams, Surface, WallParams};
+use crate::physics::{ContactParams, Surface};
 use crate::task::{Projection, Reference, ScenarioReference, StraightPath, SurfacePath};
 
 pub use builtin::{ScenarioSource, init_text, load_builtin, resolve_arg};
@@ -74,19 +76,17 @@ pub struct Scenario {
     /// Where it was read from.
     pub origin: Origin,
     /// The file with every default filled in and its `extends` chain
-    /// merged (`extends` itself is then unset). The library outside
-    /// `scenario` reads it through the accessors ([`Self::dt`],
-    /// [`Self::task`], ...).
-    pub file: ScenarioFile,
+    /// merged (`extends` itself is then unset), read through the accessors
+    /// ([`Self::file`], [`Self::dt`], [`Self::task`], ...).
+    file: ScenarioFile,
     /// The arm, shared by every scenario derived from this one with the
     /// same URDF ([`Self::with_overrides`]): a sweep parses its URDF once.
     pub arm: Arc<Arm>,
     /// The URDF text the arm was built from (the built-in's when `urdf` is
     /// omitted), shared like [`Self::arm`].
     pub urdf_text: Arc<str>,
-    /// The wall as the physics builds it, if the scenario has one.
-    pub wall: Option<WallParams>,
-    /// Every surface, built: the wall first (if any), then `[[surface]]` in order.
+    /// Every surface, built: the `[wall]`'s plane first (if any), then
+    /// `[[surface]]` in order.
     pub built_surfaces: Vec<BuiltSurface>,
     /// The mesh files the surfaces were read from.
     pub meshes: Vec<MeshFile>,
@@ -95,9 +95,9 @@ pub struct Scenario {
     /// Joint angles at t = 0 (rad): IK of the start pose.
     pub q0: JointVec<6>,
     /// Joint rates at t = 0 (rad/s): zero, except on a pressed start against
-    /// a moving `[wall]`, where the tool moves with the wall
-    /// (`J(q0) v0 = [v_wall(0); 0]`, world axes), so the pad starts at rest
-    /// relative to the surface it presses (`check::start_rates`).
+    /// a moving surface, where the tool moves with it
+    /// (`J(q0) v0 = [v_surface(0); 0]`, world axes), so the pad starts at
+    /// rest relative to the surface it presses (`check::start_rates`).
     pub v0: JointVec<6>,
     /// Force- and moment-controlled axes.
     pub axes: HybridAxes,
@@ -141,23 +141,29 @@ impl Scenario {
                 None => (origin.to_string(), None),
             }
         };
-        let file = diagnose::parse(&resolved.text).map_err(|(key, value, message)| {
-            let (file, key) = if resolved.layers.is_empty() {
-                (origin.to_string(), key)
-            } else {
-                let bare = key.split(" (line").next().unwrap_or(&key).to_string();
-                match owner(&bare) {
-                    (file, Some(line)) => (file, format!("{bare} (line {line})")),
-                    (file, None) => (file, bare),
+        let file = diagnose::parse(&resolved.text).map_err(
+            |diagnose::KeyError {
+                 key,
+                 value,
+                 message,
+             }| {
+                let (file, key) = if resolved.layers.is_empty() {
+                    (origin.to_string(), key)
+                } else {
+                    let bare = key.split(" (line").next().unwrap_or(&key).to_string();
+                    match owner(&bare) {
+                        (file, Some(line)) => (file, format!("{bare} (line {line})")),
+                        (file, None) => (file, bare),
+                    }
+                };
+                ScenarioError {
+                    file,
+                    key,
+                    value,
+                    message,
                 }
-            };
-            ScenarioError {
-                file,
-                key,
-                value,
-                message,
-            }
-        })?;
+            },
+        )?;
         Self::from_file(file, name, &origin).map_err(|mut e| {
             if !resolved.layers.is_empty() {
                 e.file = owner(&e.key).0;
@@ -212,9 +218,9 @@ impl Scenario {
             file.wall = Some(WallFile::default());
         }
         check::check_numbers(&file).map_err(bad)?;
-        let geometry = place::place(&file).map_err(bad)?;
-        let (built_surfaces, meshes) =
-            surfaces::build(&file, geometry.wall.as_ref(), origin).map_err(bad)?;
+        let entries = surfaces::entries(&file);
+        let geometry = place::place(&file, &entries).map_err(bad)?;
+        let (built_surfaces, meshes) = surfaces::build(&entries, &geometry, origin).map_err(bad)?;
         check::check_task_surface(&file.task, &built_surfaces).map_err(bad)?;
         let name = file.name.clone().unwrap_or(name);
         file.name = Some(name.clone());
@@ -234,11 +240,19 @@ impl Scenario {
             }
         };
         let reference = make_reference(&file.task, geometry.task_rotation, &built_surfaces);
+        let start = reference.at(0.0).pose;
+        let pressed = place::pressed(&file, &entries, &built_surfaces, &start.translation);
         let start_shift =
-            place::press_into(&file, &built_surfaces, &reference.at(0.0).pose).map_err(bad)?;
+            place::press_into(&file, &entries, &built_surfaces, pressed, &start).map_err(bad)?;
         let q0 = check::check_reachable(&file, &arm, &geometry, &reference, &start_shift)
             .map_err(bad)?;
-        let v0 = check::start_rates(&file, &arm, geometry.wall.as_ref(), &q0).map_err(bad)?;
+        let v0 = check::start_rates(
+            &arm,
+            pressed.map(|k| &built_surfaces[k]),
+            &(start.translation + start_shift),
+            &q0,
+        )
+        .map_err(bad)?;
         let t = &file.task;
         Ok(Scenario {
             name,
@@ -249,7 +263,6 @@ impl Scenario {
             },
             arm,
             urdf_text,
-            wall: geometry.wall,
             built_surfaces,
             meshes,
             task_rotation: geometry.task_rotation,
@@ -345,6 +358,11 @@ impl Scenario {
     /// The `[wall]` table as resolved (the default when there is no wall).
     pub fn wall_file(&self) -> WallFile {
         self.file.wall.clone().unwrap_or_default()
+    }
+
+    /// The surface named `name` (`wall` for the `[wall]`), as built.
+    pub fn surface(&self, name: &str) -> Option<&dyn Surface> {
+        surfaces::find(&self.built_surfaces, name).map(BuiltSurface::surface)
     }
 
     /// The surfaces of the scenario, as the physics queries them.
