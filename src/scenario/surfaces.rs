@@ -269,8 +269,7 @@ fn build_one(
         Err(mesh) => mesh,
     };
     let file = mesh.file.as_str();
-    let (shown, bytes) =
-        read_mesh(file, origin).map_err(|e| ParamError::new(key("file"), file, e))?;
+    let (shown, bytes) = read_mesh(&key("file"), file, origin)?;
     let data = MeshData::from_bytes(&bytes, file)
         .and_then(|d| MeshSurface::new(&s.name, &d, placement, material))
         .map(|m| m.with_normals(mesh.normals.unwrap_or_default()))
@@ -278,16 +277,17 @@ fn build_one(
     Ok((BuiltSurface::new(data), Some(bytes)))
 }
 
-/// The mesh file `file` of a scenario from `origin`: (the path it was
-/// found at, its bytes), read within the input-file size limit.
-fn read_mesh(file: &str, origin: &Origin) -> Result<(String, Vec<u8>), String> {
+/// The mesh file `file` (the value of `key`) of a scenario from `origin`:
+/// (the path it was found at, its bytes), read within the input-file size
+/// limit.
+fn read_mesh(key: &str, file: &str, origin: &Origin) -> Result<(String, Vec<u8>), ParamError> {
     let folder = origin.folder().unwrap_or(Path::new("."));
     for candidate in [folder.join(file), PathBuf::from(file)] {
         if candidate.is_file() {
             let shown = candidate.display().to_string();
             return crate::params::read_limited_bytes(&candidate)
                 .map(|b| (shown, b))
-                .map_err(|e| format!("a readable mesh file ({e})"));
+                .map_err(|e| ParamError::new(key, file, format!("a readable mesh file ({e})")));
         }
     }
     if origin.is_builtin()
@@ -295,9 +295,13 @@ fn read_mesh(file: &str, origin: &Origin) -> Result<(String, Vec<u8>), String> {
     {
         return Ok((file.to_string(), bytes.to_vec()));
     }
-    Err(format!(
-        "an existing mesh file (looked in {} and the working directory)",
-        folder.display()
+    Err(ParamError::new(
+        key,
+        file,
+        format!(
+            "an existing mesh file (looked in {} and the working directory)",
+            folder.display()
+        ),
     ))
 }
 
