@@ -1,7 +1,7 @@
 //! The whole `wipe_dynamic` run: 0.8 s at dt = 1e-4
 //! (8000 physics steps) with contact, the hybrid controller with dynamic
-//! impedance and IK, and the recorder; no file output. Issue 13 sets its
-//! goal against MuJoCo, not in milliseconds: docs/performance.md.
+//! impedance and IK, and the recorder; no file output. Its goal is set
+//! against MuJoCo, not in milliseconds: docs/performance.md.
 //!
 //! `cargo bench --bench scenario -- --warm-up-time 1 --measurement-time 5`
 

@@ -1,6 +1,6 @@
 //! One physics step of the arm pressing the wall with the 35-point contact,
 //! dt = 1e-4, and the parts of that step; the same step with obstacles
-//! (issue 10): a few primitives and the ~10k-triangle panel mesh 0.5 m from
+//! (obstacles): a few primitives and the ~10k-triangle panel mesh 0.5 m from
 //! the pad beside the wall, and the pad pressing the panel mesh itself
 //! (the cases in `step_cases`; `step_ir` steps them a fixed number of times
 //! for callgrind); and the check of the arm's links against those surfaces
@@ -75,7 +75,7 @@ fn bench(c: &mut Criterion) {
             ))
         })
     });
-    // The links' check alone (issue 10, section 4), part of every step above.
+    // The links' check alone, part of every step above.
     let links = LinkCheck::new(&model.collisions);
     let mut hits = Vec::new();
     c.bench_function("step/part/link_check_7_shapes_wall", |b| {

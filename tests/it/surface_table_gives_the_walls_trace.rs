@@ -98,8 +98,8 @@ fn mesh_normals_on_another_shape_are_refused_by_name() {
     assert!(e.contains("omitted for shape sphere"), "{e}");
 }
 
-/// Agreement of the two-triangle mesh wall with `[wall]` (N): the issue's
-/// 1e-6 N. The mesh's projection rounds differently from the half-space's
+/// Agreement of the two-triangle mesh wall with `[wall]` (N): 1e-6 N,
+/// far above rounding. The mesh's projection rounds differently from the half-space's
 /// dot product, by ~1e-17 m, i.e. ~1e-12 N per point at 1e5 N/m.
 const PLANE_AS_MESH_FY_TOL_N: f64 = 1e-6;
 

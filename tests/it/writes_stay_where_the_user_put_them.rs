@@ -182,7 +182,7 @@ fn staging_clean_up_never_deletes_a_folder_dynimp_did_not_make() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path().join("D");
     let host = host_name();
-    // The reproducer: a user's folder named like a dead process's
+    // A user's folder named like a dead process's
     // backup beside the output.
     let photos = d.join(format!(".photos.old-{host}-{DEAD_PID}"));
     let unmarked = d.join(format!(".myrun.tmp-{host}-{DEAD_PID}"));
