@@ -19,7 +19,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod cli;
-use cli::error::{CliError, EXIT_INPUT};
+use cli::error::CliError;
 use cli::inspect::{self, CrosscheckArgs, DynamicsArgs, IkArgs};
 use cli::listing::{self, CompletionsArgs, InitArgs, KeysArgs, ScenariosArgs, SweepsArgs};
 use cli::run::{self as single, CompareArgs, ReplayArgs, RunArgs};
@@ -88,7 +88,7 @@ fn main() -> ExitCode {
         Err(e) => match refused_value(&e) {
             Some(error) => {
                 dynimp::console::eprintln(&error.line());
-                return ExitCode::from(EXIT_INPUT);
+                return ExitCode::from(error.exit_code());
             }
             None => e.exit(),
         },

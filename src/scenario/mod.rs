@@ -343,6 +343,11 @@ impl Scenario {
         (self.control_dt_s() / self.dt()).round().max(1.0) as u64
     }
 
+    /// The scenario's `description` (one line, for listings and pages).
+    pub fn description(&self) -> &str {
+        &self.file.description
+    }
+
     /// The number of physics steps of a run: `task.duration_s / physics.dt`,
     /// rounded.
     pub fn steps(&self) -> u64 {

@@ -79,8 +79,9 @@ impl StiffnessMean {
         }
     }
 
-    /// The mean |K_i| per task axis of the steps seen (0 on axes the
-    /// impedance does not act on, and without steps).
+    /// The mean |K_i| per task axis of the steps seen (N/m on the
+    /// translational task axes, N m/rad on the rotational ones; 0 on axes
+    /// the impedance does not act on, and without steps).
     pub fn mean(&self) -> [f64; TASK_AXES] {
         let n = self.samples.max(1) as f64;
         self.sum.map(|s| s / n)

@@ -236,8 +236,9 @@ pub struct RunOptions<'a> {
     /// by default; the rule that thins it is documented there); the trace
     /// sink gets every kept row whatever this is.
     pub memory_rows: u64,
-    /// The constant K_i per task axis of a run with impedance `matched`:
-    /// the mean |K_i| of its dynamic twin run ([`matched::StiffnessMean`]),
+    /// The constant K_i per task axis of a run with impedance `matched`
+    /// (N/m on the translational task axes, N m/rad on the rotational ones,
+    /// compliance-frame axes): the mean |K_i| of its dynamic twin run ([`matched::StiffnessMean`]),
     /// which the study layer runs first (`None` for the other modes).
     pub matched_stiffness: Option<[f64; TASK_AXES]>,
 }
@@ -282,7 +283,6 @@ pub fn build_with(
     scenario: &Scenario,
     matched_stiffness: Option<[f64; TASK_AXES]>,
 ) -> Result<Simulation, PhysicsError> {
-    let file = scenario.file();
     let mut spec = scenario.controller_spec();
     if let ControllerSpec::Hybrid {
         impedance: ImpedanceParams::Matched(_),
@@ -302,15 +302,13 @@ pub fn build_with(
         &scenario.arm,
         &scenario.q0,
         &scenario.v0,
-        &file.physics,
+        scenario.physics(),
         scenario.surfaces()?,
-        &file.contact,
+        scenario.contact(),
     )?;
-    let gravity_w = Vec3::new(0.0, 0.0, -file.physics.gravity);
+    let gravity_w = Vec3::new(0.0, 0.0, -scenario.physics().gravity);
     let controller = control::build(&scenario.arm, &spec, gravity_w);
-    let control_every = (file.controller.control_dt_s / file.physics.dt)
-        .round()
-        .max(1.0) as u64;
+    let control_every = scenario.control_every();
     Ok(Simulation::new(
         world,
         controller,

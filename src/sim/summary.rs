@@ -121,12 +121,11 @@ impl MetricsRecorder {
     /// The recorder of a run of `scenario` of `steps` physics steps: its
     /// metric windows, its health thresholds, its path and its axes.
     pub fn for_scenario(steps: u64, scenario: &Scenario) -> Self {
-        let file = scenario.file();
         Self::with_limits(
             steps,
-            &file.metrics,
-            &file.health,
-            file.task.path_length_m(),
+            scenario.metrics(),
+            scenario.health(),
+            scenario.task().path_length_m(),
             scenario.axes.force.map(|f| !f),
         )
     }
@@ -204,8 +203,7 @@ impl MetricsRecorder {
     /// The summary of the finished `sim` of `scenario`; `wall_time_s` is the
     /// loop's wall-clock time (s).
     pub fn finish(&self, sim: &Simulation, scenario: &Scenario, wall_time_s: f64) -> RunSummary {
-        let file = scenario.file();
-        let dt = file.physics.dt;
+        let dt = scenario.dt();
         let steps = sim.world().step_count();
         let axes = scenario.axes;
         let controlled = |c: Channel| {
@@ -254,12 +252,12 @@ impl MetricsRecorder {
                 first_non_finite_s: self.first_non_finite,
                 links_in_surfaces: self.links.iter().map(|(_, _, l)| l.clone()).collect(),
             },
-            &file.health,
+            scenario.health(),
         );
         RunSummary {
             steps,
             dt,
-            control_dt: file.controller.control_dt_s,
+            control_dt: scenario.control_dt_s(),
             sim_time_s: steps as f64 * dt,
             wall_time_s,
             first_contact_s: self.first_contact,

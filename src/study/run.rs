@@ -20,9 +20,9 @@
 
 use std::fs;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::control::impedance::TASK_AXES;
-use crate::physics::PhysicsError;
 use crate::report::figures;
 use crate::report::trace_csv::{columns_json, create_trace_csv};
 use crate::report::{OutputKind, Provenance, RunFiles, Staged, SummaryFile, stage};
@@ -31,16 +31,26 @@ use crate::sim::matched::{self, StiffnessMean};
 use crate::sim::{self, Recorder, RunError, RunOptions, RunOutcome, RunOutput};
 
 /// The mean |K_i| per task axis that the dynamic twin of a `matched`
-/// `scenario` takes ([`StiffnessMean`]); `None` for another mode. The twin
-/// steps with no recorder but the mean.
-pub fn twin_stiffness(scenario: &Scenario) -> Result<Option<[f64; TASK_AXES]>, PhysicsError> {
+/// `scenario` takes ([`StiffnessMean`]; N/m on the translational task
+/// axes, N m/rad on the rotational ones, compliance-frame axes); `None`
+/// for another mode. The twin steps with no recorder but the mean, and
+/// checks `stop` (Ctrl-C) between steps: a stopped twin is
+/// [`RunError::Stopped`], a twin that cannot be built or fails at run time
+/// [`RunError::Build`] (the matched run cannot be built without it).
+pub fn twin_stiffness(
+    scenario: &Scenario,
+    stop: Option<&AtomicBool>,
+) -> Result<Option<[f64; TASK_AXES]>, RunError> {
     let Some(twin) = matched::twin(scenario) else {
         return Ok(None);
     };
-    let mut sim = sim::build(&twin)?;
+    let mut sim = sim::build(&twin).map_err(RunError::Build)?;
     let mut mean = StiffnessMean::new(twin.task().duration_s);
     for _ in 0..sim::steps(&twin) {
-        sim.step(&mut [&mut mean])?;
+        if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+            return Err(RunError::Stopped);
+        }
+        sim.step(&mut [&mut mean]).map_err(RunError::Build)?;
     }
     sim.observe(&mut [&mut mean]);
     Ok(Some(mean.mean()))
@@ -51,12 +61,23 @@ pub fn twin_stiffness(scenario: &Scenario) -> Result<Option<[f64; TASK_AXES]>, P
 fn with_twin<'a>(
     scenario: &Scenario,
     options: &RunOptions<'a>,
-) -> Result<RunOptions<'a>, PhysicsError> {
+) -> Result<RunOptions<'a>, RunError> {
     let mut options = *options;
     if options.matched_stiffness.is_none() {
-        options.matched_stiffness = twin_stiffness(scenario)?;
+        options.matched_stiffness = twin_stiffness(scenario, options.stop)?;
     }
     Ok(options)
+}
+
+/// The outcome of a run whose twin did not give its stiffness.
+fn without_twin<T>(error: RunError) -> RunOutcome<T> {
+    match error {
+        RunError::Stopped => RunOutcome::Interrupted,
+        error => RunOutcome::Failed {
+            error,
+            partial: None,
+        },
+    }
 }
 
 /// Runs `scenario` to its end ([`sim::run_attempt`]), its dynamic twin
@@ -68,10 +89,7 @@ pub fn run(
 ) -> RunOutcome<RunOutput> {
     match with_twin(scenario, options) {
         Ok(options) => sim::run_attempt(scenario, &options, extra, None),
-        Err(e) => RunOutcome::Failed {
-            error: RunError::Build(e),
-            partial: None,
-        },
+        Err(error) => without_twin(error),
     }
 }
 
@@ -95,12 +113,7 @@ pub fn run_into(
 ) -> std::io::Result<RunOutcome<RunOutput>> {
     let options = match with_twin(scenario, options) {
         Ok(options) => options,
-        Err(e) => {
-            return Ok(RunOutcome::Failed {
-                error: RunError::Build(e),
-                partial: None,
-            });
-        }
+        Err(error) => return Ok(without_twin(error)),
     };
     stage(dir, OutputKind::Run, |tmp| {
         scenario.write_run_folder_files(tmp)?;

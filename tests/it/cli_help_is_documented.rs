@@ -70,3 +70,29 @@ fn every_help_block_is_what_the_binary_prints() {
         );
     }
 }
+
+/// Every ```text block of docs/cli.md that holds a `Usage: dynimp ...` line
+/// (a sub-command's too, such as `scenarios show`) is that command's help.
+#[test]
+fn every_usage_block_is_what_the_binary_prints() {
+    let doc = std::fs::read_to_string(support::repo().join("docs/cli.md")).unwrap();
+    let mut checked = 0;
+    for block in doc.split("```text\n").skip(1) {
+        let body = &block[..block.find("```").unwrap()];
+        let Some(usage) = body.lines().find_map(|l| l.strip_prefix("Usage: dynimp")) else {
+            continue;
+        };
+        let args: Vec<&str> = usage
+            .split_whitespace()
+            .take_while(|w| !w.starts_with(['[', '<']))
+            .collect();
+        assert_eq!(
+            help(&args),
+            body,
+            "docs/cli.md's block of `dynimp {}` differs from its --help",
+            args.join(" ")
+        );
+        checked += 1;
+    }
+    assert!(checked > 13, "only {checked} usage blocks");
+}

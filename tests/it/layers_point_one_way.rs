@@ -42,15 +42,25 @@ fn code(text: &str) -> String {
 }
 
 /// The top-level modules `crate::` paths in `code` name (`crate::a::b`
-/// and `crate::{a, b::c}`).
+/// and `crate::{a, b::{c, d}, e}`: the group's items at its top level).
 fn imported(code: &str) -> Vec<String> {
     let mut names = Vec::new();
     for (i, _) in code.match_indices("crate::") {
         let rest = &code[i + "crate::".len()..];
         if let Some(group) = rest.strip_prefix('{') {
-            let group = &group[..group.find('}').unwrap_or(group.len())];
-            for item in group.split(',') {
-                names.push(head(item.trim()));
+            let (mut depth, mut item_start) = (0usize, true);
+            for (k, c) in group.char_indices() {
+                match c {
+                    '{' => depth += 1,
+                    '}' if depth == 0 => break,
+                    '}' => depth -= 1,
+                    ',' if depth == 0 => item_start = true,
+                    c if item_start && !c.is_whitespace() => {
+                        names.push(head(&group[k..]));
+                        item_start = false;
+                    }
+                    _ => {}
+                }
             }
         } else {
             names.push(head(rest));
@@ -141,7 +151,7 @@ fn an_upward_import_is_found() {
     // The check itself: a physics file naming the study layer is caught.
     let layers = layers();
     let names = imported(&code(
-        "//! see crate::report\nuse crate::{math::Vec3, study::run};\nfn f() { crate::sim::x(); }",
+        "//! see crate::report\nuse crate::{math::{Mat3, Vec3}, study::run};\nfn f() { crate::sim::x(); }",
     ));
     assert_eq!(names, ["math", "study", "sim"]);
     assert!(layers["study"] > layers["physics"]);

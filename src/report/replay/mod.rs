@@ -393,15 +393,14 @@ impl ReplayRecorder {
             .collect();
         let display_rate_hz = budgeted_rate_hz(display_rate_hz, scenario.task().duration_s);
         let points_tool = pad_points_tool();
-        let file = scenario.file();
         let scene = ReplayScene {
             scenario: scenario.name.clone(),
-            description: file.description.clone(),
-            duration_s: file.task.duration_s,
-            physics_dt_s: file.physics.dt,
+            description: scenario.description().to_string(),
+            duration_s: scenario.task().duration_s,
+            physics_dt_s: scenario.dt(),
             display_rate_hz,
             plane_display_size_m: PLANE_DISPLAY_SIZE_M,
-            force_ref_n: file.task.force_n,
+            force_ref_n: scenario.task().force_n,
             bodies: body_links,
             links,
             surfaces,
