@@ -2,7 +2,7 @@
 //! It drives headless Chromium (WebGL rendered on the CPU by SwiftShader),
 //! the heaviest child process of the suite, and is run alone by
 //! `DYNIMP_UPDATE_DOCS=1 cargo test --release --test replay_opens_in_browser`
-//! to regenerate the README's picture.
+//! to regenerate docs/replay.md's picture (`docs/replay_tilted_wall_30.png`).
 //!
 //! replay.html opens in a real browser: headless Chromium (Debian's
 //! package, WebGL through SwiftShader) loads the replays of the nominal run
