@@ -6,6 +6,7 @@
 use serde::Deserialize;
 
 use super::file::{MeshSource, ScenarioFile, SurfaceFile};
+use crate::control::hybrid::moment_params::moved_message;
 use crate::control::impedance::ImpedanceParams;
 use crate::physics::MeshNormals;
 use crate::shape::Shape;
@@ -64,7 +65,7 @@ pub(super) fn parse(text: &str) -> Result<ScenarioFile, KeyError> {
         KeyError {
             key,
             value: snippet,
-            message: e.message().replace('\n', " "),
+            message: moved_message(e.message()).unwrap_or_else(|| e.message().replace('\n', " ")),
         }
     })?;
     let whole = |message: String| KeyError {

@@ -20,6 +20,8 @@
 use toml::{Table, Value};
 
 use super::ScenarioFile;
+use crate::control::HybridParams;
+use crate::control::hybrid::moment_params::{ALIGNED_ONLY_KEYS, moved_key, moved_message};
 use crate::control::impedance::{ImpedanceMode, ImpedanceParams};
 
 /// The table with modes, and its mode key.
@@ -128,9 +130,15 @@ fn parse_value(text: &str) -> Value {
 /// The table of every scenario key with its default (the schema a key is
 /// checked against).
 fn schema() -> Table {
-    // With the default `[wall]`, which a file without `[[surface]]` gets.
+    // With the default `[wall]`, which a file without `[[surface]]` gets,
+    // and every key of the moment law (serde refuses one that does not
+    // belong to the law written).
     let file = ScenarioFile {
         wall: Some(Default::default()),
+        controller: HybridParams {
+            moment: super::keys::filled_moment(),
+            ..HybridParams::default()
+        },
         ..ScenarioFile::default()
     };
     Table::try_from(file).expect("the default scenario serialises")
@@ -145,6 +153,9 @@ pub fn apply(table: &mut Table, overrides: &[Override]) -> Result<(), OverrideEr
         if o.key.trim() == MODE_KEY {
             switch_mode(table, o)?;
             continue;
+        }
+        if o.key.trim() == RATE_KEY {
+            switch_rate(table, o);
         }
         match o.key.trim().strip_prefix("impedance.") {
             Some(key) => check_mode_key(table, key, o)?,
@@ -187,6 +198,26 @@ pub fn apply(table: &mut Table, overrides: &[Override]) -> Result<(), OverrideEr
         at.insert(last.to_string(), o.value.clone());
     }
     Ok(())
+}
+
+/// The moment admittance's rate key, which switches like a mode.
+const RATE_KEY: &str = "controller.moment.admittance.rate";
+
+/// `controller.moment.admittance.rate=fixed` drops the keys only
+/// `aligned` has (the value itself is then set like any key, and a bad one
+/// refused by serde).
+fn switch_rate(table: &mut Table, o: &Override) {
+    if o.value.as_str() != Some("fixed") {
+        return;
+    }
+    let admittance = ["controller", "moment", "admittance"]
+        .iter()
+        .try_fold(&mut *table, |t, k| t.get_mut(*k)?.as_table_mut());
+    if let Some(a) = admittance {
+        for key in ALIGNED_ONLY_KEYS {
+            a.remove(key);
+        }
+    }
 }
 
 /// `impedance.mode=MODE`: the table becomes `MODE`'s, every key at its
@@ -255,6 +286,13 @@ fn indexed(part: &str) -> Option<(&str, Result<usize, ()>)> {
 fn check_key(schema: &Table, o: &Override) -> Result<(), OverrideError> {
     if OPTIONAL_KEYS.contains(&o.key.as_str()) {
         return Ok(());
+    }
+    if let Some(to) = o.key.trim().strip_prefix("controller.").and_then(moved_key) {
+        return Err(OverrideError {
+            key: o.key.clone(),
+            value: o.value.to_string(),
+            message: format!("`{}` moved to `{to}`", o.key.trim()),
+        });
     }
     let mut at = schema;
     let mut path = String::new();
@@ -354,8 +392,11 @@ impl ScenarioFile {
     pub fn deserialize_table(table: Table) -> Result<ScenarioFile, TableError> {
         use serde::Deserialize;
         let given = Value::Table(table);
-        let file = ScenarioFile::deserialize(given.clone())
-            .map_err(|e| TableError::Serde(e.message().replace('\n', " ")))?;
+        let file = ScenarioFile::deserialize(given.clone()).map_err(|e| {
+            TableError::Serde(
+                moved_message(e.message()).unwrap_or_else(|| e.message().replace('\n', " ")),
+            )
+        })?;
         let parsed = Value::try_from(&file).map_err(|e| TableError::Serde(e.to_string()))?;
         super::diagnose::check_lengths("", &given, &parsed).map_err(|e| TableError::Length {
             key: e.key,

@@ -264,7 +264,7 @@ fn check_two_updates(
         int_f += f_err * dt;
         int_m += m_err * dt;
         let f_w = r * (f_err * params.force_kp + int_f * params.force_ki);
-        let m_w = r * (m_err * params.moment_kp + int_m * params.moment_ki);
+        let m_w = r * (m_err * params.moment.kp + int_m * params.moment.ki);
         let tau_fm =
             j.fixed_rows::<3>(0).transpose() * f_w + j.fixed_rows::<3>(3).transpose() * m_w;
         let expected = tau_po + tau_fm + gravity_torque(&arm, q, &g_w);

@@ -32,7 +32,7 @@ fn load(dir: &Path, name: &str) -> Result<Scenario, String> {
 /// A short base: a surface-free default wall, 0.2 s, its own gains.
 const BASE: &str = "description = \"base\"\n\
     [task]\nduration_s = 0.2\nforce_n = [0.0, 8.0, 0.0]\nstart_m = [0.10, 0.37, 0.6]\nend_m = [0.05, 0.37, 0.6]\n\
-    [controller]\nforce_kp = 12.0\nmoment_ki = 3000.0\nkp = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]\n\
+    [controller]\nforce_kp = 12.0\nkp = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]\n[controller.moment]\nki = 3000.0\n\
     [impedance]\nmode = \"dynamic\"\ndesign_gain = 2e5\nomega_n = 50.0\n";
 
 #[test]
@@ -50,7 +50,7 @@ fn tables_merge_key_by_key_and_arrays_and_scalars_replace() {
     // ...and the keys it does not write are the base's.
     assert_eq!(f.task.force_n, [0.0, 8.0, 0.0]);
     assert_eq!(f.controller.force_kp, 12.0);
-    assert_eq!(f.controller.moment_ki, 3000.0);
+    assert_eq!(f.controller.moment.ki, 3000.0);
     assert_eq!(f.description, "base");
     assert_eq!(f.extends, None, "a resolved file names no base");
     let ImpedanceParams::Dynamic(d) = &f.impedance else {
@@ -167,7 +167,7 @@ fn a_base_is_found_relative_to_the_file_that_names_it() {
     let s = load(dir.path(), "top/child.toml").unwrap();
     assert_eq!(s.task().duration_s, 0.3);
     assert_eq!(s.controller().force_kp, 9.0);
-    assert_eq!(s.controller().moment_ki, 3000.0);
+    assert_eq!(s.controller().moment.ki, 3000.0);
     // No file there: a built-in base by name.
     let dir = folder(&[("x.toml", "extends = \"base/tuned\"\n")]);
     let s = load(dir.path(), "x.toml").unwrap();

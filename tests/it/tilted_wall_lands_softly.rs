@@ -1,4 +1,4 @@
-//! The moment admittance's alignment bound (`controller.moment_rate_alignment_gain_per_s`,
+//! The moment admittance's alignment bound (`controller.moment.admittance.rate = "aligned"`,
 //! `src/control/hybrid/alignment.rs`; docs/paper-config.md, "Landing"): on the tuned
 //! x-tilted wall the far edge lands softly with it and hard without it, and
 //! on a flush contact it changes nothing, bit for bit.
@@ -24,7 +24,7 @@ fn run_file(folder: &str, file: &str, sets: &[&str]) -> RunOutput {
 }
 
 /// The same file with the alignment bound off.
-const OFF: &[&str] = &["controller.moment_rate_alignment_gain_per_s=0.0"];
+const OFF: &[&str] = &["controller.moment.admittance.rate=fixed"];
 
 /// The largest Fy above the reference over the whole run (N), and when (s).
 fn fy_peak(out: &RunOutput) -> (f64, f64) {

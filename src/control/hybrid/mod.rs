@@ -85,10 +85,11 @@
 //! (x_e from the errors, s from the joints), [`virtual_target`] (p_hat,
 //! R_hat, q_hat), [`joint_pid`] (tau_po with the twist fed forward),
 //! [`force_loop`] (tau_f) and [`moment_law`] (tau_m and w_m; its switches a
-//! [`moment_law::MomentLaw`] built from the flat keys, so an invalid
+//! [`moment_law::MomentLaw`] read from `[controller.moment]`
+//! ([`moment_params`]), whose shape is the law's, so an invalid
 //! combination cannot be held), with [`centre_of_pressure`] and
 //! [`alignment`] the moment law's readings of the contact. [`HybridParams`]
-//! is the flat `[controller]` table they are built from.
+//! is the `[controller]` table they are built from.
 
 pub mod alignment;
 pub mod centre_of_pressure;
@@ -96,6 +97,7 @@ pub mod force_loop;
 pub mod impedance_filter;
 pub mod joint_pid;
 pub mod moment_law;
+pub mod moment_params;
 mod params;
 pub mod start_hold;
 pub mod virtual_target;
@@ -195,7 +197,7 @@ impl HybridController {
                 params.force_integral_limit_n,
                 params.force_rate_filter_hz,
             ),
-            moment: MomentLoop::new(&params),
+            moment: MomentLoop::new(&params.moment, params.contact_force_threshold_n),
             updates: 0,
         }
     }
@@ -364,6 +366,7 @@ impl Controller for HybridController {
 mod tests {
     use super::*;
     use crate::control::hybrid::centre_of_pressure::tests::point_forces;
+    use crate::control::hybrid::moment_params::{AdmittanceParams, GateParams, MomentParams};
     use crate::control::{JointTorques, Sensors};
     use crate::kinematics::forward_kinematics;
     use crate::math::{Mat3, Pose, Wrench};
@@ -432,10 +435,17 @@ mod tests {
         let arm = arm();
         let pi = HybridParams::default();
         let gated = HybridParams {
-            moment_admittance_rad_per_n_m_s: [5.333, 0.0, 16.0],
-            moment_rate_limit_rad_s: 1.6,
-            moment_admittance_cop_gate: true,
-            moment_admittance_cop_fraction: [0.1, 0.3],
+            moment: MomentParams {
+                admittance: Some(AdmittanceParams::Fixed {
+                    gain_rad_per_n_m_s: [5.333, 0.0, 16.0],
+                    rate_limit_rad_s: 1.6,
+                    filter_hz: 10.0,
+                    gate: Some(GateParams {
+                        cop_fraction: [0.1, 0.3],
+                    }),
+                }),
+                ..pi.moment.clone()
+            },
             ..pi.clone()
         };
         // cop 3 mm about x (0.05 a), 0.6 mm about z (0.03 a): w = 0.
@@ -451,13 +461,27 @@ mod tests {
     #[test]
     fn on_an_edge_contact_the_gated_moment_pi_is_off() {
         let arm = arm();
+        // A gate on an admittance of zero gains (the gate's default fractions).
         let gated = HybridParams {
-            moment_admittance_cop_gate: true,
+            moment: MomentParams {
+                admittance: Some(AdmittanceParams::Fixed {
+                    gain_rad_per_n_m_s: [0.0; 3],
+                    rate_limit_rad_s: 0.0,
+                    filter_hz: 10.0,
+                    gate: Some(GateParams {
+                        cop_fraction: [0.5, 0.8],
+                    }),
+                }),
+                ..MomentParams::default()
+            },
             ..HybridParams::default()
         };
         let none = HybridParams {
-            moment_kp: 0.0,
-            moment_ki: 0.0,
+            moment: MomentParams {
+                kp: 0.0,
+                ki: 0.0,
+                ..MomentParams::default()
+            },
             ..HybridParams::default()
         };
         let edge = point_forces(&[(0.02, -0.06, 9.0)]);

@@ -21,13 +21,14 @@
 //! admittance's cut-off `f_c` (its inertia, which keeps its loop gain below
 //! the pad's contact modes). The gate weights the rate before the filter, so
 //! that the filter's state is never a rate the gate has switched off. The
-//! switches are a [`MomentLaw`] built once from the flat `[controller]`
-//! keys ([`MomentLaw::from_params`]): an alignment without an admittance, or
-//! a floor without a gain, is not a law it can hold.
+//! switches are a [`MomentLaw`], read from the table `[controller.moment]`
+//! whose shape is the law's ([`super::moment_params`]): an alignment without
+//! an admittance, or a floor without a gain, cannot be written.
 
 use super::alignment::{misalignment, pressure_centre_velocity, rate_bound};
 use super::centre_of_pressure::cop_weight;
-use super::{HybridParams, clamp_integral, lowpass_alpha};
+use super::moment_params::MomentParams;
+use super::{clamp_integral, lowpass_alpha};
 use crate::math::{Mat3, Vec3, Wrench};
 
 /// The centre-of-pressure weight's `[f0, f1]` (fractions of the pad's
@@ -76,39 +77,6 @@ pub enum MomentLaw {
     Pi,
     /// The moment PI with the moment admittance.
     Admittance(Admittance),
-}
-
-impl MomentLaw {
-    /// The law today's flat keys describe: an admittance when some
-    /// `moment_admittance_rad_per_n_m_s` is > 0 or the gate is on (a gate
-    /// with zero gains gates the PI alone), aligned when
-    /// `moment_rate_alignment_gain_per_s` is > 0; otherwise the PI, whatever
-    /// the admittance's other keys say.
-    pub fn from_params(p: &HybridParams) -> Self {
-        let has_gain = p.moment_admittance_rad_per_n_m_s.iter().any(|&a| a > 0.0);
-        if !has_gain && !p.moment_admittance_cop_gate {
-            return MomentLaw::Pi;
-        }
-        let edge = EdgeWeight {
-            cop_fraction: p.moment_admittance_cop_fraction,
-        };
-        let rate = if p.moment_rate_alignment_gain_per_s > 0.0 {
-            RateBound::Aligned {
-                gain_per_s: p.moment_rate_alignment_gain_per_s,
-                floor_rad_s: p.moment_rate_floor_rad_s,
-                edge,
-            }
-        } else {
-            RateBound::Fixed
-        };
-        MomentLaw::Admittance(Admittance {
-            gain_rad_per_n_m_s: p.moment_admittance_rad_per_n_m_s,
-            rate_limit_rad_s: p.moment_rate_limit_rad_s,
-            filter_hz: p.moment_rate_filter_hz,
-            gate: p.moment_admittance_cop_gate.then_some(edge),
-            rate,
-        })
-    }
 }
 
 impl Admittance {
@@ -177,14 +145,15 @@ pub struct MomentLoop {
 }
 
 impl MomentLoop {
-    /// The law of `params` at rest ([`MomentLaw::from_params`]).
-    pub fn new(params: &HybridParams) -> Self {
+    /// The law of `params` at rest, `threshold_n` (N) the contact threshold
+    /// of the gate's weight and the alignment.
+    pub fn new(params: &MomentParams, threshold_n: f64) -> Self {
         Self {
-            law: MomentLaw::from_params(params),
-            kp: params.moment_kp,
-            ki: params.moment_ki,
-            integral_limit_n_m: params.moment_integral_limit_n_m,
-            threshold_n: params.contact_force_threshold_n,
+            law: params.law(),
+            kp: params.kp,
+            ki: params.ki,
+            integral_limit_n_m: params.integral_limit_n_m,
+            threshold_n,
             integral: Vec3::zeros(),
             rate: Vec3::zeros(),
         }
@@ -266,6 +235,24 @@ impl MomentLoop {
 mod tests {
     use super::*;
     use crate::control::hybrid::centre_of_pressure::tests::point_forces;
+    use crate::control::hybrid::moment_params::{AdmittanceParams, GateParams};
+
+    /// The contact threshold (N) and the admittance's cut-off (Hz).
+    const THRESHOLD_N: f64 = 0.05;
+    const FILTER_HZ: f64 = 10.0;
+
+    /// A fixed-rate admittance A = (5, 0, 16), b = 1.6 rad/s, with `gate`.
+    fn fixed(gate: Option<GateParams>) -> MomentParams {
+        MomentParams {
+            admittance: Some(AdmittanceParams::Fixed {
+                gain_rad_per_n_m_s: [5.0, 0.0, 16.0],
+                rate_limit_rad_s: 1.6,
+                filter_hz: FILTER_HZ,
+                gate,
+            }),
+            ..MomentParams::default()
+        }
+    }
 
     /// Agreement with the hand values (N m or rad/s).
     const TOL: f64 = 1e-12;
@@ -295,12 +282,12 @@ mod tests {
     /// without contact (I held).
     #[test]
     fn the_pi_is_proportional_plus_clamped_integral() {
-        let params = HybridParams {
-            moment_integral_limit_n_m: 0.5,
-            ..HybridParams::default()
+        let params = MomentParams {
+            integral_limit_n_m: 0.5,
+            ..MomentParams::default()
         };
-        let (kp, ki) = (params.moment_kp, params.moment_ki);
-        let mut law = MomentLoop::new(&params);
+        let (kp, ki) = (params.kp, params.ki);
+        let mut law = MomentLoop::new(&params, THRESHOLD_N);
         let wrench = point_forces(&[(0.0, 0.0, 10.0)]);
         let m_err = Vec3::new(0.3, 0.0, -0.8);
         let out = update(&mut law, m_err, &wrench, true);
@@ -323,26 +310,22 @@ mod tests {
     /// rest, and the integral held while an axis is at its bound.
     #[test]
     fn the_ungated_admittance_low_passes_its_bounded_rate() {
-        let params = HybridParams {
-            moment_admittance_rad_per_n_m_s: [5.0, 0.0, 16.0],
-            moment_rate_limit_rad_s: 1.6,
-            ..HybridParams::default()
-        };
-        let mut law = MomentLoop::new(&params);
+        let params = fixed(None);
+        let mut law = MomentLoop::new(&params, THRESHOLD_N);
         let wrench = point_forces(&[(0.0, 0.0, 10.0)]);
-        let a = alpha(params.moment_rate_filter_hz);
+        let a = alpha(FILTER_HZ);
         // About z: 16 * 0.2 = 3.2 > 1.6, at the bound: turning.
         let m_err = Vec3::new(0.1, 0.0, 0.2);
         let out = update(&mut law, m_err, &wrench, true);
         assert!(close(out.rate, Vec3::new(0.5 * a, 0.0, 1.6 * a)), "{out:?}");
-        assert!(close(out.command_w, m_err * params.moment_kp), "{out:?}");
+        assert!(close(out.command_w, m_err * params.kp), "{out:?}");
         // Below the bound: the second step of the filter, the integral on.
         let m_err = Vec3::new(0.1, 0.0, 0.05);
         let out = update(&mut law, m_err, &wrench, true);
         let rate_x = 0.5 * a + (0.5 - 0.5 * a) * a;
         let rate_z = 1.6 * a + (0.8 - 1.6 * a) * a;
         assert!(close(out.rate, Vec3::new(rate_x, 0.0, rate_z)), "{out:?}");
-        let expected = m_err * params.moment_kp + m_err * DT * params.moment_ki;
+        let expected = m_err * params.kp + m_err * DT * params.ki;
         assert!(close(out.command_w, expected), "{out:?}");
         assert_eq!(update(&mut law, m_err, &wrench, false).rate, Vec3::zeros());
     }
@@ -353,21 +336,18 @@ mod tests {
     /// integral held about x only.
     #[test]
     fn the_gate_weights_the_rate_and_the_pi_by_the_centre_of_pressure() {
-        let params = HybridParams {
-            moment_admittance_rad_per_n_m_s: [5.0, 0.0, 16.0],
-            moment_rate_limit_rad_s: 1.6,
-            moment_admittance_cop_gate: true,
-            ..HybridParams::default()
-        };
-        let mut law = MomentLoop::new(&params);
+        let params = fixed(Some(GateParams {
+            cop_fraction: [0.5, 0.8],
+        }));
+        let mut law = MomentLoop::new(&params, THRESHOLD_N);
         let wrench = point_forces(&[(-0.008, 0.045, 10.0)]);
         let w = 0.25 / 0.3;
-        let a = alpha(params.moment_rate_filter_hz);
+        let a = alpha(FILTER_HZ);
         let m_err = Vec3::new(0.1, 0.0, 0.2);
         let out = update(&mut law, m_err, &wrench, true);
         assert!(close(out.rate, Vec3::new(w * 0.5 * a, 0.0, 0.0)), "{out:?}");
-        let p = Vec3::new((1.0 - w) * 0.1, 0.0, 0.2) * params.moment_kp;
-        let i = Vec3::new(0.0, 0.0, 0.2 * DT) * params.moment_ki;
+        let p = Vec3::new((1.0 - w) * 0.1, 0.0, 0.2) * params.kp;
+        let i = Vec3::new(0.0, 0.0, 0.2 * DT) * params.ki;
         assert!(close(out.command_w, p + i), "{out:?}");
     }
 
@@ -376,16 +356,21 @@ mod tests {
     #[test]
     fn the_aligned_bound_slows_the_turn_near_flush() {
         let (k, floor, limit) = (8.0, 0.1, 1.6);
-        let params = HybridParams {
-            moment_admittance_rad_per_n_m_s: [50.0, 0.0, 0.0],
-            moment_rate_limit_rad_s: limit,
-            moment_rate_alignment_gain_per_s: k,
-            moment_rate_floor_rad_s: floor,
-            ..HybridParams::default()
+        let params = MomentParams {
+            admittance: Some(AdmittanceParams::Aligned {
+                gain_rad_per_n_m_s: [50.0, 0.0, 0.0],
+                rate_limit_rad_s: limit,
+                filter_hz: FILTER_HZ,
+                gate: None,
+                gain_per_s: k,
+                floor_rad_s: floor,
+                cop_fraction: [0.5, 0.8],
+            }),
+            ..MomentParams::default()
         };
-        let a = alpha(params.moment_rate_filter_hz);
+        let a = alpha(FILTER_HZ);
         for theta in [0.05_f64, 0.001, 0.5] {
-            let mut law = MomentLoop::new(&params);
+            let mut law = MomentLoop::new(&params, THRESHOLD_N);
             // The edge row at tool z = -6 cm: cop_z / a_x = 1.
             let force = Vec3::new(0.0, 10.0 * theta.cos(), 10.0 * theta.sin());
             let wrench = Wrench {
@@ -396,29 +381,5 @@ mod tests {
             let bound = (k * theta).clamp(floor, limit);
             assert!((out.rate.x - bound * a).abs() < TOL, "{theta}: {out:?}");
         }
-    }
-
-    /// The flat keys that mean nothing without an admittance give the PI.
-    #[test]
-    fn an_alignment_without_an_admittance_is_the_pi() {
-        let params = HybridParams {
-            moment_rate_alignment_gain_per_s: 8.0,
-            moment_rate_floor_rad_s: 0.1,
-            moment_rate_limit_rad_s: 1.6,
-            ..HybridParams::default()
-        };
-        assert_eq!(MomentLaw::from_params(&params), MomentLaw::Pi);
-        let with = HybridParams {
-            moment_admittance_rad_per_n_m_s: [5.0, 0.0, 16.0],
-            ..params
-        };
-        assert!(matches!(
-            MomentLaw::from_params(&with),
-            MomentLaw::Admittance(Admittance {
-                gate: None,
-                rate: RateBound::Aligned { .. },
-                ..
-            })
-        ));
     }
 }

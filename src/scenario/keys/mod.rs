@@ -18,6 +18,8 @@ use serde::Deserialize;
 use toml::{Table, Value};
 
 use super::file::{MeshSource, ScenarioFile, SurfaceFile, SurfaceMotionFile, TaskParams};
+use crate::control::HybridParams;
+use crate::control::hybrid::moment_params::{AdmittanceParams, GateParams, MomentParams};
 use crate::control::impedance::{ImpedanceMode, ImpedanceParams};
 use crate::physics::{FrictionParams, MeshNormals, Side};
 use crate::shape::Shape;
@@ -113,7 +115,30 @@ fn filled_file() -> ScenarioFile {
             path_m: vec![[0.0; 3]; 2],
             ..TaskParams::default()
         },
+        controller: HybridParams {
+            moment: filled_moment(),
+            ..HybridParams::default()
+        },
         ..default_file()
+    }
+}
+
+/// The moment law with every optional key given: an aligned, gated
+/// admittance (placeholders; the keys of `rate = "fixed"` are a subset).
+pub(super) fn filled_moment() -> MomentParams {
+    MomentParams {
+        admittance: Some(AdmittanceParams::Aligned {
+            gain_rad_per_n_m_s: [0.0; 3],
+            rate_limit_rad_s: 0.0,
+            filter_hz: 0.0,
+            gate: Some(GateParams {
+                cop_fraction: [0.0; 2],
+            }),
+            gain_per_s: 0.0,
+            floor_rad_s: 0.0,
+            cop_fraction: [0.0; 2],
+        }),
+        ..MomentParams::default()
     }
 }
 
