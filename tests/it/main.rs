@@ -54,6 +54,7 @@ mod link_check_fires_on_the_obstacle;
 mod matched_impedance_uses_its_twins_mean;
 mod matched_run_folder_replays;
 mod mesh_surfaces_match_analytic_shapes;
+mod moment_law_keys;
 mod mutated_scenarios_validate_or_are_refused_in_one_line;
 mod new_surface_and_controller_plug_in;
 mod no_input_panics_or_aborts;

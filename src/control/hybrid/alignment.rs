@@ -31,7 +31,7 @@
 //! velocity plus `w x r_cop`.
 //! On a contact whose rotation is about one tool axis (an edge along the
 //! other), the angle is exact; the controller uses it to slow the moment
-//! admittance's turn as the pad nears flush (`moment_rate_alignment_gain_per_s`).
+//! admittance's turn as the pad nears flush (`controller.moment.admittance` with `rate = "aligned"`).
 
 use super::centre_of_pressure::cop_lever;
 use crate::math::{Vec3, Wrench};

@@ -23,7 +23,7 @@ pub fn cop_lever(wrench: &Wrench) -> Vec3 {
 
 /// The admittance's weight per tool rotation axis, in [0, 1], from the
 /// sensor's `wrench`, the gate `[f0, f1]`
-/// (`controller.moment_admittance_cop_fraction`) and the contact threshold
+/// (`controller.moment.admittance.gate.cop_fraction`, or `cop_fraction` under `rate = "aligned"`) and the contact threshold
 /// `threshold_n` (N): `w_i = clamp((|cop_i| / a_i - f0) / (f1 - f0), 0, 1)`
 /// with `cop` from [`cop_lever`] and `a_i` the pad's half-extent across
 /// axis i; 0 about the normal y and while `Fy <= threshold_n`.

@@ -58,7 +58,7 @@
 //!   would resist following a moving wall); the free rotations are damped.
 //! - Gravity compensation (above).
 //! - Anti-windup: each integral's contribution is clamped
-//!   (`force_integral_limit_n`, `moment_integral_limit_n_m`).
+//!   (`force_integral_limit_n`, `moment.integral_limit_n_m`).
 //! - A guarded approach: until the sensor reads more than
 //!   `contact_force_threshold_n` along the force axes (a gap at the start,
 //!   or contact lost), the force axes are damped like the others and the
