@@ -48,8 +48,12 @@ pub(super) fn parse(text: &str) -> Result<ScenarioFile, KeyError> {
                     if let Some(named) = impedance_key_error(text) {
                         return named;
                     }
-
-                    format!("(line {l})")
+                    // An unknown key inside another tagged table (the moment
+                    // admittance) is located on the table's header.
+                    match unknown_under_header(text, l, e.message()) {
+                        Some(k) => format!("{k} (line {l})"),
+                        None => format!("(line {l})"),
+                    }
                 }
             },
             None => "(file)".to_string(),
@@ -78,6 +82,19 @@ pub(super) fn parse(text: &str) -> Result<ScenarioFile, KeyError> {
     let parsed = toml::Value::try_from(&file).map_err(|e| whole(e.to_string()))?;
     check_lengths("", &given, &parsed)?;
     Ok(file)
+}
+
+/// `TABLE.FIELD` when line `line` of `text` is the header `[TABLE]` and
+/// serde's `message` refuses `FIELD` as unknown.
+fn unknown_under_header(text: &str, line: usize, message: &str) -> Option<String> {
+    let header = text.lines().nth(line.checked_sub(1)?)?;
+    let header = header.split('#').next()?.trim();
+    let table = header.strip_prefix('[')?.strip_suffix(']')?.trim();
+    if table.starts_with('[') {
+        return None;
+    }
+    let field = message.strip_prefix("unknown field `")?.split('`').next()?;
+    Some(format!("{table}.{field}"))
 }
 
 /// The dotted key written on line `line` (1-based) of `text`: the last

@@ -210,9 +210,33 @@ fn switch_rate(table: &mut Table, o: &Override) {
     if o.value.as_str() != Some("fixed") {
         return;
     }
-    let admittance = ["controller", "moment", "admittance"]
+    if let Some(controller) = table.get_mut("controller").and_then(Value::as_table_mut) {
+        drop_aligned_keys(controller);
+    }
+}
+
+/// The rate an extending file's `[controller]` table `over` names for the
+/// moment admittance, if any.
+fn rate_of(over: &Table) -> Option<&str> {
+    over.get("moment")?.get("admittance")?.get("rate")?.as_str()
+}
+
+/// The `[controller]` table `base` that a later `[controller]` `over` (an
+/// extending file's) is laid on: when `over` sets the moment admittance's
+/// rate to `fixed`, the keys only `aligned` has are dropped from `base`, as
+/// `--set controller.moment.admittance.rate=fixed` drops them ([`apply`]).
+pub(super) fn rate_base(base: &mut Table, over: &Table) {
+    if rate_of(over) == Some("fixed") {
+        drop_aligned_keys(base);
+    }
+}
+
+/// Drops the keys only `rate = "aligned"` has from the moment admittance
+/// of the `[controller]` table `controller`.
+fn drop_aligned_keys(controller: &mut Table) {
+    let admittance = ["moment", "admittance"]
         .iter()
-        .try_fold(&mut *table, |t, k| t.get_mut(*k)?.as_table_mut());
+        .try_fold(controller, |t, k| t.get_mut(*k)?.as_table_mut());
     if let Some(a) = admittance {
         for key in ALIGNED_ONLY_KEYS {
             a.remove(key);

@@ -11,7 +11,9 @@
 //! tables merge key by key; arrays (also `[[surface]]`) and scalars
 //! replace. Where the extending file sets `impedance.mode` to another mode
 //! than the base's, its `[impedance]` starts from that mode's defaults, as
-//! `--set impedance.mode=MODE` does (`overrides::mode_base`).
+//! `--set impedance.mode=MODE` does (`overrides::mode_base`); where it sets
+//! `controller.moment.admittance.rate = "fixed"`, the base's keys of the
+//! aligned rate are dropped (`overrides::rate_base`).
 //! Relative paths inside a base (`urdf`, a mesh's `file`) resolve against
 //! the extending file's folder: the one the run names.
 
@@ -271,13 +273,17 @@ fn normalise(path: &str) -> String {
 
 /// Lays the top-level table `over` on `base`: tables merge key by key,
 /// arrays and scalars replace; an `[impedance]` naming another mode starts
-/// from that mode's defaults.
+/// from that mode's defaults, and a moment admittance set to `rate = "fixed"`
+/// drops the base's aligned keys.
 fn merge_top(base: &mut Table, over: Table) {
     for (key, value) in over {
         match (base.get_mut(&key), value) {
             (Some(Value::Table(b)), Value::Table(o)) => {
                 if key == super::overrides::MODE_TABLE {
                     *b = super::overrides::mode_base(b, &o);
+                }
+                if key == "controller" {
+                    super::overrides::rate_base(b, &o);
                 }
                 merge(b, o);
             }

@@ -4,7 +4,8 @@
 //! exists only inside an admittance; the shipped bases read as today's
 //! laws (the paper's a gated fixed-rate admittance, the tuned one an
 //! ungated aligned one, both with fractions [0.1, 0.3]); and
-//! `--set controller.moment.admittance.rate=fixed` switches like a mode.
+//! `--set controller.moment.admittance.rate=fixed` switches like a mode, and
+//! so does `rate = "fixed"` in a file extending the tuned base.
 
 use dynimp::control::hybrid::moment_law::{Admittance, EdgeWeight, MomentLaw, RateBound};
 use dynimp::scenario::{Override, Scenario};
@@ -95,6 +96,7 @@ fn a_key_of_the_aligned_rate_is_refused_under_fixed() {
     .unwrap_err()
     .to_string();
     assert!(e.contains("unknown field `floor_rad_s`"), "{e}");
+    assert!(e.contains("controller.moment.admittance.floor_rad_s"), "{e}");
     // By --set on the paper's fixed-rate admittance.
     let o: Override = "controller.moment.admittance.gain_per_s=8.0"
         .parse()
@@ -173,5 +175,15 @@ fn the_bases_read_as_todays_laws() {
             rate: RateBound::Fixed,
             ..aligned
         })
+    );
+    // A file extending the tuned base that writes rate = "fixed": the same.
+    let extending = load_text(
+        "extends-fixed",
+        "extends = \"base/tuned\"\n[controller.moment.admittance]\nrate = \"fixed\"\n",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        extending.controller().moment.law(),
+        fixed.controller().moment.law()
     );
 }
