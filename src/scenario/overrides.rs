@@ -15,7 +15,9 @@
 //! switches the table to that mode with every key at its default (so
 //! `wipe_dynamic --set impedance.mode=fixed` is `wipe_fixed`), later
 //! `--set`s of its keys apply on top, and a key of another mode is refused
-//! naming the modes it belongs to.
+//! naming the modes it belongs to. The moment admittance's rate switches
+//! alike: `controller.moment.admittance.rate=fixed` drops the keys only
+//! `aligned` has; a key of the other rate is refused by serde, naming it.
 
 use toml::{Table, Value};
 

@@ -96,7 +96,10 @@ fn a_key_of_the_aligned_rate_is_refused_under_fixed() {
     .unwrap_err()
     .to_string();
     assert!(e.contains("unknown field `floor_rad_s`"), "{e}");
-    assert!(e.contains("controller.moment.admittance.floor_rad_s"), "{e}");
+    assert!(
+        e.contains("controller.moment.admittance.floor_rad_s"),
+        "{e}"
+    );
     // By --set on the paper's fixed-rate admittance.
     let o: Override = "controller.moment.admittance.gain_per_s=8.0"
         .parse()

@@ -334,6 +334,43 @@ mod tests {
         assert!(e.message().contains("unknown field `gain_per_s`"), "{e}");
     }
 
+    /// The keys a switch to `fixed` drops are those `aligned` has beyond
+    /// `fixed`'s.
+    #[test]
+    fn the_aligned_only_keys_are_the_variants_difference() {
+        let keys = |a: AdmittanceParams| {
+            let t = toml::Table::try_from(a).unwrap();
+            t.keys().cloned().collect::<std::collections::BTreeSet<_>>()
+        };
+        let gate = Some(GateParams {
+            cop_fraction: [0.1, 0.3],
+        });
+        let fixed = keys(AdmittanceParams::Fixed {
+            gain_rad_per_n_m_s: [1.0; 3],
+            rate_limit_rad_s: 1.0,
+            filter_hz: 1.0,
+            gate,
+        });
+        let aligned = keys(AdmittanceParams::Aligned {
+            gain_rad_per_n_m_s: [1.0; 3],
+            rate_limit_rad_s: 1.0,
+            filter_hz: 1.0,
+            gate,
+            gain_per_s: 1.0,
+            floor_rad_s: 0.0,
+            cop_fraction: [0.1, 0.3],
+        });
+        let only: std::collections::BTreeSet<String> =
+            ALIGNED_ONLY_KEYS.iter().map(|k| k.to_string()).collect();
+        assert_eq!(
+            aligned
+                .difference(&fixed)
+                .cloned()
+                .collect::<std::collections::BTreeSet<_>>(),
+            only
+        );
+    }
+
     #[test]
     fn the_flat_keys_are_refused_naming_their_new_place() {
         let e = "unknown field `moment_kp`, expected one of `kp`, `ki`";
