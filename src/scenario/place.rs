@@ -227,13 +227,19 @@ fn press_depth(rotation: &Mat3, n: &Vec3, material: &ContactMaterial, force_n: f
         return 0.0;
     }
     let spread = top - h.iter().copied().fold(f64::INFINITY, f64::min);
-    let (mut lo, mut hi) = (
+    let (lo, hi) = (
         0.0,
         spread + force_n / (k * points.len() as f64 * along_normal),
     );
-    for _ in 0..STEPS {
+    bisect(lo, hi, STEPS, |d| force(d) < force_n)
+}
+
+/// The midpoint after `steps` halvings of `[lo, hi]` around the point where
+/// `below` turns false (true at `lo`, false at `hi`, monotone between).
+fn bisect(mut lo: f64, mut hi: f64, steps: usize, below: impl Fn(f64) -> bool) -> f64 {
+    for _ in 0..steps {
         let mid = 0.5 * (lo + hi);
-        if force(mid) < force_n {
+        if below(mid) {
             lo = mid;
         } else {
             hi = mid;
@@ -304,19 +310,11 @@ pub(super) fn press_into(
         )
     };
     // Bracket the shift: lo below the force, hi at or above it.
-    let (mut lo, mut hi) = (-MAX_PRESS_SHIFT_M, MAX_PRESS_SHIFT_M);
+    let (lo, hi) = (-MAX_PRESS_SHIFT_M, MAX_PRESS_SHIFT_M);
     if !(force(lo) < target && force(hi) >= target) {
         return Err(unheld());
     }
-    for _ in 0..PRESS_STEPS {
-        let mid = 0.5 * (lo + hi);
-        if force(mid) < target {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let shift = 0.5 * (lo + hi);
+    let shift = bisect(lo, hi, PRESS_STEPS, |s| force(s) < target);
     let depth = pad
         .points_tool
         .iter()
